@@ -1,0 +1,1 @@
+//! ride-freq

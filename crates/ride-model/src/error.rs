@@ -1,0 +1,117 @@
+use std::fmt;
+
+/// Everything that can be wrong with a model or a request to change it.
+///
+/// Each variant carries the offending name and value so that a user-facing message can say exactly
+/// what was refused and what is allowed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModelError {
+    /// A mass that is zero, negative or not finite.
+    NonPositiveMass {
+        /// Parameter name, e.g. `m_h`.
+        name: String,
+        /// The refused value in kg.
+        value: f64,
+    },
+    /// A stiffness or damping value that is negative or not finite.
+    NegativeCoefficient {
+        /// Parameter name, e.g. `k_tp`.
+        name: String,
+        /// The refused value.
+        value: f64,
+        /// Unit of the parameter (`N/m` or `N·s/m`).
+        unit: &'static str,
+    },
+    /// Two DOFs or two parameters share a name.
+    DuplicateName {
+        /// The repeated name.
+        name: String,
+    },
+    /// An element refers to a DOF that does not exist.
+    UnknownDof {
+        /// The element (parameter) name.
+        element: String,
+        /// The DOF name it refers to.
+        dof: String,
+        /// The DOFs that exist.
+        known: Vec<String>,
+    },
+    /// An element joins a DOF to itself.
+    SelfConnection {
+        /// The element (parameter) name.
+        element: String,
+        /// The DOF it joins to itself.
+        dof: String,
+    },
+    /// A request names a parameter the model does not have.
+    UnknownParameter {
+        /// The requested name.
+        name: String,
+        /// The parameters that exist, in model order.
+        known: Vec<String>,
+    },
+    /// Some DOFs have no path of springs with positive stiffness to the road, so the static problem
+    /// `K q = b y` is singular.
+    NotGrounded {
+        /// The DOFs without a stiff path to the road.
+        dofs: Vec<String>,
+    },
+    /// The model has no DOF.
+    Empty,
+    /// A role (head, seat surface, seat base) names a DOF that does not exist.
+    UnknownRole {
+        /// The role (`head`, `seat_surface`, `seat_base`).
+        role: &'static str,
+        /// The DOF name given for it.
+        dof: String,
+    },
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::NonPositiveMass { name, value } => write!(
+                f,
+                "parameter {name} = {value}: a mass must be finite and > 0 kg"
+            ),
+            ModelError::NegativeCoefficient { name, value, unit } => write!(
+                f,
+                "parameter {name} = {value}: must be finite and >= 0 {unit}"
+            ),
+            ModelError::DuplicateName { name } => write!(
+                f,
+                "name {name:?} is used twice: DOF and parameter names must be unique"
+            ),
+            ModelError::UnknownDof {
+                element,
+                dof,
+                known,
+            } => write!(
+                f,
+                "element {element} connects DOF {dof:?}, which does not exist; known DOFs: {}, or \"road\"",
+                known.join(", ")
+            ),
+            ModelError::SelfConnection { element, dof } => write!(
+                f,
+                "element {element} connects DOF {dof:?} to itself; an element joins two different DOFs or a DOF and the road"
+            ),
+            ModelError::UnknownParameter { name, known } => write!(
+                f,
+                "unknown parameter {name:?}; known parameters: {}",
+                known.join(", ")
+            ),
+            ModelError::NotGrounded { dofs } => write!(
+                f,
+                "DOFs {} have no path of springs with stiffness > 0 to the road: the static problem is singular; connect them to the road",
+                dofs.join(", ")
+            ),
+            ModelError::Empty => write!(f, "the model has no DOF; at least one is required"),
+            ModelError::UnknownRole { role, dof } => write!(
+                f,
+                "role {role} names DOF {dof:?}, which does not exist"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}

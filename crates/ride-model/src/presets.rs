@@ -1,0 +1,72 @@
+//! Built-in models.
+//!
+//! | name | DOFs | source |
+//! |---|---|---|
+//! | `paper-8dof` | h, ut, lt, tp, st, cf, s, u | the seed paper, Section 2.1 (Boileau–Rakheja driver, 2-DOF seat, quarter car) |
+//! | `quarter-car` | s, u | the paper's quarter car alone |
+use crate::Model;
+
+/// Names of the built-in presets.
+pub const NAMES: &[&str] = &["paper-8dof", "quarter-car"];
+
+/// The preset called `name`, if there is one.
+pub fn by_name(name: &str) -> Option<Model> {
+    match name {
+        "paper-8dof" => Some(paper_8dof()),
+        "quarter-car" => Some(quarter_car()),
+        _ => None,
+    }
+}
+
+/// The seed paper's 8-DOF vehicle–seat–driver chain with its default values.
+///
+/// Link i joins DOF i and DOF i+1 with a spring and a damper named after the upper DOF; the tire
+/// spring `k_u` and the tire damper `c_u` (0 by default, as in the paper) join `u` to the road.
+/// The lt–tp damper is `c_lt` (the paper's Eq. 4 misprints it as `c_ut`).
+pub fn paper_8dof() -> Model {
+    let dofs = [
+        ("h", "head and neck", 5.31),
+        ("ut", "chest and upper torso", 28.49),
+        ("lt", "lower torso", 8.62),
+        ("tp", "thighs and pelvis", 12.78),
+        ("st", "seat cushion", 1.0),
+        ("cf", "cabin floor and seat frame", 15.0),
+        ("s", "sprung mass", 270.0),
+        ("u", "unsprung mass", 27.0),
+    ];
+    let k = [
+        310000.0, 183000.0, 162800.0, 90000.0, 18000.0, 31000.0, 20000.0,
+    ];
+    let c = [400.0, 4750.0, 4585.0, 2064.0, 200.0, 830.0, 2000.0];
+    let mut b = Model::builder("paper-8dof").description(
+        "Seed paper's 8-DOF chain: Boileau-Rakheja 4-DOF driver, 2-DOF seat, 2-DOF quarter car",
+    );
+    for (name, description, mass) in dofs {
+        b = b.dof(name, description, &format!("m_{name}"), mass);
+    }
+    for i in 0..7 {
+        let (upper, lower) = (dofs[i].0, dofs[i + 1].0);
+        b = b.spring(&format!("k_{upper}"), upper, lower, k[i]);
+    }
+    b = b.spring("k_u", "u", "road", 160000.0);
+    for i in 0..7 {
+        let (upper, lower) = (dofs[i].0, dofs[i + 1].0);
+        b = b.damper(&format!("c_{upper}"), upper, lower, c[i]);
+    }
+    b = b.damper("c_u", "u", "road", 0.0);
+    b.build().expect("the paper-8dof preset is valid")
+}
+
+/// The paper's 2-DOF quarter car (sprung mass `s`, unsprung mass `u`).
+pub fn quarter_car() -> Model {
+    Model::builder("quarter-car")
+        .description("2-DOF quarter car of the seed paper")
+        .dof("s", "sprung mass", "m_s", 270.0)
+        .dof("u", "unsprung mass", "m_u", 27.0)
+        .spring("k_s", "s", "u", 20000.0)
+        .spring("k_u", "u", "road", 160000.0)
+        .damper("c_s", "s", "u", 2000.0)
+        .damper("c_u", "u", "road", 0.0)
+        .build()
+        .expect("the quarter-car preset is valid")
+}
