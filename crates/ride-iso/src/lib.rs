@@ -1,1 +1,21 @@
-//! ride-iso
+//! # ride-iso: the standards
+//!
+//! ISO 8608 road-roughness classes and power spectral densities (PSDs).
+//!
+//! ## Conventions
+//! - Spatial frequency `n` in cycles/m, angular spatial frequency `Ω = 2πn` in rad/m, temporal
+//!   frequency `f` in Hz, speed `v` in m/s. All PSDs are **one-sided**.
+//! - Displacement PSD `Gd(n) = Gd(n0)·(n/n0)^(−w)` in m³ (m² per cycle/m), with `n0 = 0.1` cycles/m
+//!   and waviness `w` (2 by default).
+//! - The same PSD over `Ω`: `Φ(Ω) = Gd(Ω/2π)/2π`, so `Φ(Ω0 = 1 rad/m) = Gd(n0)·(2π n0)^w / 2π`
+//!   (for `w = 2`, 1/15.9 of `Gd(n0)`).
+//! - A class stands for its **geometric mean** `Gd(n0)` (A 16, B 64, …, H 262144 ×10⁻⁶ m³); its limits
+//!   are the geometric midpoints to the neighbouring classes (A < 32, B 32–128, …). Other tools use the
+//!   upper limit or the arithmetic midpoint; ride does not.
+//! - At speed `v` the temporal displacement PSD is `G_y(f) = Gd(f/v)/v` (m²/Hz). For `w = 2` the road
+//!   velocity is white: `G_ẏ = (2π)²·Gd(n0)·n0²·v` (m²/s² per Hz).
+#![deny(missing_docs)]
+
+pub mod iso8608;
+
+pub use iso8608::{RoadClass, RoadPsd, RoadPsdError, TemporalRoadPsd, N0_CYCLES_PER_M};
