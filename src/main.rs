@@ -1,1 +1,45 @@
-fn main() {}
+//! The `ride` command line: see `docs/cli.md` and `ride --help`.
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod cmd;
+mod common;
+mod plot;
+
+/// ride: ride comfort of lumped-parameter vehicle-seat-occupant models
+#[derive(Parser, Debug)]
+#[command(version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Modes: natural frequencies, damping ratios and shapes
+    Modes(cmd::modes::ModesArgs),
+    /// Frequency response (transmissibility) of every DOF, STHT and SEAT curves
+    Frf(cmd::frf::FrfArgs),
+    /// RMS accelerations, SEAT and STHT on an ISO 8608 random road, from the PSD
+    Spectral(cmd::spectral::SpectralArgs),
+    /// Time the numerical kernels (ns per frequency point, µs per spectral evaluation)
+    Bench(cmd::bench::BenchArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Modes(a) => cmd::modes::run(&a),
+        Command::Frf(a) => cmd::frf::run(&a),
+        Command::Spectral(a) => cmd::spectral::run(&a),
+        Command::Bench(a) => cmd::bench::run(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", e.message);
+            ExitCode::from(e.code)
+        }
+    }
+}

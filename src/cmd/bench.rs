@@ -1,0 +1,158 @@
+//! `ride bench`: throughput of the numerical kernels, per unit of work. Sizes live here, in one place.
+use std::hint::black_box;
+use std::time::Instant;
+
+use clap::Args;
+use num_complex::Complex64 as C64;
+use ride_freq::{Band, DirectSolver, ModalForm, SpectralOptions, SpectralPlan};
+use ride_iso::{RoadClass, RoadPsd};
+
+use crate::common::{CliError, CliResult, ModelArgs};
+
+/// Frequency-grid sizes of the FRF kernels.
+const FRF_POINTS: [usize; 3] = [1_000, 10_000, 100_000];
+/// Repeats per measurement (best and median are reported).
+const REPEATS: usize = 7;
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Fewer repeats and sizes (a quick smoke run)
+    #[arg(long)]
+    pub quick: bool,
+}
+
+fn time<F: FnMut()>(repeats: usize, mut f: F) -> (f64, f64) {
+    let mut t: Vec<f64> = (0..repeats)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    (t[0], t[t.len() / 2])
+}
+
+pub fn run(args: &BenchArgs) -> CliResult {
+    let model = args.model.load()?;
+    let n = model.len();
+    let repeats = if args.quick { 2 } else { REPEATS };
+    let sizes: &[usize] = if args.quick {
+        &FRF_POINTS[..1]
+    } else {
+        &FRF_POINTS
+    };
+    println!(
+        "ride bench: model {} ({n} DOFs), one thread, best / median of {repeats}",
+        model.name()
+    );
+    let solver = DirectSolver::new(&model.assemble());
+    let modal = ModalForm::new(&model).map_err(|e| CliError::failure(e.to_string()))?;
+    let (b, m) = time(repeats.max(20), || {
+        black_box(ModalForm::new(black_box(&model)).ok());
+    });
+    println!(
+        "{:<44} {:>10.2} {:>10.2} µs",
+        "modal form: eigen + refinement (once)",
+        b * 1e6,
+        m * 1e6
+    );
+    for &points in sizes {
+        let omegas: Vec<f64> = (0..points)
+            .map(|i| {
+                2.0 * std::f64::consts::PI * 0.1 * 1000f64.powf(i as f64 / (points - 1) as f64)
+            })
+            .collect();
+        let mut out = vec![C64::new(0.0, 0.0); n * points];
+        let mut scratch = solver.scratch();
+        let label = if solver.is_chain() {
+            "chain recursion"
+        } else {
+            "dense LU"
+        };
+        let (b, m) = time(repeats, || {
+            for (i, &w) in omegas.iter().enumerate() {
+                solver.solve_with(w, &mut out[i * n..(i + 1) * n], &mut scratch);
+            }
+            black_box(&out);
+        });
+        println!(
+            "{:<44} {:>10.2} {:>10.2} ns/point",
+            format!("FRF direct ({label}), {points} points"),
+            b / points as f64 * 1e9,
+            m / points as f64 * 1e9
+        );
+        let mut inv = vec![C64::new(0.0, 0.0); modal.poles().len()];
+        let (b, m) = time(repeats, || {
+            for (i, &w) in omegas.iter().enumerate() {
+                modal.evaluate_with(w, &mut out[i * n..(i + 1) * n], &mut inv);
+            }
+            black_box(&out);
+        });
+        println!(
+            "{:<44} {:>10.2} {:>10.2} ns/point",
+            format!("FRF modal (pole-residue), {points} points"),
+            b / points as f64 * 1e9,
+            m / points as f64 * 1e9
+        );
+    }
+    let road = RoadPsd::from_class(RoadClass::E, 2.0)
+        .and_then(|r| r.at_speed(80.0 / 3.6))
+        .map_err(|e| CliError::failure(e.to_string()))?;
+    let mut plan = SpectralPlan::new(&model).map_err(|e| CliError::failure(e.to_string()))?;
+    for (label, tol) in [("1e-6", 1e-6), ("1e-8", 1e-8)] {
+        let options = SpectralOptions {
+            band: Band::DEFAULT,
+            rel_tol: tol,
+            ..SpectralOptions::default()
+        };
+        let evals = plan
+            .evaluate(&road, &options)
+            .map(|r| r.evaluations)
+            .unwrap_or(0);
+        let (b, m) = time(repeats.max(50), || {
+            black_box(plan.evaluate(black_box(&road), &options).ok());
+        });
+        println!(
+            "{:<44} {:>10.2} {:>10.2} µs/eval ({evals} points)",
+            format!("spectral 0.5-80 Hz, class E, tol {label}"),
+            b * 1e6,
+            m * 1e6
+        );
+    }
+    let options = SpectralOptions {
+        band: Band::Full,
+        ..SpectralOptions::default()
+    };
+    let (b, m) = time(repeats.max(50), || {
+        black_box(plan.evaluate(black_box(&road), &options).ok());
+    });
+    println!(
+        "{:<44} {:>10.2} {:>10.2} µs/eval",
+        "spectral full band, closed form",
+        b * 1e6,
+        m * 1e6
+    );
+    let (b, m) = time(repeats.max(50), || {
+        let mut p = SpectralPlan::new(black_box(&model)).expect("valid model");
+        black_box(
+            p.evaluate(
+                &road,
+                &SpectralOptions {
+                    rel_tol: 1e-6,
+                    ..SpectralOptions::default()
+                },
+            )
+            .ok(),
+        );
+    });
+    println!(
+        "{:<44} {:>10.2} {:>10.2} µs/eval",
+        "spectral incl. planning, tol 1e-6",
+        b * 1e6,
+        m * 1e6
+    );
+    Ok(())
+}

@@ -1,0 +1,263 @@
+//! `ride spectral`.
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+use ride_freq::{Band, FrequencyGrid, Integration, SpectralOptions, SpectralPlan};
+use ride_iso::{RoadClass, RoadPsd, TemporalRoadPsd};
+use serde_json::{json, Map, Value};
+
+use crate::common::{
+    ensure_finite, json_opt, number_list, positive, print_json, write_atomic, CliError, CliResult,
+    Format, ModelArgs,
+};
+
+/// The ISO 8608 road flags: a level (class, Gd(n0) or Φ(Ω0)), a waviness and a speed.
+#[derive(Args, Debug, Clone)]
+pub struct RoadArgs {
+    /// ISO 8608 class A..H (its geometric mean Gd(n0))
+    #[arg(long, value_name = "A..H", group = "level")]
+    pub road_class: Option<String>,
+    /// Gd(n0) at n0 = 0.1 cycles/m, m^3 (e.g. 4096e-6 for class E)
+    #[arg(long, value_name = "M3", group = "level")]
+    pub gd0: Option<f64>,
+    /// Phi(Omega0) at Omega0 = 1 rad/m, m^3
+    #[arg(long, value_name = "M3", group = "level")]
+    pub phi0: Option<f64>,
+    /// Waviness w of Gd(n) = Gd(n0) (n/n0)^-w
+    #[arg(long, default_value_t = 2.0)]
+    pub waviness: f64,
+}
+
+impl RoadArgs {
+    /// The spatial PSD, or `None` when no level flag was given.
+    pub fn psd(&self) -> CliResult<Option<RoadPsd>> {
+        let w = self.waviness;
+        let err = |flag: &str, value: String, e: ride_iso::RoadPsdError| {
+            CliError::input(match e {
+                ride_iso::RoadPsdError::Waviness(_) => {
+                    format!("--waviness {w}: must be finite and in (0, 5]")
+                }
+                _ => format!("{flag} {value}: {e}"),
+            })
+        };
+        if let Some(c) = &self.road_class {
+            let class: RoadClass = c.parse().map_err(|_| {
+                CliError::input(format!(
+                    "--road-class {c}: unknown class; allowed: A, B, C, D, E, F, G, H"
+                ))
+            })?;
+            return RoadPsd::from_class(class, w)
+                .map(Some)
+                .map_err(|e| err("--road-class", c.clone(), e));
+        }
+        if let Some(g) = self.gd0 {
+            return RoadPsd::from_gd0(g, w)
+                .map(Some)
+                .map_err(|e| err("--gd0", g.to_string(), e));
+        }
+        if let Some(p) = self.phi0 {
+            return RoadPsd::from_phi0(p, w)
+                .map(Some)
+                .map_err(|e| err("--phi0", p.to_string(), e));
+        }
+        Ok(None)
+    }
+
+    /// The spatial PSD; a level flag is required.
+    pub fn require(&self) -> CliResult<RoadPsd> {
+        self.psd()?.ok_or_else(|| {
+            CliError::input(
+                "--road-class, --gd0 or --phi0: one of them is required to set the road level",
+            )
+        })
+    }
+}
+
+/// `--speed-kmh` to m/s.
+pub fn speed_m_s(speed_kmh: f64) -> CliResult<f64> {
+    Ok(positive("--speed-kmh", speed_kmh, "km/h")? / 3.6)
+}
+
+/// Parses `--band F1,F2` or `--band full`.
+pub fn parse_band(text: &str) -> CliResult<Band> {
+    if text.trim().eq_ignore_ascii_case("full") {
+        return Ok(Band::Full);
+    }
+    let v = number_list("--band", text)?;
+    match v[..] {
+        [f1, f2] if f1 > 0.0 && f1 < f2 => Ok(Band::Hz {
+            f1_hz: f1,
+            f2_hz: f2,
+        }),
+        _ => Err(CliError::input(format!(
+            "--band {text}: expected F1,F2 with 0 < F1 < F2 (Hz), or full"
+        ))),
+    }
+}
+
+/// JSON description of a road at a speed.
+pub fn road_json(road: &TemporalRoadPsd) -> Value {
+    let r = road.road();
+    json!({
+        "class": r.class().map(|c| c.to_string()),
+        "class_convention": "geometric mean of the ISO 8608 class",
+        "gd0_m3": r.gd0_m3(),
+        "n0_cycles_per_m": ride_iso::N0_CYCLES_PER_M,
+        "phi0_m3": r.phi0_m3(),
+        "waviness": r.waviness(),
+        "speed_m_s": road.speed_m_s(),
+        "speed_kmh": road.speed_m_s() * 3.6,
+    })
+}
+
+#[derive(Args, Debug)]
+pub struct SpectralArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub road: RoadArgs,
+    /// Vehicle speed, km/h
+    #[arg(long, value_name = "V")]
+    pub speed_kmh: f64,
+    /// Frequency band F1,F2 in Hz, or full for (0, inf)
+    #[arg(long, default_value = "0.5,80")]
+    pub band: String,
+    /// Target relative error of each mean square
+    #[arg(long, default_value_t = 1e-8)]
+    pub tol: f64,
+    /// Output format
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Write the acceleration PSD of every DOF over the band to this CSV
+    #[arg(long, value_name = "FILE.csv")]
+    pub psd_out: Option<PathBuf>,
+    /// Number of log-spaced frequencies in --psd-out
+    #[arg(long, default_value_t = 400)]
+    pub psd_points: usize,
+}
+
+pub fn run(args: &SpectralArgs) -> CliResult {
+    let model = args.model.load()?;
+    let road = args
+        .road
+        .require()?
+        .at_speed(speed_m_s(args.speed_kmh)?)
+        .map_err(|e| CliError::input(format!("--speed-kmh {}: {e}", args.speed_kmh)))?;
+    let band = parse_band(&args.band)?;
+    if !(args.tol.is_finite() && args.tol >= 1e-14 && args.tol <= 0.1) {
+        return Err(CliError::input(format!(
+            "--tol {}: must be in [1e-14, 0.1]",
+            args.tol
+        )));
+    }
+    if args.psd_out.is_some() && !(2..=1_000_000).contains(&args.psd_points) {
+        return Err(CliError::input(format!(
+            "--psd-points {}: must be between 2 and 1000000",
+            args.psd_points
+        )));
+    }
+    let mut plan = SpectralPlan::new(&model)
+        .map_err(|e| CliError::input(format!("model {}: {e}", model.name())))?;
+    let options = SpectralOptions {
+        band,
+        rel_tol: args.tol,
+        ..SpectralOptions::default()
+    };
+    let result = plan
+        .evaluate(&road, &options)
+        .map_err(|e| CliError::failure(e.to_string()))?;
+    ensure_finite("ride spectral", result.rms_m_s2.iter().copied())?;
+    let names = model.dof_names();
+
+    if let Some(path) = &args.psd_out {
+        let (f1, f2) = match band {
+            Band::Hz { f1_hz, f2_hz } => (f1_hz, f2_hz),
+            Band::Full => (0.01, 1000.0),
+        };
+        let grid = FrequencyGrid::log(f1, f2, args.psd_points);
+        let mut csv = String::from("frequency_hz,road_displacement_psd_m2_hz");
+        for n in &names {
+            let _ = write!(csv, ",psd_{n}_m2_s4_hz");
+        }
+        csv.push('\n');
+        let mut psd = vec![0.0; names.len()];
+        for &f in &grid.0 {
+            plan.acceleration_psd(&road, f, &mut psd);
+            ensure_finite("--psd-out", psd.iter().copied())?;
+            let _ = write!(csv, "{f},{}", road.displacement_m2_hz(f));
+            for v in &psd {
+                let _ = write!(csv, ",{v}");
+            }
+            csv.push('\n');
+        }
+        write_atomic(path, csv.as_bytes())?;
+    }
+
+    let band_json = match band {
+        Band::Hz { f1_hz, f2_hz } => json!([f1_hz, f2_hz]),
+        Band::Full => json!("full"),
+    };
+    let integration = match result.integration {
+        Integration::Quadrature => "adaptive Gauss-Kronrod quadrature",
+        Integration::ClosedForm => "closed form (pole-residue, white road velocity)",
+    };
+    match args.format {
+        Format::Json => {
+            let mut rms = Map::new();
+            let mut err = Map::new();
+            for (d, n) in names.iter().enumerate() {
+                rms.insert(n.to_string(), json!(result.rms_m_s2[d]));
+                err.insert(n.to_string(), json!(result.rms_rel_error[d]));
+            }
+            print_json(&json!({
+                "model": model.name(),
+                "road": road_json(&road),
+                "band_hz": band_json,
+                "weighting": "none",
+                "rms_acceleration_m_s2": rms,
+                "rms_relative_error_estimate": err,
+                "seat": json_opt(result.seat),
+                "stht": json_opt(result.stht),
+                "integration": integration,
+                "frequency_evaluations": result.evaluations,
+                "converged": result.converged,
+            }));
+        }
+        Format::Table => {
+            let r = road.road();
+            println!(
+                "model {}; road Gd(n0) = {:e} m^3{} , w = {}, speed {} km/h; band {}",
+                model.name(),
+                r.gd0_m3(),
+                r.class()
+                    .map(|c| format!(" (class {c})"))
+                    .unwrap_or_default(),
+                r.waviness(),
+                args.speed_kmh,
+                match band {
+                    Band::Hz { f1_hz, f2_hz } => format!("{f1_hz}-{f2_hz} Hz"),
+                    Band::Full => "full (0, inf)".to_string(),
+                }
+            );
+            println!("{:>4} {:>16} {:>12}", "dof", "RMS acc [m/s2]", "rel. error");
+            for (d, n) in names.iter().enumerate() {
+                println!(
+                    "{n:>4} {:>16.6} {:>12.1e}",
+                    result.rms_m_s2[d], result.rms_rel_error[d]
+                );
+            }
+            if let Some(s) = result.seat {
+                println!("SEAT (RMS st / RMS cf) = {s:.6}");
+            }
+            if let Some(s) = result.stht {
+                println!("STHT (RMS h / RMS st)  = {s:.6}");
+            }
+            println!(
+                "{integration}, {} frequency evaluations",
+                result.evaluations
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,270 @@
+//! A small, dependency-free SVG line plotter for reports: linear or log axes, ticks, a legend.
+//!
+//! Deterministic output (no fonts are measured: text is left to the SVG viewer).
+use std::fmt::Write as _;
+
+/// An axis.
+#[derive(Debug, Clone)]
+pub struct Axis {
+    pub label: String,
+    pub log: bool,
+}
+
+impl Axis {
+    pub fn new(label: &str, log: bool) -> Self {
+        Axis {
+            label: label.to_string(),
+            log,
+        }
+    }
+}
+
+/// One curve.
+#[derive(Debug, Clone)]
+pub struct Series {
+    pub label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub dashed: bool,
+}
+
+impl Series {
+    pub fn line(label: &str, x: &[f64], y: &[f64]) -> Self {
+        Series {
+            label: label.to_string(),
+            x: x.to_vec(),
+            y: y.to_vec(),
+            dashed: false,
+        }
+    }
+
+    pub fn dashed(label: &str, x: &[f64], y: &[f64]) -> Self {
+        Series {
+            dashed: true,
+            ..Series::line(label, x, y)
+        }
+    }
+}
+
+/// A plot of several curves on shared axes.
+#[derive(Debug, Clone)]
+pub struct Plot {
+    pub title: String,
+    pub x: Axis,
+    pub y: Axis,
+    pub series: Vec<Series>,
+}
+
+const COLOURS: [&str; 10] = [
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf",
+];
+const W: f64 = 860.0;
+const H: f64 = 520.0;
+const LEFT: f64 = 80.0;
+const RIGHT: f64 = 190.0;
+const TOP: f64 = 40.0;
+const BOTTOM: f64 = 60.0;
+
+fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return if log { (0.1, 10.0) } else { (0.0, 1.0) };
+    }
+    if log {
+        // Whole decades, at most 12 below the top so tiny tails do not squash the plot.
+        let top = hi.log10().ceil();
+        let bottom = lo.log10().floor().max(top - 12.0);
+        let top = if top <= bottom { bottom + 1.0 } else { top };
+        (10f64.powf(bottom), 10f64.powf(top))
+    } else if hi == lo {
+        (lo - 1.0, hi + 1.0)
+    } else {
+        let pad = 0.05 * (hi - lo);
+        (lo - pad, hi + pad)
+    }
+}
+
+fn ticks(lo: f64, hi: f64, log: bool) -> Vec<f64> {
+    if log {
+        let (a, b) = (lo.log10().round() as i32, hi.log10().round() as i32);
+        let step = ((b - a) as f64 / 8.0).ceil().max(1.0) as i32;
+        (a..=b)
+            .step_by(step as usize)
+            .map(|e| 10f64.powi(e))
+            .collect()
+    } else {
+        let raw = (hi - lo) / 6.0;
+        let mag = 10f64.powf(raw.log10().floor());
+        let step = [1.0, 2.0, 5.0, 10.0]
+            .iter()
+            .map(|m| m * mag)
+            .find(|s| *s >= raw)
+            .unwrap_or(10.0 * mag);
+        let mut t = (lo / step).ceil() * step;
+        let mut out = Vec::new();
+        while t <= hi + 1e-12 * step {
+            out.push(if t.abs() < 1e-12 * step { 0.0 } else { t });
+            t += step;
+        }
+        out
+    }
+}
+
+fn label(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() >= 1e4 || v.abs() < 1e-3 {
+        format!("{v:.0e}")
+    } else {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+impl Plot {
+    /// The SVG document.
+    pub fn to_svg(&self) -> String {
+        let (x0, x1) = range(
+            self.series.iter().flat_map(|s| s.x.iter().copied()),
+            self.x.log,
+        );
+        let (y0, y1) = range(
+            self.series.iter().flat_map(|s| s.y.iter().copied()),
+            self.y.log,
+        );
+        let map = |v: f64, lo: f64, hi: f64, log: bool| {
+            if log {
+                (v.log10() - lo.log10()) / (hi.log10() - lo.log10())
+            } else {
+                (v - lo) / (hi - lo)
+            }
+        };
+        let pw = W - LEFT - RIGHT;
+        let ph = H - TOP - BOTTOM;
+        let px = |v: f64| LEFT + pw * map(v, x0, x1, self.x.log);
+        let py = |v: f64| TOP + ph * (1.0 - map(v, y0, y1, self.y.log));
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
+        );
+        let _ = writeln!(s, r#"<rect width="{W}" height="{H}" fill="white"/>"#);
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="22" text-anchor="middle" font-size="15">{}</text>"#,
+            LEFT + pw / 2.0,
+            escape(&self.title)
+        );
+        for t in ticks(x0, x1, self.x.log) {
+            let x = px(t);
+            let _ = writeln!(
+                s,
+                r##"<line x1="{x:.2}" y1="{TOP}" x2="{x:.2}" y2="{}" stroke="#e0e0e0"/>"##,
+                TOP + ph
+            );
+            let _ = writeln!(
+                s,
+                r#"<text x="{x:.2}" y="{}" text-anchor="middle">{}</text>"#,
+                TOP + ph + 18.0,
+                label(t)
+            );
+        }
+        for t in ticks(y0, y1, self.y.log) {
+            let y = py(t);
+            let _ = writeln!(
+                s,
+                r##"<line x1="{LEFT}" y1="{y:.2}" x2="{}" y2="{y:.2}" stroke="#e0e0e0"/>"##,
+                LEFT + pw
+            );
+            let _ = writeln!(
+                s,
+                r#"<text x="{}" y="{:.2}" text-anchor="end">{}</text>"#,
+                LEFT - 6.0,
+                y + 4.0,
+                label(t)
+            );
+        }
+        let _ = writeln!(
+            s,
+            r#"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#,
+            LEFT + pw / 2.0,
+            H - 15.0,
+            escape(&self.x.label)
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="18" y="{}" text-anchor="middle" transform="rotate(-90 18 {})">{}</text>"#,
+            TOP + ph / 2.0,
+            TOP + ph / 2.0,
+            escape(&self.y.label)
+        );
+        let _ = writeln!(
+            s,
+            r#"<clipPath id="plot"><rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}"/></clipPath>"#
+        );
+        for (i, ser) in self.series.iter().enumerate() {
+            let colour = COLOURS[i % COLOURS.len()];
+            let mut d = String::new();
+            let mut pen_up = true;
+            for (&x, &y) in ser.x.iter().zip(&ser.y) {
+                let ok = x.is_finite()
+                    && y.is_finite()
+                    && (!self.x.log || x > 0.0)
+                    && (!self.y.log || y > 0.0);
+                if !ok {
+                    pen_up = true;
+                    continue;
+                }
+                let _ = write!(
+                    d,
+                    "{}{:.2},{:.2} ",
+                    if pen_up { "M" } else { "L" },
+                    px(x),
+                    py(y).clamp(-1e4, 1e4)
+                );
+                pen_up = false;
+            }
+            let dash = if ser.dashed {
+                r#" stroke-dasharray="6,4""#
+            } else {
+                ""
+            };
+            let _ = writeln!(
+                s,
+                r#"<path d="{}" fill="none" stroke="{colour}" stroke-width="1.6"{dash} clip-path="url(#plot)"/>"#,
+                d.trim_end()
+            );
+            let ly = TOP + 14.0 + 18.0 * i as f64;
+            let lx = LEFT + pw + 12.0;
+            let _ = writeln!(
+                s,
+                r#"<line x1="{lx}" y1="{ly}" x2="{}" y2="{ly}" stroke="{colour}" stroke-width="2"{dash}/>"#,
+                lx + 24.0
+            );
+            let _ = writeln!(
+                s,
+                r#"<text x="{}" y="{}">{}</text>"#,
+                lx + 30.0,
+                ly + 4.0,
+                escape(&ser.label)
+            );
+        }
+        s.push_str("</svg>\n");
+        s
+    }
+}
