@@ -53,6 +53,15 @@ impl DirectSolver {
         }
     }
 
+    /// Plans a solver that always uses the dense complex LU, even for a chain (the oracle of the
+    /// chain recursion in tests, and the general-network path).
+    pub fn dense(m: &Matrices) -> Self {
+        DirectSolver {
+            chain: false,
+            ..DirectSolver::new(m)
+        }
+    }
+
     /// Number of DOFs.
     pub fn dofs(&self) -> usize {
         self.n
