@@ -18,12 +18,16 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Modes: natural frequencies, damping ratios and shapes
+    #[command(allow_negative_numbers = true)]
     Modes(cmd::modes::ModesArgs),
     /// Frequency response (transmissibility) of every DOF, STHT and SEAT curves
+    #[command(allow_negative_numbers = true)]
     Frf(cmd::frf::FrfArgs),
     /// RMS accelerations, SEAT and STHT on an ISO 8608 random road, from the PSD
+    #[command(allow_negative_numbers = true)]
     Spectral(cmd::spectral::SpectralArgs),
     /// Time the numerical kernels (ns per frequency point, µs per spectral evaluation)
+    #[command(allow_negative_numbers = true)]
     Bench(cmd::bench::BenchArgs),
 }
 

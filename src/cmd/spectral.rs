@@ -15,7 +15,7 @@ use crate::common::{
 /// The ISO 8608 road flags: a level (class, Gd(n0) or Φ(Ω0)), a waviness and a speed.
 #[derive(Args, Debug, Clone)]
 pub struct RoadArgs {
-    /// ISO 8608 class A..H (its geometric mean Gd(n0))
+    /// ISO 8608 class A..H (its geometric mean Gd(n0)); ride spectral defaults to E
     #[arg(long, value_name = "A..H", group = "level")]
     pub road_class: Option<String>,
     /// Gd(n0) at n0 = 0.1 cycles/m, m^3 (e.g. 4096e-6 for class E)
@@ -65,6 +65,7 @@ impl RoadArgs {
     }
 
     /// The spatial PSD; a level flag is required.
+    #[allow(dead_code)] // for commands whose road has no default (crosscheck)
     pub fn require(&self) -> CliResult<RoadPsd> {
         self.psd()?.ok_or_else(|| {
             CliError::input(
@@ -117,8 +118,8 @@ pub struct SpectralArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub road: RoadArgs,
-    /// Vehicle speed, km/h
-    #[arg(long, value_name = "V")]
+    /// Vehicle speed, km/h (default: the seed paper's 80 km/h)
+    #[arg(long, value_name = "V", default_value_t = 80.0)]
     pub speed_kmh: f64,
     /// Frequency band F1,F2 in Hz, or full for (0, inf)
     #[arg(long, default_value = "0.5,80")]
@@ -139,9 +140,12 @@ pub struct SpectralArgs {
 
 pub fn run(args: &SpectralArgs) -> CliResult {
     let model = args.model.load()?;
+    // Without a level flag: the seed paper's class E road.
     let road = args
         .road
-        .require()?
+        .psd()?
+        .map_or_else(|| RoadPsd::from_class(RoadClass::E, args.road.waviness), Ok)
+        .map_err(|e| CliError::input(format!("--waviness {}: {e}", args.road.waviness)))?
         .at_speed(speed_m_s(args.speed_kmh)?)
         .map_err(|e| CliError::input(format!("--speed-kmh {}: {e}", args.speed_kmh)))?;
     let band = parse_band(&args.band)?;

@@ -268,7 +268,7 @@ impl SpectralPlan {
         self.acceleration_psd(road, hi / 2.0, &mut at_half);
         for d in 0..n {
             let p = (at_half[d] / at_hi[d]).log2();
-            if !(p > 1.0) {
+            if p.is_nan() || p <= 1.0 {
                 return Err(FreqError::Divergent {
                     dof: self.dof_names[d].clone(),
                 });

@@ -52,8 +52,8 @@ impl RoadClass {
     /// means; A has no lower and H no upper limit.
     pub fn limits_m3(self) -> (Option<f64>, Option<f64>) {
         let g = self.gd0_m3();
-        let lower = (self != RoadClass::A).then(|| g / 2.0);
-        let upper = (self != RoadClass::H).then(|| g * 2.0);
+        let lower = (self != RoadClass::A).then_some(g / 2.0);
+        let upper = (self != RoadClass::H).then_some(g * 2.0);
         (lower, upper)
     }
 
