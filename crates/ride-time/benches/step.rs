@@ -1,0 +1,27 @@
+//! `cargo bench -p ride-time`: ns per time step for an hour of 200 Hz driving (sizes in
+//! `ride_time::bench`).
+use ride_time::bench::{time_steps, DURATION_S, FS_HZ};
+use ride_time::Hold;
+
+fn main() {
+    let model = ride_model::presets::paper_8dof();
+    println!(
+        "ride-time step kernel: {} ({} states, 1 input, {} outputs), {DURATION_S} s at {FS_HZ} Hz",
+        model.name(),
+        2 * model.len(),
+        model.len()
+    );
+    for hold in [Hold::Foh, Hold::Zoh] {
+        let t = time_steps(&model, FS_HZ, DURATION_S, hold, 11).expect("paper model discretises");
+        println!(
+            "{}: {} steps, best {:.2} ms ({:.2} ns/step), median {:.2} ms ({:.2} ns/step); discretise {:.1} µs",
+            hold.name(),
+            t.steps,
+            t.best_s * 1e3,
+            t.best_ns_per_step,
+            t.median_s * 1e3,
+            t.median_ns_per_step,
+            t.discretise_us
+        );
+    }
+}

@@ -1,0 +1,85 @@
+//! Timing of the stepping kernel: ns per time step of a long simulation, for `ride bench` and
+//! `benches/step.rs`. The sizes live here, in one place.
+use std::hint::black_box;
+use std::time::Instant;
+
+use ride_model::Model;
+
+use crate::{Discretised, Hold, TimeError};
+
+/// The benchmark's record: an hour of driving at 200 Hz (720 000 steps).
+pub const FS_HZ: f64 = 200.0;
+/// Record length, s.
+pub const DURATION_S: f64 = 3600.0;
+
+/// Best and median time of repeated simulations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepTiming {
+    /// Steps per simulation.
+    pub steps: usize,
+    /// Best time per simulation, s.
+    pub best_s: f64,
+    /// Median time per simulation, s.
+    pub median_s: f64,
+    /// Best time per step, ns.
+    pub best_ns_per_step: f64,
+    /// Median time per step, ns.
+    pub median_ns_per_step: f64,
+    /// One-off discretisation (matrix exponential), best of the repeats, µs.
+    pub discretise_us: f64,
+}
+
+/// Times `repeats` simulations of `duration_s` at `fs_hz` with `hold`: a precomputed road (a sum of
+/// two sines, so that the road's cost is not measured), every acceleration consumed by a running
+/// sum of squares and a running maximum (what the metrics do), nothing stored.
+pub fn time_steps(
+    model: &Model,
+    fs_hz: f64,
+    duration_s: f64,
+    hold: Hold,
+    repeats: usize,
+) -> Result<StepTiming, TimeError> {
+    let mut discretise = f64::INFINITY;
+    let mut plan = None;
+    for _ in 0..repeats.max(1) {
+        let t = Instant::now();
+        plan = Some(Discretised::new(black_box(model), fs_hz, hold)?);
+        discretise = discretise.min(t.elapsed().as_secs_f64());
+    }
+    let plan = plan.expect("at least one repeat");
+    let steps = (duration_s * fs_hz).round() as usize;
+    let road: Vec<f64> = (0..steps)
+        .map(|k| {
+            let t = k as f64 / fs_hz;
+            0.005 * (2.0 * std::f64::consts::PI * 1.3 * t).sin()
+                + 0.001 * (2.0 * std::f64::consts::PI * 11.0 * t).sin()
+        })
+        .collect();
+    let dofs = plan.dofs();
+    let mut times: Vec<f64> = (0..repeats.max(1))
+        .map(|_| {
+            let mut sum = vec![0.0; dofs];
+            let mut max = vec![f64::NEG_INFINITY; dofs];
+            let t = Instant::now();
+            plan.simulate(road.iter().copied(), |s| {
+                for (d, &a) in s.acceleration_m_s2.iter().enumerate() {
+                    sum[d] += a * a;
+                    max[d] = max[d].max(a);
+                }
+            });
+            let elapsed = t.elapsed().as_secs_f64();
+            black_box((&sum, &max));
+            elapsed
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    let (best, median) = (times[0], times[times.len() / 2]);
+    Ok(StepTiming {
+        steps,
+        best_s: best,
+        median_s: median,
+        best_ns_per_step: best / steps.max(1) as f64 * 1e9,
+        median_ns_per_step: median / steps.max(1) as f64 * 1e9,
+        discretise_us: discretise * 1e6,
+    })
+}

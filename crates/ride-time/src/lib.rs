@@ -1,0 +1,108 @@
+//! # ride-time: the time domain
+//!
+//! Exact discretisation of a [`ride_model::Model`] (matrix exponential, ZOH and FOH), road
+//! excitations (bumps, potholes, sines, ISO 8608 random roads, measured profiles), simulation in
+//! constant memory, time metrics and Welch PSD estimates. It is an independent check of the
+//! frequency domain: **it never depends on `ride-freq`**.
+//!
+//! ## Conventions
+//! - SI units: time in s, road displacement in m, accelerations in m/s², sampling rate in Hz, PSDs
+//!   one-sided in units²/Hz.
+//! - Sampling: a record of duration `T` at `fs` has `N = round(T·fs)` samples at `t_k = k/fs`,
+//!   `k = 0 … N−1`; the road is sampled at `t_k`.
+//! - The system starts **at rest**: `x_0 = 0` (all displacements and velocities zero) at `t = 0`,
+//!   whatever the road does there.
+//! - State `x = [q; q̇ − M⁻¹ b_c y]` as in [`ride_model::StateSpace`]; outputs are the absolute
+//!   accelerations of every DOF in DOF order, `q̈_k = C_a x_k + D_a y_k + E_a ẏ_k`.
+//! - Holds ([`Hold`]): ZOH keeps `y_k` over `[t_k, t_{k+1})`; FOH joins the samples by straight lines
+//!   (exact for a piecewise-linear road whose kinks fall on samples). The discretisation of either
+//!   hold is exact ([`Discretised`], one Van Loan block exponential); what a hold changes is the road
+//!   seen between samples. For a sine of frequency `f` the FOH road's fundamental is attenuated by
+//!   `sinc²(f/fs) = (sin(πf/fs)/(πf/fs))²` with no phase shift, and images at `m·fs ± f` appear; ZOH
+//!   attenuates by `sinc(f/fs)` and delays by half a sample.
+//! - With a road damper (`c_u > 0`) the acceleration needs `ẏ_k`: the FOH slope (mean of the two
+//!   segments meeting at `t_k`, one-sided at the ends); zero for ZOH.
+//!
+//! ## Principal types
+//! - [`expm`]: `e^A` by scaling and squaring with Padé 13 (Higham 2005).
+//! - [`Discretised`]: plan once (`Φ, Γ₀, Γ₁`), then [`Discretised::simulate`] over any road iterator
+//!   with a sink closure; an hour at 200 Hz of the 8-DOF chain takes ≈ 20 ms.
+//! - [`Excitation`] with [`Trapezoid`], [`HalfSine`], [`Sine`], [`RandomRoad`] ([`RoadSpec`]) and
+//!   [`Profile`].
+//! - [`Metrics`] → [`Summary`] (max, min, RMS, VDV, crest factor, SEAT, STHT over a window) and
+//!   [`welch`] / [`Welch`] → [`Psd`].
+//! - [`bench`]: ns per time step, for `ride bench`.
+//!
+//! ```
+//! use ride_time::{Discretised, Excitation, Hold, Metrics, Passage, Trapezoid};
+//! let model = ride_model::presets::paper_8dof();
+//! let plan = Discretised::new(&model, 200.0, Hold::Foh).unwrap();
+//! let bump = Excitation::Trapezoid(
+//!     Trapezoid::bump(0.5, 0.01, 0.1).unwrap(),
+//!     Passage::new(30.0 / 3.6, 0.5).unwrap(),
+//! );
+//! let mut metrics = Metrics::new(model.len(), 0);
+//! plan.simulate(bump.samples(200.0, 1000), |s| metrics.observe(&s));
+//! let summary = metrics.summary(200.0, model.roles()).unwrap();
+//! assert!(summary.max_m_s2[0] > 0.0);
+//! ```
+#![deny(missing_docs)]
+
+pub mod bench;
+mod discrete;
+mod excitation;
+mod expm;
+mod linalg;
+mod metrics;
+pub mod profile;
+pub mod road;
+pub mod welch;
+
+pub use discrete::{Discretised, Hold, Sample};
+pub use excitation::{Excitation, ExcitationError, HalfSine, Passage, Sine, Trapezoid};
+pub use expm::expm;
+pub use metrics::{Metrics, Summary};
+pub use profile::{Profile, ProfileError, ProfileErrorKind};
+pub use road::{Amplitudes, Harmonic, RandomRoad, RoadError, RoadSpec};
+pub use welch::{welch, Psd, Welch, WelchError};
+
+use std::fmt;
+
+/// Why a discretisation could not be set up.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TimeError {
+    /// A sampling rate that is not finite and > 0, Hz.
+    SamplingRate(f64),
+    /// A matrix entry that is NaN or infinite.
+    NonFiniteMatrix {
+        /// Row of the entry.
+        row: usize,
+        /// Column of the entry.
+        col: usize,
+        /// The entry.
+        value: f64,
+    },
+    /// The Padé denominator of the matrix exponential is singular.
+    SingularPade,
+}
+
+impl fmt::Display for TimeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TimeError::SamplingRate(fs) => {
+                write!(f, "sampling rate {fs} Hz: must be finite and > 0")
+            }
+            TimeError::NonFiniteMatrix { row, col, value } => {
+                write!(f, "matrix entry ({row}, {col}) = {value} is not finite")
+            }
+            TimeError::SingularPade => {
+                write!(
+                    f,
+                    "the Padé denominator of the matrix exponential is singular"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for TimeError {}

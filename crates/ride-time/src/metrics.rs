@@ -1,0 +1,110 @@
+//! Time metrics over a window, accumulated on the fly (constant memory), and the seed paper's ratios.
+use ride_model::Roles;
+
+use crate::Sample;
+
+/// Streaming max, min and mean-square accumulators per DOF over the samples with index ≥ `start`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Metrics {
+    start: usize,
+    count: usize,
+    max: Vec<f64>,
+    min: Vec<f64>,
+    sum_sq: Vec<f64>,
+    sum_4: Vec<f64>,
+    road_sum_sq: f64,
+}
+
+/// The metrics of a window, DOF order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// Samples in the window.
+    pub samples: usize,
+    /// Largest acceleration per DOF, m/s².
+    pub max_m_s2: Vec<f64>,
+    /// Smallest (most negative) acceleration per DOF, m/s².
+    pub min_m_s2: Vec<f64>,
+    /// RMS acceleration per DOF, m/s².
+    pub rms_m_s2: Vec<f64>,
+    /// Unweighted vibration dose value `(Σ a⁴ Δt)^¼` per DOF, m/s^1.75.
+    pub vdv_m_s175: Vec<f64>,
+    /// Crest factor `max |a| / RMS` per DOF (0 where the RMS is 0).
+    pub crest_factor: Vec<f64>,
+    /// RMS of the road displacement over the window, m.
+    pub road_rms_m: f64,
+    /// SEAT = RMS(seat surface)/RMS(seat base), when both roles exist and the base moves.
+    pub seat: Option<f64>,
+    /// STHT = RMS(head)/RMS(seat surface), when both roles exist and the seat moves.
+    pub stht: Option<f64>,
+}
+
+impl Metrics {
+    /// Accumulators for `dofs` DOFs that ignore samples with index < `start` (the settle time).
+    pub fn new(dofs: usize, start: usize) -> Self {
+        Metrics {
+            start,
+            count: 0,
+            max: vec![f64::NEG_INFINITY; dofs],
+            min: vec![f64::INFINITY; dofs],
+            sum_sq: vec![0.0; dofs],
+            sum_4: vec![0.0; dofs],
+            road_sum_sq: 0.0,
+        }
+    }
+
+    /// Adds one sample.
+    #[inline]
+    pub fn observe(&mut self, s: &Sample<'_>) {
+        if s.index < self.start {
+            return;
+        }
+        self.count += 1;
+        self.road_sum_sq += s.road_m * s.road_m;
+        for (d, &a) in s.acceleration_m_s2.iter().enumerate() {
+            self.max[d] = self.max[d].max(a);
+            self.min[d] = self.min[d].min(a);
+            let a2 = a * a;
+            self.sum_sq[d] += a2;
+            self.sum_4[d] += a2 * a2;
+        }
+    }
+
+    /// Samples in the window so far.
+    pub fn samples(&self) -> usize {
+        self.count
+    }
+
+    /// The summary at sampling rate `fs_hz` (for the VDV) with the model's `roles`; `None` when the
+    /// window is empty.
+    pub fn summary(&self, fs_hz: f64, roles: Roles) -> Option<Summary> {
+        if self.count == 0 {
+            return None;
+        }
+        let n = self.count as f64;
+        let rms: Vec<f64> = self.sum_sq.iter().map(|s| (s / n).sqrt()).collect();
+        let ratio = |num: Option<usize>, den: Option<usize>| match (num, den) {
+            (Some(a), Some(b)) if rms[b] > 0.0 => Some(rms[a] / rms[b]),
+            _ => None,
+        };
+        Some(Summary {
+            samples: self.count,
+            crest_factor: (0..rms.len())
+                .map(|d| {
+                    let peak = self.max[d].abs().max(self.min[d].abs());
+                    if rms[d] > 0.0 {
+                        peak / rms[d]
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+            vdv_m_s175: self.sum_4.iter().map(|s| (s / fs_hz).powf(0.25)).collect(),
+            seat: ratio(roles.seat_surface, roles.seat_base),
+            stht: ratio(roles.head, roles.seat_surface),
+            road_rms_m: (self.road_sum_sq / n).sqrt(),
+            max_m_s2: self.max.clone(),
+            min_m_s2: self.min.clone(),
+            rms_m_s2: rms,
+        })
+    }
+}

@@ -1,0 +1,254 @@
+//! ISO 8608 random roads by harmonic superposition, evaluated with one inverse FFT.
+//!
+//! A record of `N` samples at `fs` lasts `T = N/fs` and covers `L = v·T` metres. Its harmonics sit at
+//! the spatial frequencies `n_k = k/L` (temporal `f_k = k/T`), `k = 1 … N/2 − 1`. Harmonic `k` stands
+//! for the spatial bin `[n_k − Δn/2, n_k + Δn/2]`, `Δn = 1/L`, clipped to the generated band
+//! `[n1, n2]`; its amplitude is fixed by the PSD,
+//!
+//! ```text
+//! A_k = sqrt(2 ∫_{bin ∩ [n1, n2]} Gd(n) dn)      (≈ sqrt(2 Gd(n_k) Δn) for an interior bin),
+//! ```
+//!
+//! so that the mean square of the record, `Σ A_k²/2`, equals `∫_{n1}^{n2} Gd(n) dn` exactly: the
+//! record's RMS is the spectral RMS of its band. The road is `y(t) = Σ_k A_k cos(2π f_k t + φ_k)`,
+//! periodic with period `T`, evaluated at `t_j = j/fs` as the real part of one complex inverse FFT
+//! (rustfft). With [`Amplitudes::Rayleigh`] the amplitudes are `A_k·sqrt(−ln(1 − u_k))` (Rayleigh,
+//! same mean square in expectation): a Gaussian road whose RMS matches only on average.
+//!
+//! ## Randomness and reproducibility
+//! Phases `φ_k = 2π u_k` and the Rayleigh draws `u_k` come from Xoshiro256++ (`rand::rngs::
+//! Xoshiro256PlusPlus`, a generator that rand documents as portable) seeded by
+//! `seed_from_u64(seed)`; `u = (next_u64 >> 11)·2⁻⁵³` ∈ [0, 1). All `N/2 − 1` phases are drawn first
+//! (in ascending `k`, also for bins outside the band), then the Rayleigh draws: the same seed gives
+//! the same phases for any band, amplitude option and platform. Synthesis is sequential (no
+//! threads), so a build gives bit-identical roads for any thread count; across platforms the random
+//! numbers are identical and the samples agree to the rounding of `sin`/`cos` in the FFT twiddles.
+use std::fmt;
+
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{Rng, SeedableRng};
+use ride_iso::RoadPsd;
+use rustfft::{num_complex::Complex64, FftPlanner};
+
+use crate::excitation::{positive, ExcitationError};
+
+/// How the harmonic amplitudes are chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Amplitudes {
+    /// `A_k` fixed by the PSD (random phases only): the record's RMS equals the band's spectral RMS.
+    #[default]
+    Deterministic,
+    /// Rayleigh-distributed amplitudes with mean square `A_k²` (a Gaussian process).
+    Rayleigh,
+}
+
+/// What to synthesise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoadSpec {
+    /// The spatial PSD.
+    pub psd: RoadPsd,
+    /// Vehicle speed, m/s.
+    pub speed_m_s: f64,
+    /// The generated band in temporal frequency `[f1, f2]`, Hz; spatially `[f1/v, f2/v]`.
+    pub band_hz: (f64, f64),
+    /// Seed of the random phases.
+    pub seed: u64,
+    /// Amplitude option.
+    pub amplitudes: Amplitudes,
+}
+
+/// Why a road could not be synthesised.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RoadError {
+    /// A bad scalar (speed, sampling rate).
+    Excitation(ExcitationError),
+    /// The band is not `0 < f1 < f2 < fs/2`.
+    Band {
+        /// Lower edge, Hz.
+        f1_hz: f64,
+        /// Upper edge, Hz.
+        f2_hz: f64,
+        /// `fs/2`, Hz.
+        nyquist_hz: f64,
+    },
+    /// The record is too short to resolve the lower band edge (`T·f1 < 1`).
+    RecordTooShort {
+        /// Record length, s.
+        duration_s: f64,
+        /// Lower band edge, Hz.
+        f1_hz: f64,
+    },
+}
+
+impl fmt::Display for RoadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RoadError::Excitation(e) => e.fmt(f),
+            RoadError::Band {
+                f1_hz,
+                f2_hz,
+                nyquist_hz,
+            } => write!(
+                f,
+                "band {f1_hz},{f2_hz} Hz: must satisfy 0 < f1 < f2 < fs/2 = {nyquist_hz} Hz"
+            ),
+            RoadError::RecordTooShort { duration_s, f1_hz } => write!(
+                f,
+                "a record of {duration_s} s has harmonics every {} Hz and cannot resolve the band edge \
+                 {f1_hz} Hz: the duration must be at least 1/f1 = {} s",
+                1.0 / duration_s,
+                1.0 / f1_hz
+            ),
+        }
+    }
+}
+
+impl std::error::Error for RoadError {}
+
+impl From<ExcitationError> for RoadError {
+    fn from(e: ExcitationError) -> Self {
+        RoadError::Excitation(e)
+    }
+}
+
+/// One harmonic of a synthesised road.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Harmonic {
+    /// Temporal frequency `f_k = k/T`, Hz.
+    pub frequency_hz: f64,
+    /// Amplitude `A_k`, m.
+    pub amplitude_m: f64,
+    /// Phase `φ_k`, rad.
+    pub phase_rad: f64,
+}
+
+/// A synthesised random road record: samples at `t_j = j/fs`, periodic with its length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RandomRoad {
+    spec: RoadSpec,
+    fs_hz: f64,
+    samples: Vec<f64>,
+    harmonics: Vec<Harmonic>,
+    band_mean_square_m2: f64,
+}
+
+/// `u ∈ [0, 1)` with 53 random bits.
+fn uniform(rng: &mut Xoshiro256PlusPlus) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// `∫_a^b G n^(−w) dn`.
+fn power_law_integral(g: f64, w: f64, a: f64, b: f64) -> f64 {
+    if (w - 1.0).abs() < 1e-12 {
+        g * (b / a).ln()
+    } else {
+        g * (b.powf(1.0 - w) - a.powf(1.0 - w)) / (1.0 - w)
+    }
+}
+
+impl RandomRoad {
+    /// Synthesises `n` samples at `fs_hz` (see the module documentation).
+    pub fn synthesise(spec: &RoadSpec, fs_hz: f64, n: usize) -> Result<Self, RoadError> {
+        let v = positive("speed", spec.speed_m_s)?;
+        positive("sampling rate", fs_hz)?;
+        let (f1, f2) = spec.band_hz;
+        let nyquist = 0.5 * fs_hz;
+        if !(f1.is_finite() && f2.is_finite() && 0.0 < f1 && f1 < f2 && f2 < nyquist) {
+            return Err(RoadError::Band {
+                f1_hz: f1,
+                f2_hz: f2,
+                nyquist_hz: nyquist,
+            });
+        }
+        let duration = n as f64 / fs_hz;
+        if duration * f1 < 1.0 {
+            return Err(RoadError::RecordTooShort {
+                duration_s: duration,
+                f1_hz: f1,
+            });
+        }
+        let length_m = v * duration;
+        let dn = 1.0 / length_m;
+        let (n1, n2) = (f1 / v, f2 / v);
+        let w = spec.psd.waviness();
+        // Gd(n) = g · n^(−w).
+        let g = spec.psd.gd0_m3() * ride_iso::N0_CYCLES_PER_M.powf(w);
+        let count = (n / 2).saturating_sub(1);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(spec.seed);
+        let phases: Vec<f64> = (0..count)
+            .map(|_| 2.0 * std::f64::consts::PI * uniform(&mut rng))
+            .collect();
+        let mut harmonics = Vec::new();
+        let mut spectrum = vec![Complex64::new(0.0, 0.0); n];
+        for (i, &phase) in phases.iter().enumerate() {
+            let k = i + 1;
+            let centre = k as f64 * dn;
+            let (a, b) = ((centre - 0.5 * dn).max(n1), (centre + 0.5 * dn).min(n2));
+            if a >= b {
+                continue;
+            }
+            let amplitude = (2.0 * power_law_integral(g, w, a, b)).sqrt();
+            harmonics.push(Harmonic {
+                frequency_hz: k as f64 / duration,
+                amplitude_m: amplitude,
+                phase_rad: phase,
+            });
+        }
+        if spec.amplitudes == Amplitudes::Rayleigh {
+            let mut rng2 = rng;
+            for h in &mut harmonics {
+                h.amplitude_m *= (-(1.0 - uniform(&mut rng2)).ln()).sqrt();
+            }
+        }
+        for h in &harmonics {
+            let k = (h.frequency_hz * duration).round() as usize;
+            spectrum[k] = Complex64::from_polar(h.amplitude_m, h.phase_rad);
+        }
+        if n > 0 {
+            FftPlanner::new().plan_fft_inverse(n).process(&mut spectrum);
+        }
+        let samples = spectrum.iter().map(|c| c.re).collect();
+        Ok(RandomRoad {
+            spec: *spec,
+            fs_hz,
+            samples,
+            harmonics,
+            band_mean_square_m2: power_law_integral(g, w, n1, n2),
+        })
+    }
+
+    /// What was synthesised.
+    pub fn spec(&self) -> &RoadSpec {
+        &self.spec
+    }
+
+    /// Sampling rate, Hz.
+    pub fn fs_hz(&self) -> f64 {
+        self.fs_hz
+    }
+
+    /// The samples `y(t_j)`, m.
+    pub fn samples(&self) -> &[f64] {
+        &self.samples
+    }
+
+    /// Sample `k`, periodically extended (0 for an empty record).
+    pub fn sample(&self, k: usize) -> f64 {
+        if self.samples.is_empty() {
+            0.0
+        } else {
+            self.samples[k % self.samples.len()]
+        }
+    }
+
+    /// The harmonics inside the band, ascending in frequency.
+    pub fn harmonics(&self) -> &[Harmonic] {
+        &self.harmonics
+    }
+
+    /// `∫ Gd(n) dn` over the generated spatial band, m²: the record's mean square for deterministic
+    /// amplitudes.
+    pub fn band_mean_square_m2(&self) -> f64 {
+        self.band_mean_square_m2
+    }
+}
