@@ -80,7 +80,17 @@ pub fn run(args: &BenchArgs) -> CliResult {
         });
         println!(
             "{:<44} {:>10.2} {:>10.2} ns/point",
-            format!("FRF direct ({label}), {points} points"),
+            format!("FRF direct ({label}), one at a time, {points}"),
+            b / points as f64 * 1e9,
+            m / points as f64 * 1e9
+        );
+        let (b, m) = time(repeats, || {
+            solver.solve_batch(&omegas, &mut out, &mut scratch);
+            black_box(&out);
+        });
+        println!(
+            "{:<44} {:>10.2} {:>10.2} ns/point",
+            format!("FRF direct ({label}), batched, {points}"),
             b / points as f64 * 1e9,
             m / points as f64 * 1e9
         );
@@ -93,7 +103,18 @@ pub fn run(args: &BenchArgs) -> CliResult {
         });
         println!(
             "{:<44} {:>10.2} {:>10.2} ns/point",
-            format!("FRF modal (pole-residue), {points} points"),
+            format!("FRF modal, one at a time, {points}"),
+            b / points as f64 * 1e9,
+            m / points as f64 * 1e9
+        );
+        let mut ms = modal.scratch();
+        let (b, m) = time(repeats, || {
+            modal.evaluate_batch(&omegas, &mut out, &mut ms);
+            black_box(&out);
+        });
+        println!(
+            "{:<44} {:>10.2} {:>10.2} ns/point",
+            format!("FRF modal, batched, {points}"),
             b / points as f64 * 1e9,
             m / points as f64 * 1e9
         );

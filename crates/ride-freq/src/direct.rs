@@ -27,7 +27,16 @@ pub struct DirectSolver {
 pub struct DirectScratch {
     z: Vec<C64>,
     cp: Vec<C64>,
+    // Structure-of-arrays lanes of the batched chain recursion.
+    lanes_cp: Vec<[f64; LANES]>,
+    lanes_cpi: Vec<[f64; LANES]>,
+    lanes_x: Vec<[f64; LANES]>,
+    lanes_xi: Vec<[f64; LANES]>,
 }
+
+/// Frequencies processed together by [`DirectSolver::solve_batch`]: independent recursions side by
+/// side, so that the serial chain of divisions of one frequency does not bound the throughput.
+pub const LANES: usize = 16;
 
 impl DirectSolver {
     /// Plans the solver for the assembled matrices.
@@ -77,6 +86,10 @@ impl DirectSolver {
         DirectScratch {
             z: vec![C64::new(0.0, 0.0); self.n * self.n],
             cp: vec![C64::new(0.0, 0.0); self.n],
+            lanes_cp: vec![[0.0; LANES]; self.n],
+            lanes_cpi: vec![[0.0; LANES]; self.n],
+            lanes_x: vec![[0.0; LANES]; self.n],
+            lanes_xi: vec![[0.0; LANES]; self.n],
         }
     }
 
@@ -87,6 +100,110 @@ impl DirectSolver {
             return true;
         }
         self.dense_solve(omega, out, &mut scratch.z)
+    }
+
+    /// `H(jω)` of every DOF at every `omegas[i]` into `out[i * n + d]` (frequency-major). Returns
+    /// `false` if `Z(ω)` is singular at one of them. The same arithmetic as
+    /// [`DirectSolver::solve_with`], [`LANES`] frequencies at a time.
+    pub fn solve_batch(
+        &self,
+        omegas: &[f64],
+        out: &mut [C64],
+        scratch: &mut DirectScratch,
+    ) -> bool {
+        let n = self.n;
+        assert_eq!(
+            out.len(),
+            omegas.len() * n,
+            "out must hold n values per frequency"
+        );
+        if !self.chain {
+            return omegas
+                .iter()
+                .zip(out.chunks_exact_mut(n))
+                .all(|(&w, o)| self.dense_solve(w, o, &mut scratch.z));
+        }
+        let mut ok = true;
+        for (ws, os) in omegas.chunks(LANES).zip(out.chunks_mut(LANES * n)) {
+            if self.chain_lanes(ws, os, scratch) {
+                continue;
+            }
+            for (&w, o) in ws.iter().zip(os.chunks_exact_mut(n)) {
+                ok &= self.solve_with(w, o, scratch);
+            }
+        }
+        ok
+    }
+
+    /// The chain recursion for up to [`LANES`] frequencies in structure-of-arrays form (a short
+    /// batch is padded with its last frequency).
+    #[inline]
+    fn chain_lanes(&self, ws: &[f64], out: &mut [C64], s: &mut DirectScratch) -> bool {
+        let n = self.n;
+        let w: [f64; LANES] = std::array::from_fn(|l| ws[l.min(ws.len() - 1)]);
+        let w2: [f64; LANES] = std::array::from_fn(|l| w[l] * w[l]);
+        let (mut pc, mut pci) = ([0.0; LANES], [0.0; LANES]);
+        let (mut pr, mut pri) = ([0.0; LANES], [0.0; LANES]);
+        let mut singular = false;
+        let mut nsv = [0.0; LANES];
+        for i in 0..n {
+            let (kd, m, cd, b, bc) = (self.kd[i], self.mass[i], self.cd[i], self.b[i], self.bc[i]);
+            let (ko_prev, co_prev) = if i > 0 {
+                (self.ko[i - 1], self.co[i - 1])
+            } else {
+                (0.0, 0.0)
+            };
+            let (ko, co) = if i + 1 < n {
+                (self.ko[i], self.co[i])
+            } else {
+                (0.0, 0.0)
+            };
+            let (cp, cpi, x, xi) = (
+                &mut s.lanes_cp[i],
+                &mut s.lanes_cpi[i],
+                &mut s.lanes_x[i],
+                &mut s.lanes_xi[i],
+            );
+            for l in 0..LANES {
+                let (er, ei) = (ko_prev, w[l] * co_prev);
+                let dr = kd - w2[l] * m - (er * pc[l] - ei * pci[l]);
+                let di = w[l] * cd - (er * pci[l] + ei * pc[l]);
+                let rr = b - (er * pr[l] - ei * pri[l]);
+                let ri = w[l] * bc - (er * pri[l] + ei * pr[l]);
+                let ns = dr * dr + di * di;
+                nsv[l] = ns;
+                let q = 1.0 / ns;
+                let (ir, ii) = (dr * q, -di * q);
+                let (enr, eni) = (ko, w[l] * co);
+                pc[l] = enr * ir - eni * ii;
+                pci[l] = enr * ii + eni * ir;
+                pr[l] = rr * ir - ri * ii;
+                pri[l] = rr * ii + ri * ir;
+                cp[l] = pc[l];
+                cpi[l] = pci[l];
+                x[l] = pr[l];
+                xi[l] = pri[l];
+            }
+            singular |= nsv.contains(&0.0);
+        }
+        if singular {
+            return false;
+        }
+        for i in (0..n.saturating_sub(1)).rev() {
+            let (nx, nxi) = (s.lanes_x[i + 1], s.lanes_xi[i + 1]);
+            let (cp, cpi) = (s.lanes_cp[i], s.lanes_cpi[i]);
+            let (x, xi) = (&mut s.lanes_x[i], &mut s.lanes_xi[i]);
+            for l in 0..LANES {
+                x[l] -= cp[l] * nx[l] - cpi[l] * nxi[l];
+                xi[l] -= cp[l] * nxi[l] + cpi[l] * nx[l];
+            }
+        }
+        for (l, o) in out.chunks_exact_mut(n).take(ws.len()).enumerate() {
+            for ((v, x), xi) in o.iter_mut().zip(&s.lanes_x).zip(&s.lanes_xi) {
+                *v = C64::new(x[l], xi[l]);
+            }
+        }
+        true
     }
 
     /// Allocating convenience form of [`DirectSolver::solve_with`].
@@ -112,10 +229,12 @@ impl DirectSolver {
                 d -= e * prev_c;
                 r -= e * prev_r;
             }
-            if d.re == 0.0 && d.im == 0.0 {
+            let ns = d.re * d.re + d.im * d.im;
+            if ns == 0.0 {
                 return false;
             }
-            let inv = d.inv();
+            let q = 1.0 / ns;
+            let inv = C64::new(d.re * q, -d.im * q);
             prev_c = if i + 1 < n {
                 C64::new(self.ko[i], omega * self.co[i]) * inv
             } else {

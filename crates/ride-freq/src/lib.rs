@@ -34,7 +34,7 @@ pub mod response;
 pub mod spectral;
 
 pub use direct::{DirectScratch, DirectSolver};
-pub use modal::{ModalForm, Mode, Modes};
+pub use modal::{ModalForm, ModalScratch, Mode, Modes};
 pub use response::{FrequencyGrid, FrequencyResponse, Method};
 pub use spectral::{spectral, Band, Integration, SpectralOptions, SpectralPlan, SpectralResult};
 

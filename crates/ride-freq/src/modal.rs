@@ -171,7 +171,76 @@ impl ModalForm {
             for (rk, gk) in defl.residues[m].iter().zip(inv.iter()) {
                 acc += rk * gk;
             }
-            *o = if m == 0 { acc } else { acc / s.powi(m as i32) };
+            *o = acc * inverse_power(omega, m);
+        }
+    }
+
+    /// Scratch for [`ModalForm::evaluate_batch`].
+    pub fn scratch(&self) -> ModalScratch {
+        let np = self.poles.len();
+        ModalScratch {
+            g: vec![[0.0; LANES]; np],
+            gi: vec![[0.0; LANES]; np],
+        }
+    }
+
+    /// `H(jω)` of every DOF at every `omegas[i]` into `out[i * n + d]`, [`LANES`] frequencies at a
+    /// time (the same sums as [`ModalForm::evaluate_with`]).
+    pub fn evaluate_batch(&self, omegas: &[f64], out: &mut [C64], scratch: &mut ModalScratch) {
+        let n = self.n;
+        assert_eq!(
+            out.len(),
+            omegas.len() * n,
+            "out must hold n values per frequency"
+        );
+        let mut inv: Vec<C64> = Vec::new();
+        for (ws, os) in omegas.chunks(LANES).zip(out.chunks_mut(LANES * n)) {
+            if ws.len() < LANES / 2 {
+                inv.resize(self.poles.len(), C64::new(0.0, 0.0));
+                for (&w, o) in ws.iter().zip(os.chunks_exact_mut(n)) {
+                    self.evaluate_with(w, o, &mut inv);
+                }
+                continue;
+            }
+            // A short batch is padded with its last frequency; only the real lanes are written.
+            let w: [f64; LANES] = std::array::from_fn(|l| ws[l.min(ws.len() - 1)]);
+            let used = ws.len();
+            for (k, p) in self.poles.iter().enumerate() {
+                let (g, gi) = (&mut scratch.g[k], &mut scratch.gi[k]);
+                for l in 0..LANES {
+                    // 1/(jω − λ) = (a − jb)/(a² + b²), a = −Re λ, b = ω − Im λ
+                    let a = -p.re;
+                    let b = w[l] - p.im;
+                    let q = 1.0 / (a * a + b * b);
+                    g[l] = a * q;
+                    gi[l] = -b * q;
+                }
+            }
+            for (d, defl) in self.deflated.iter().enumerate() {
+                let m0 = defl.order_at(w[0]);
+                if defl.order_at(w[used - 1]) == m0 {
+                    let (mut acc, mut acci) = ([0.0; LANES], [0.0; LANES]);
+                    for (k, r) in defl.residues[m0].iter().enumerate() {
+                        let (g, gi) = (&scratch.g[k], &scratch.gi[k]);
+                        for l in 0..LANES {
+                            acc[l] += r.re * g[l] - r.im * gi[l];
+                            acci[l] += r.re * gi[l] + r.im * g[l];
+                        }
+                    }
+                    for l in 0..used {
+                        os[l * n + d] = C64::new(acc[l], acci[l]) * inverse_power(w[l], m0);
+                    }
+                } else {
+                    for l in 0..used {
+                        let m = defl.order_at(w[l]);
+                        let mut acc = C64::new(0.0, 0.0);
+                        for (k, r) in defl.residues[m].iter().enumerate() {
+                            acc += r * C64::new(scratch.g[k][l], scratch.gi[k][l]);
+                        }
+                        os[l * n + d] = acc * inverse_power(w[l], m);
+                    }
+                }
+            }
         }
     }
 
@@ -256,6 +325,31 @@ impl ModalForm {
     }
 }
 
+/// Frequencies evaluated together by [`ModalForm::evaluate_batch`].
+pub const LANES: usize = 16;
+
+/// Scratch of [`ModalForm::evaluate_batch`]: `1/(jω_l − λ_k)` for a batch of frequencies.
+#[derive(Debug, Clone)]
+pub struct ModalScratch {
+    g: Vec<[f64; LANES]>,
+    gi: Vec<[f64; LANES]>,
+}
+
+/// `(jω)^(−m) = ω^(−m)·(−j)^m`.
+#[inline]
+fn inverse_power(omega: f64, m: usize) -> C64 {
+    if m == 0 {
+        return C64::new(1.0, 0.0);
+    }
+    let mag = omega.powi(-(m as i32));
+    match m % 4 {
+        0 => C64::new(mag, 0.0),
+        1 => C64::new(0.0, -mag),
+        2 => C64::new(-mag, 0.0),
+        _ => C64::new(0.0, mag),
+    }
+}
+
 /// Scales `v` so that its largest entry is 1.
 fn normalise(v: &mut [C64]) {
     let big = v.iter().copied().fold(
@@ -320,28 +414,32 @@ impl Deflation {
             residues.push(prev.iter().zip(poles).map(|(c, p)| c * p).collect());
         }
         // Error bound of each m on a log grid; the best m per grid point gives the switch points.
-        let bound = |m: usize, w: f64| -> f64 {
-            let s = C64::new(0.0, w);
-            residues[m]
-                .iter()
-                .zip(poles)
-                .map(|(c, p)| c.norm() / (s - p).norm())
-                .sum::<f64>()
-                / w.powi(m as i32)
-        };
         let (lo, hi) = poles.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), p| {
             (lo.min(p.norm()), hi.max(p.norm()))
         });
+        let mags: Vec<Vec<f64>> = residues
+            .iter()
+            .map(|r| r.iter().map(|c| c.norm()).collect())
+            .collect();
         let mut switch = vec![(0.0, 0)];
-        let steps = 400;
+        let steps = 200;
         let (a, b) = ((lo * 1e-2).ln(), (hi * 1e2).ln());
+        let mut dist = vec![0.0; poles.len()];
         for i in 0..=steps {
             let w = (a + (b - a) * i as f64 / steps as f64).exp();
-            let best = (0..residues.len())
-                .min_by(|&x, &y| bound(x, w).total_cmp(&bound(y, w)))
-                .unwrap_or(0);
-            if best != switch.last().map(|s| s.1).unwrap_or(0) {
-                switch.push((w, best));
+            for (d, p) in dist.iter_mut().zip(poles) {
+                *d = 1.0 / (C64::new(0.0, w) - p).norm();
+            }
+            let mut best = (f64::INFINITY, 0);
+            for (m, mag) in mags.iter().enumerate() {
+                let bound =
+                    mag.iter().zip(&dist).map(|(r, d)| r * d).sum::<f64>() / w.powi(m as i32);
+                if bound < best.0 {
+                    best = (bound, m);
+                }
+            }
+            if best.1 != switch.last().map(|s| s.1).unwrap_or(0) {
+                switch.push((w, best.1));
             }
         }
         Deflation { residues, switch }

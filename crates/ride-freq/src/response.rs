@@ -66,11 +66,27 @@ impl FrequencyResponse {
             Method::Direct => {
                 let solver = DirectSolver::new(&model.assemble());
                 let mut scratch = solver.scratch();
-                for (i, &f) in grid.0.iter().enumerate() {
-                    let omega = 2.0 * std::f64::consts::PI * f;
-                    if !solver.solve_with(omega, &mut values[i * n..(i + 1) * n], &mut scratch) {
-                        return Err(FreqError::Singular { frequency_hz: f });
-                    }
+                let omegas: Vec<f64> = grid
+                    .0
+                    .iter()
+                    .map(|f| 2.0 * std::f64::consts::PI * f)
+                    .collect();
+                if !solver.solve_batch(&omegas, &mut values, &mut scratch) {
+                    // Find the offending frequency for the message.
+                    let mut one = vec![C64::new(0.0, 0.0); n];
+                    let f = grid
+                        .0
+                        .iter()
+                        .copied()
+                        .find(|f| {
+                            !solver.solve_with(
+                                2.0 * std::f64::consts::PI * f,
+                                &mut one,
+                                &mut scratch,
+                            )
+                        })
+                        .unwrap_or(f64::NAN);
+                    return Err(FreqError::Singular { frequency_hz: f });
                 }
             }
             Method::Modal => {
@@ -82,11 +98,13 @@ impl FrequencyResponse {
                         pole_im: p.im,
                     });
                 }
-                let mut inv = vec![C64::new(0.0, 0.0); modal.poles().len()];
-                for (i, &f) in grid.0.iter().enumerate() {
-                    let omega = 2.0 * std::f64::consts::PI * f;
-                    modal.evaluate_with(omega, &mut values[i * n..(i + 1) * n], &mut inv);
-                }
+                let mut scratch = modal.scratch();
+                let omegas: Vec<f64> = grid
+                    .0
+                    .iter()
+                    .map(|f| 2.0 * std::f64::consts::PI * f)
+                    .collect();
+                modal.evaluate_batch(&omegas, &mut values, &mut scratch);
             }
         }
         if values

@@ -129,9 +129,11 @@ pub struct SpectralPlan {
     breaks_hz: Vec<f64>,
     scratch: DirectScratch,
     h: Vec<C64>,
+    /// The 15 Kronrod nodes' ω and `H` there (15 × n), for one batched solve per interval.
+    nodes_omega: [f64; 15],
+    nodes_h: Vec<C64>,
     // Interval pool: a, b, then n values and n errors each.
     segs: Vec<f64>,
-    vals: Vec<f64>,
     tmp: Vec<f64>,
 }
 
@@ -164,8 +166,9 @@ impl SpectralPlan {
             dof_names: model.dof_names().iter().map(|s| s.to_string()).collect(),
             breaks_hz,
             h: vec![C64::new(0.0, 0.0); n],
+            nodes_omega: [0.0; 15],
+            nodes_h: vec![C64::new(0.0, 0.0); 15 * n],
             segs: Vec::new(),
-            vals: vec![0.0; n],
             tmp: vec![0.0; 2 * n],
         })
     }
@@ -292,21 +295,25 @@ impl SpectralPlan {
         let w = road.road().waviness();
         let two_pi = 2.0 * std::f64::consts::PI;
         let two_pi4 = two_pi.powi(4);
+        // Node j: index into XGK and sign. j = 0..8 are the right half and the centre (XGK[7] = 0),
+        // j = 8..15 the left half XGK[0..7] mirrored: 15 distinct nodes.
+        let node = |j: usize| if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
+        let mut scale = [0.0; 15];
         for j in 0..15 {
-            let (idx, sign) = if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
-            if j >= 8 && idx == 7 {
-                continue; // the centre once
-            }
-            let u = mid + sign * half * XGK[idx];
-            let f = u.exp();
-            let omega = two_pi * f;
-            self.solver
-                .solve_with(omega, &mut self.h, &mut self.scratch);
-            // f·(2πf)⁴·G·f^(−w)·|H|²
-            let scale = two_pi4 * coef * f.powf(5.0 - w);
+            let (idx, sign) = node(j);
+            let f = (mid + sign * half * XGK[idx]).exp();
+            self.nodes_omega[j] = two_pi * f;
+            // f·(2πf)⁴·G·f^(−w), times |H|² below
+            scale[j] = two_pi4 * coef * f.powf(5.0 - w);
+        }
+        self.solver
+            .solve_batch(&self.nodes_omega, &mut self.nodes_h, &mut self.scratch);
+        for j in 0..15 {
+            let (idx, _) = node(j);
             let wg = if idx % 2 == 1 { WG[idx / 2] } else { 0.0 };
+            let h = &self.nodes_h[j * n..(j + 1) * n];
             for d in 0..n {
-                let v = scale * self.h[d].norm_sqr();
+                let v = scale[j] * h[d].norm_sqr();
                 k[d] += WGK[idx] * v;
                 g[d] += wg * v;
             }
@@ -408,7 +415,6 @@ impl SpectralPlan {
             sum(&self.segs, &mut total, &mut total_err);
         }
         self.tmp = tmp;
-        let _ = &self.vals;
         Ok((total, total_err, evals, self.segs.len() / stride, converged))
     }
 }

@@ -505,3 +505,41 @@ fn unstable_or_undamped_models_are_refused_for_spectra() {
     let r = FrequencyResponse::compute(&model, &FrequencyGrid(vec![f0]), Method::Direct);
     assert!(r.is_err() || r.unwrap().at(0, 0).norm() > 1e12);
 }
+
+#[test]
+fn batched_kernels_equal_the_one_at_a_time_kernels() {
+    // Same arithmetic in structure-of-arrays lanes: the chain recursion is bit-identical; the modal
+    // batch differs from the scalar sum only in how 1/(jω − λ) is rounded. Odd lengths exercise the
+    // padded short batches.
+    let model = presets::paper_8dof();
+    let solver = DirectSolver::new(&model.assemble());
+    let modal = ModalForm::new(&model).unwrap();
+    for count in [1, 7, 15, 16, 37] {
+        let omegas: Vec<f64> = FrequencyGrid::log(0.05, 500.0, count.max(2))
+            .0
+            .iter()
+            .take(count)
+            .map(|f| 2.0 * PI * f)
+            .collect();
+        let mut batch = vec![C64::new(0.0, 0.0); count * 8];
+        let mut scratch = solver.scratch();
+        assert!(solver.solve_batch(&omegas, &mut batch, &mut scratch));
+        let mut mbatch = vec![C64::new(0.0, 0.0); count * 8];
+        modal.evaluate_batch(&omegas, &mut mbatch, &mut modal.scratch());
+        for (i, &w) in omegas.iter().enumerate() {
+            let one = solver.solve(w).unwrap();
+            let m1 = modal.evaluate(w);
+            for d in 0..8 {
+                assert_eq!(
+                    batch[i * 8 + d],
+                    one[d],
+                    "chain, {count} points, #{i} dof {d}"
+                );
+                assert!(
+                    crel(mbatch[i * 8 + d], m1[d]) < 1e-14,
+                    "modal, {count} points, #{i} dof {d}"
+                );
+            }
+        }
+    }
+}
