@@ -15,6 +15,8 @@ pub struct DirectSolver {
     b: Vec<f64>,
     bc: Vec<f64>,
     chain: bool,
+    /// First DOF with a road coupling: above it the chain's right-hand side is zero.
+    first_road: usize,
     // Chain coefficients: diagonal and the (i, i+1) off-diagonal.
     kd: Vec<f64>,
     cd: Vec<f64>,
@@ -51,6 +53,9 @@ impl DirectSolver {
             b: m.road_stiffness.clone(),
             bc: m.road_damping.clone(),
             chain: m.is_tridiagonal(),
+            first_road: (0..n)
+                .find(|&i| m.road_stiffness[i] != 0.0 || m.road_damping[i] != 0.0)
+                .unwrap_or(n),
             kd: (0..n).map(|i| m.stiffness[(i, i)]).collect(),
             cd: (0..n).map(|i| m.damping[(i, i)]).collect(),
             ko: (0..n.saturating_sub(1))
@@ -164,6 +169,27 @@ impl DirectSolver {
                 &mut s.lanes_x[i],
                 &mut s.lanes_xi[i],
             );
+            if i < self.first_road {
+                // No road coupling at or above this DOF: the right-hand side is still zero.
+                for l in 0..LANES {
+                    let (er, ei) = (ko_prev, w[l] * co_prev);
+                    let dr = kd - w2[l] * m - (er * pc[l] - ei * pci[l]);
+                    let di = w[l] * cd - (er * pci[l] + ei * pc[l]);
+                    let ns = dr * dr + di * di;
+                    nsv[l] = ns;
+                    let q = 1.0 / ns;
+                    let (ir, ii) = (dr * q, -di * q);
+                    let (enr, eni) = (ko, w[l] * co);
+                    pc[l] = enr * ir - eni * ii;
+                    pci[l] = enr * ii + eni * ir;
+                    cp[l] = pc[l];
+                    cpi[l] = pci[l];
+                    x[l] = 0.0;
+                    xi[l] = 0.0;
+                }
+                singular |= nsv.contains(&0.0);
+                continue;
+            }
             for l in 0..LANES {
                 let (er, ei) = (ko_prev, w[l] * co_prev);
                 let dr = kd - w2[l] * m - (er * pc[l] - ei * pci[l]);
