@@ -1,6 +1,7 @@
 //! # ride-iso: the standards
 //!
-//! ISO 8608 road-roughness classes and power spectral densities (PSDs).
+//! ISO 8608 road-roughness classes and power spectral densities (PSDs); ISO 2631-1 frequency
+//! weightings ([`iso2631`]) and the comfort scale of its Annex C.
 //!
 //! ## Conventions
 //! - Spatial frequency `n` in cycles/m, angular spatial frequency `Ω = 2πn` in rad/m, temporal
@@ -16,6 +17,8 @@
 //!   velocity is white: `G_ẏ = (2π)²·Gd(n0)·n0²·v` (m²/s² per Hz).
 #![deny(missing_docs)]
 
+pub mod iso2631;
 pub mod iso8608;
 
+pub use iso2631::{comfort_label, comfort_labels, Weighting, WeightingCurve};
 pub use iso8608::{RoadClass, RoadPsd, RoadPsdError, TemporalRoadPsd, N0_CYCLES_PER_M};
