@@ -26,6 +26,12 @@ enum Command {
     /// RMS accelerations, SEAT and STHT on an ISO 8608 random road, from the PSD
     #[command(allow_negative_numbers = true)]
     Spectral(cmd::spectral::SpectralArgs),
+    /// Time response to a bump, pothole, half-sine, sine, ISO 8608 road or measured profile
+    #[command(allow_negative_numbers = true)]
+    Simulate(cmd::simulate::SimulateArgs),
+    /// Time-domain RMS on a synthesised ISO 8608 road against the spectral RMS, per DOF
+    #[command(allow_negative_numbers = true)]
+    Crosscheck(cmd::crosscheck::CrosscheckArgs),
     /// Time the numerical kernels (ns per frequency point, µs per spectral evaluation)
     #[command(allow_negative_numbers = true)]
     Bench(cmd::bench::BenchArgs),
@@ -38,6 +44,8 @@ fn main() -> ExitCode {
         Command::Frf(a) => cmd::frf::run(&a),
         Command::Spectral(a) => cmd::spectral::run(&a),
         Command::Bench(a) => cmd::bench::run(&a),
+        Command::Simulate(a) => cmd::simulate::run(&a),
+        Command::Crosscheck(a) => cmd::crosscheck::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,5 +1,7 @@
 //! One module per subcommand.
 pub mod bench;
+pub mod crosscheck;
 pub mod frf;
 pub mod modes;
+pub mod simulate;
 pub mod spectral;

@@ -103,7 +103,6 @@ fn zoh_and_foh_input_vectors_match_integrals_of_the_exponential() {
 /// the held road, attenuated by the hold's kernel, aliases back onto `f`. FOH kernel sinc²(f/fs),
 /// zero phase; ZOH kernel sinc(f/fs)·e^{−jπf/fs}.
 fn sampled_steady_state(model: &Model, f: f64, fs: f64, hold: Hold, images: i64) -> Vec<C64> {
-    let n = model.len();
     let accel = |fm: f64| -> Vec<C64> {
         let w = 2.0 * PI * fm;
         transmissibility(model, w)

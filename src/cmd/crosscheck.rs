@@ -1,0 +1,334 @@
+//! `ride crosscheck`: the time domain (ride-time) against the frequency domain (ride-freq) on the
+//! same ISO 8608 road, DOF by DOF.
+//!
+//! Band matching: the road is synthesised over the spatial band `[f1/v, f2/v]`, which at speed `v`
+//! is exactly the temporal band `[f1, f2]` over which ride-freq integrates the PSD. The record is
+//! periodic with its length `T = N/fs` (harmonics at `k/T`), so the simulation first runs a warm-up
+//! on the same periodic road (the start-up transient from rest decays below 1e-9 of its initial
+//! size) and then measures exactly one period: the time RMS is that of the periodic steady state.
+//! What remains between the two sides is (1) the hold: FOH joins the samples by straight lines,
+//! which attenuates a harmonic at `f` by `sinc²(f/fs)` (ZOH: `sinc(f/fs)`) and adds images near
+//! `m·fs ± f`; (2) the discrete harmonics `k/T` against the continuous integral. The command also
+//! prints the prediction of the time RMS from the analytic `H` at the record's own harmonics with
+//! the hold's attenuation, which accounts for both.
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+use ride_freq::{Band, SpectralOptions, SpectralPlan};
+use ride_model::Matrix;
+use ride_time::{Discretised, Hold, Metrics, RandomRoad, RoadSpec, Welch};
+use serde_json::{json, Map};
+
+use super::simulate::{samples, AmplitudesArg, HoldArg};
+use super::spectral::{parse_band, road_json, speed_m_s, RoadArgs};
+use crate::common::{
+    ensure_finite, json_opt, positive, print_json, write_atomic, CliError, CliResult, Format,
+    ModelArgs,
+};
+
+#[derive(Args, Debug)]
+pub struct CrosscheckArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub road: RoadArgs,
+    /// Vehicle speed, km/h
+    #[arg(long, value_name = "V")]
+    pub speed_kmh: f64,
+    /// Record length (one period of the synthesised road), s
+    #[arg(long, value_name = "S", default_value_t = 600.0)]
+    pub duration: f64,
+    /// Seed of the road's random phases
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Band F1,F2 in Hz: spectral RMS over [F1,F2], road generated over [F1/v, F2/v] cycles/m
+    #[arg(long, default_value = "0.5,80")]
+    pub band: String,
+    /// Sampling rate, Hz
+    #[arg(long, value_name = "HZ", default_value_t = 200.0)]
+    pub fs: f64,
+    /// Road between samples
+    #[arg(long, value_enum, default_value_t = HoldArg::Foh)]
+    pub hold: HoldArg,
+    /// Harmonic amplitudes of the road
+    #[arg(long, value_enum, default_value_t = AmplitudesArg::Deterministic)]
+    pub amplitudes: AmplitudesArg,
+    /// Warm-up before the measured period, s [default: until the transient from rest is < 1e-9]
+    #[arg(long, value_name = "S")]
+    pub settle: Option<f64>,
+    /// Output format
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Write the Welch and the analytic PSD of the road and of every DOF side by side to this CSV
+    #[arg(long, value_name = "FILE.csv")]
+    pub psd_out: Option<PathBuf>,
+    /// Welch segment length in samples (even), for --psd-out
+    #[arg(long, value_name = "N", default_value_t = 4096)]
+    pub welch_segment: usize,
+}
+
+fn matmul(a: &Matrix, b: &Matrix) -> Matrix {
+    let n = a.rows();
+    Matrix::from_fn(n, n, |i, j| (0..n).map(|k| a[(i, k)] * b[(k, j)]).sum())
+}
+
+fn norm_inf(a: &Matrix) -> f64 {
+    (0..a.rows())
+        .map(|i| a.row(i).iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// The smallest power of two `m` (in samples) with `‖Φ^m‖∞ ≤ 1e-9`, capped at `cap`.
+fn warmup_samples(phi: &Matrix, cap: usize) -> usize {
+    let mut p = phi.clone();
+    let mut m = 1usize;
+    while norm_inf(&p) > 1e-9 && m < cap {
+        p = matmul(&p, &p);
+        m *= 2;
+    }
+    m.min(cap)
+}
+
+fn sinc(x: f64) -> f64 {
+    if x == 0.0 {
+        1.0
+    } else {
+        (std::f64::consts::PI * x).sin() / (std::f64::consts::PI * x)
+    }
+}
+
+pub fn run(args: &CrosscheckArgs) -> CliResult {
+    let model = args.model.load()?;
+    let psd = args.road.require()?;
+    let v = speed_m_s(args.speed_kmh)?;
+    let temporal = psd
+        .at_speed(v)
+        .map_err(|e| CliError::input(format!("--speed-kmh {}: {e}", args.speed_kmh)))?;
+    let fs = positive("--fs", args.fs, "Hz")?;
+    let duration = positive("--duration", args.duration, "s")?;
+    let (f1, f2) = match parse_band(&args.band)? {
+        Band::Hz { f1_hz, f2_hz } => (f1_hz, f2_hz),
+        Band::Full => {
+            return Err(CliError::input(format!(
+                "--band {}: the cross-check needs a finite band F1,F2 with F2 < fs/2",
+                args.band
+            )))
+        }
+    };
+    let n = samples(duration, fs)?;
+    let spec = RoadSpec {
+        psd,
+        speed_m_s: v,
+        band_hz: (f1, f2),
+        seed: args.seed,
+        amplitudes: args.amplitudes.amplitudes(),
+    };
+    let road = RandomRoad::synthesise(&spec, fs, n).map_err(|e| {
+        CliError::input(format!(
+            "--band {} / --duration {duration} / --fs {fs}: {e}",
+            args.band
+        ))
+    })?;
+    if args.psd_out.is_some()
+        && !(args.welch_segment >= 4 && args.welch_segment % 2 == 0 && args.welch_segment <= n)
+    {
+        return Err(CliError::input(format!(
+            "--welch-segment {}: must be even, >= 4 and at most the record's {n} samples",
+            args.welch_segment
+        )));
+    }
+    let hold = args.hold.hold();
+    let plan = Discretised::new(&model, fs, hold)
+        .map_err(|e| CliError::failure(format!("discretisation of model {}: {e}", model.name())))?;
+    let warmup = match args.settle {
+        Some(s) => {
+            if !(s.is_finite() && s >= 0.0) {
+                return Err(CliError::input(format!(
+                    "--settle {s}: must be a finite number >= 0 s"
+                )));
+            }
+            (s * fs).round() as usize
+        }
+        None => warmup_samples(plan.phi(), 16 * n),
+    };
+
+    // Time domain: warm-up, then exactly one period of the periodic road.
+    let names = model.dof_names();
+    let dofs = model.len();
+    let mut metrics = Metrics::new(dofs, warmup);
+    let mut welch: Option<Vec<Welch>> = args.psd_out.as_ref().map(|_| {
+        (0..=dofs)
+            .map(|_| Welch::new(fs, args.welch_segment).expect("segment length checked"))
+            .collect()
+    });
+    plan.simulate((0..warmup + n).map(|k| road.sample(k)), |s| {
+        metrics.observe(&s);
+        if s.index >= warmup {
+            if let Some(w) = welch.as_mut() {
+                w[0].push(s.road_m);
+                for (d, &a) in s.acceleration_m_s2.iter().enumerate() {
+                    w[d + 1].push(a);
+                }
+            }
+        }
+    });
+    let time = metrics
+        .summary(fs, model.roles())
+        .ok_or_else(|| CliError::failure("ride crosscheck: empty measurement window"))?;
+
+    // Frequency domain over the same band.
+    let mut spectral_plan = SpectralPlan::new(&model)
+        .map_err(|e| CliError::input(format!("model {}: {e}", model.name())))?;
+    let options = SpectralOptions {
+        band: Band::Hz {
+            f1_hz: f1,
+            f2_hz: f2,
+        },
+        rel_tol: 1e-10,
+        ..SpectralOptions::default()
+    };
+    let spectral = spectral_plan
+        .evaluate(&temporal, &options)
+        .map_err(|e| CliError::failure(e.to_string()))?;
+
+    // Prediction of the time RMS: the analytic H at the record's harmonics, with the hold.
+    let mut predicted_ms = vec![0.0; dofs];
+    let mut psd_buf = vec![0.0; dofs];
+    for h in road.harmonics() {
+        let f = h.frequency_hz;
+        spectral_plan.acceleration_psd(&temporal, f, &mut psd_buf);
+        let gy = temporal.displacement_m2_hz(f);
+        let x = f / fs;
+        let kernel = match hold {
+            Hold::Foh => sinc(x) * sinc(x),
+            Hold::Zoh => sinc(x),
+        };
+        for d in 0..dofs {
+            predicted_ms[d] +=
+                psd_buf[d] / gy * kernel * kernel * h.amplitude_m * h.amplitude_m / 2.0;
+        }
+    }
+    let predicted: Vec<f64> = predicted_ms.iter().map(|m| m.sqrt()).collect();
+    let rel: Vec<f64> = (0..dofs)
+        .map(|d| (time.rms_m_s2[d] - spectral.rms_m_s2[d]) / spectral.rms_m_s2[d])
+        .collect();
+    ensure_finite(
+        "ride crosscheck",
+        time.rms_m_s2
+            .iter()
+            .chain(&spectral.rms_m_s2)
+            .chain(&predicted)
+            .chain(&rel)
+            .copied(),
+    )?;
+
+    if let (Some(path), Some(welch)) = (&args.psd_out, &welch) {
+        let estimates: Vec<_> = welch.iter().map(Welch::finish).collect();
+        let mut csv = String::from("frequency_hz,in_band,welch_road_m2_hz,analytic_road_m2_hz");
+        for d in &names {
+            let _ = write!(csv, ",welch_{d}_m2_s4_hz,analytic_{d}_m2_s4_hz");
+        }
+        csv.push('\n');
+        for (k, &f) in estimates[0].frequency_hz.iter().enumerate().skip(1) {
+            let in_band = f >= f1 && f <= f2;
+            let (gy, analytic) = if in_band {
+                spectral_plan.acceleration_psd(&temporal, f, &mut psd_buf);
+                (temporal.displacement_m2_hz(f), psd_buf.clone())
+            } else {
+                (0.0, vec![0.0; dofs])
+            };
+            let row: Vec<f64> = std::iter::once(estimates[0].density[k])
+                .chain([gy])
+                .chain((0..dofs).flat_map(|d| [estimates[d + 1].density[k], analytic[d]]))
+                .collect();
+            ensure_finite("--psd-out", row.iter().copied())?;
+            let _ = write!(csv, "{f},{}", u8::from(in_band));
+            for v in row {
+                let _ = write!(csv, ",{v}");
+            }
+            csv.push('\n');
+        }
+        write_atomic(path, csv.as_bytes())?;
+    }
+
+    let matching = format!(
+        "road synthesised over the spatial band [{:.6}, {:.6}] cycles/m = [f1/v, f2/v], i.e. the temporal band \
+         [{f1}, {f2}] Hz of the spectral RMS; the road is periodic with the record (harmonics every {:.6} Hz), \
+         the first {:.3} s (warm-up on the same road) are discarded and exactly one period of the steady \
+         state is measured; the {} hold attenuates a harmonic at f by {} (at f2: {:.4})",
+        f1 / v,
+        f2 / v,
+        1.0 / (n as f64 / fs),
+        warmup as f64 / fs,
+        hold.name(),
+        if hold == Hold::Foh { "sinc^2(f/fs)" } else { "sinc(f/fs)" },
+        match hold {
+            Hold::Foh => sinc(f2 / fs).powi(2),
+            Hold::Zoh => sinc(f2 / fs),
+        }
+    );
+    let worst = rel.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+    match args.format {
+        Format::Json => {
+            let mut d = Map::new();
+            for (i, name) in names.iter().enumerate() {
+                d.insert(
+                    name.to_string(),
+                    json!({
+                        "spectral_rms": spectral.rms_m_s2[i],
+                        "time_rms": time.rms_m_s2[i],
+                        "relative_difference": rel[i],
+                        "predicted_time_rms": predicted[i],
+                        "relative_difference_to_prediction": (time.rms_m_s2[i] - predicted[i]) / predicted[i],
+                    }),
+                );
+            }
+            print_json(&json!({
+                "model": model.name(),
+                "road": road_json(&temporal),
+                "band_hz": [f1, f2],
+                "spatial_band_cycles_per_m": [f1 / v, f2 / v],
+                "band_matching": matching,
+                "hold": hold.name(),
+                "fs_hz": fs,
+                "duration_s": n as f64 / fs,
+                "samples": n,
+                "warmup_s": warmup as f64 / fs,
+                "seed": args.seed,
+                "amplitudes": format!("{:?}", args.amplitudes).to_lowercase(),
+                "harmonics": road.harmonics().len(),
+                "road_rms_m": {"spectral": road.band_mean_square_m2().sqrt(), "time": time.road_rms_m},
+                "dofs": d,
+                "seat": {"spectral": json_opt(spectral.seat), "time": json_opt(time.seat)},
+                "stht": {"spectral": json_opt(spectral.stht), "time": json_opt(time.stht)},
+                "max_abs_relative_difference": worst,
+            }));
+        }
+        Format::Table => {
+            println!("model {}; {matching}", model.name());
+            println!(
+                "{:>4} {:>14} {:>14} {:>10} {:>14} {:>10}",
+                "dof", "spectral RMS", "time RMS", "rel diff", "predicted", "vs pred"
+            );
+            for (i, name) in names.iter().enumerate() {
+                println!(
+                    "{name:>4} {:>14.6} {:>14.6} {:>+10.2e} {:>14.6} {:>+10.2e}",
+                    spectral.rms_m_s2[i],
+                    time.rms_m_s2[i],
+                    rel[i],
+                    predicted[i],
+                    (time.rms_m_s2[i] - predicted[i]) / predicted[i]
+                );
+            }
+            if let (Some(a), Some(b)) = (spectral.seat, time.seat) {
+                println!("SEAT spectral {a:.6}  time {b:.6}");
+            }
+            if let (Some(a), Some(b)) = (spectral.stht, time.stht) {
+                println!("STHT spectral {a:.6}  time {b:.6}");
+            }
+            println!("max |relative difference| = {worst:.3e}");
+        }
+    }
+    Ok(())
+}
