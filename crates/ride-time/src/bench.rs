@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use ride_model::Model;
 
-use crate::{Discretised, Hold, TimeError};
+use crate::{Discretised, Hold, Metrics, TimeError};
 
 /// The benchmark's record: an hour of driving at 200 Hz (720 000 steps).
 pub const FS_HZ: f64 = 200.0;
@@ -30,8 +30,8 @@ pub struct StepTiming {
 }
 
 /// Times `repeats` simulations of `duration_s` at `fs_hz` with `hold`: a precomputed road (a sum of
-/// two sines, so that the road's cost is not measured), every acceleration consumed by a running
-/// sum of squares and a running maximum (what the metrics do), nothing stored.
+/// two sines, so that the road's cost is not measured), every sample fed to [`Metrics`] (max, min,
+/// sums of squares and fourth powers of all outputs), nothing stored.
 pub fn time_steps(
     model: &Model,
     fs_hz: f64,
@@ -58,17 +58,11 @@ pub fn time_steps(
     let dofs = plan.dofs();
     let mut times: Vec<f64> = (0..repeats.max(1))
         .map(|_| {
-            let mut sum = vec![0.0; dofs];
-            let mut max = vec![f64::NEG_INFINITY; dofs];
+            let mut metrics = Metrics::new(dofs, 0);
             let t = Instant::now();
-            plan.simulate(road.iter().copied(), |s| {
-                for (d, &a) in s.acceleration_m_s2.iter().enumerate() {
-                    sum[d] += a * a;
-                    max[d] = max[d].max(a);
-                }
-            });
+            plan.simulate(road.iter().copied(), |s| metrics.observe(&s));
             let elapsed = t.elapsed().as_secs_f64();
-            black_box((&sum, &max));
+            black_box(&metrics);
             elapsed
         })
         .collect();

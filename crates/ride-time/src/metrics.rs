@@ -60,12 +60,26 @@ impl Metrics {
         }
         self.count += 1;
         self.road_sum_sq += s.road_m * s.road_m;
-        for (d, &a) in s.acceleration_m_s2.iter().enumerate() {
-            self.max[d] = self.max[d].max(a);
-            self.min[d] = self.min[d].min(a);
+        let acc = s.acceleration_m_s2;
+        let n = acc.len().min(self.max.len());
+        // Zipped slices of one length: no bounds checks, and a plain compare for max/min (a NaN
+        // acceleration still poisons the sums, which the callers check for finiteness).
+        for ((((&a, max), min), s2), s4) in acc[..n]
+            .iter()
+            .zip(&mut self.max[..n])
+            .zip(&mut self.min[..n])
+            .zip(&mut self.sum_sq[..n])
+            .zip(&mut self.sum_4[..n])
+        {
+            if a > *max {
+                *max = a;
+            }
+            if a < *min {
+                *min = a;
+            }
             let a2 = a * a;
-            self.sum_sq[d] += a2;
-            self.sum_4[d] += a2 * a2;
+            *s2 += a2;
+            *s4 += a2 * a2;
         }
     }
 
