@@ -323,6 +323,88 @@ fn spectral_full_band_and_psd_out() {
 }
 
 #[test]
+fn weighting_curve_csv_matches_the_standard() {
+    let out = check(&[
+        "weighting",
+        "--curve",
+        "wk",
+        "--frequencies",
+        "1,6.31,15.85,100",
+    ]);
+    let mut lines = out.lines();
+    assert_eq!(lines.next().unwrap(), "frequency_hz,magnitude,phase_deg");
+    // ISO 2631-1 Table 3 (Wk ×1000: 482.5, 1054, 774.3, 88.73).
+    for (line, want) in lines.zip([0.4825, 1.054, 0.7743, 0.08873]) {
+        let m: f64 = line.split(',').nth(1).unwrap().parse().unwrap();
+        assert!((m - want).abs() < 1e-3 * want.max(0.1), "{line}");
+    }
+    let grid = check(&[
+        "weighting",
+        "--curve",
+        "wd",
+        "--fmin",
+        "0.1",
+        "--fmax",
+        "100",
+        "--points",
+        "31",
+    ]);
+    assert_eq!(grid.lines().count(), 32);
+}
+
+#[test]
+fn weighted_spectral_and_frf() {
+    let v = json(&["spectral", "--weighting", "wk", "--format", "json"]);
+    assert_eq!(v["weighting"], "wk");
+    let plain = json(&["spectral", "--format", "json"]);
+    assert_eq!(plain["weighting"], "none");
+    for d in DOFS {
+        assert!(
+            v["rms_acceleration_m_s2"][d].as_f64().unwrap()
+                < plain["rms_acceleration_m_s2"][d].as_f64().unwrap()
+        );
+    }
+    // Comfort at the seat surface with Wk, the same whether or not the accelerations are weighted.
+    let c = &v["comfort"];
+    assert_eq!(c["dof"], "st");
+    assert_eq!(c["value_m_s2"], v["rms_acceleration_m_s2"]["st"]);
+    assert_eq!(plain["comfort"], v["comfort"]);
+    assert_eq!(c["label"], "extremely uncomfortable");
+    let sp = v["seat_percent"].as_f64().unwrap();
+    let ratio = v["rms_acceleration_m_s2"]["st"].as_f64().unwrap()
+        / v["rms_acceleration_m_s2"]["cf"].as_f64().unwrap();
+    assert!((sp - 100.0 * ratio).abs() < 1e-9);
+    // frf --weighting multiplies every magnitude by |W| and leaves STHT/SEAT unchanged.
+    let w: Vec<f64> = check(&["frf", "--frequencies", "4", "--weighting", "wk"])
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let p: Vec<f64> = check(&["frf", "--frequencies", "4"])
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let wk4: f64 = check(&["weighting", "--curve", "wk", "--frequencies", "4"])
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
+    for d in 0..8 {
+        assert!((w[1 + 2 * d] - wk4 * p[1 + 2 * d]).abs() < 1e-12 * w[1 + 2 * d]);
+    }
+    assert!((w[17] - p[17]).abs() < 1e-12 && (w[18] - p[18]).abs() < 1e-12);
+}
+
+#[test]
 fn bad_inputs_exit_2_with_a_message_naming_the_flag_and_write_nothing() {
     let dir = scratch_dir("bad");
     let out = dir.join("out.csv");
@@ -442,6 +524,19 @@ fn bad_inputs_exit_2_with_a_message_naming_the_flag_and_write_nothing() {
             "--model no/such/file.toml",
         ),
         (vec!["modes", "--set", "k_u=0"], "--set k_u=0"),
+        (
+            vec!["spectral", "--weighting", "wz", "--psd-out", o],
+            "--weighting wz",
+        ),
+        (
+            vec!["frf", "--weighting", "iso", "--out", o],
+            "--weighting iso",
+        ),
+        (vec!["weighting", "--curve", "wq", "--out", o], "--curve wq"),
+        (
+            vec!["weighting", "--curve", "wk", "--points", "0", "--out", o],
+            "--points 0",
+        ),
     ];
     for (args, first_line_has) in cases {
         let r = ride(&args);

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use ride_freq::{FrequencyGrid, FrequencyResponse, Method};
+use ride_iso::{Weighting, WeightingCurve};
 
 use crate::common::{ensure_finite, number_list, write_atomic, CliError, CliResult, ModelArgs};
 use crate::plot::{Axis, Plot, Series};
@@ -22,10 +23,9 @@ pub enum MethodArg {
     Modal,
 }
 
-#[derive(Args, Debug)]
-pub struct FrfArgs {
-    #[command(flatten)]
-    pub model: ModelArgs,
+/// A frequency grid: a range with a count and a spacing, or an explicit list.
+#[derive(Args, Debug, Clone)]
+pub struct GridArgs {
     /// Lowest frequency, Hz
     #[arg(long, default_value_t = 0.1)]
     pub fmin: f64,
@@ -41,6 +41,29 @@ pub struct FrfArgs {
     /// Explicit frequencies F1,F2,... in Hz (replaces --fmin/--fmax/--points)
     #[arg(long, value_name = "F1,F2,...")]
     pub frequencies: Option<String>,
+}
+
+/// Parses `--weighting none|wb|wc|wd|we|wf|wj|wk`.
+pub fn parse_weighting(text: &str) -> CliResult<Option<WeightingCurve>> {
+    if text.trim().eq_ignore_ascii_case("none") {
+        return Ok(None);
+    }
+    text.parse::<WeightingCurve>().map(Some).map_err(|_| {
+        CliError::input(format!(
+            "--weighting {text}: unknown weighting; allowed: none, wb, wc, wd, we, wf, wj, wk"
+        ))
+    })
+}
+
+#[derive(Args, Debug)]
+pub struct FrfArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub grid: GridArgs,
+    /// ISO 2631-1 weighting applied to every DOF's transmissibility (magnitude and phase of W·H)
+    #[arg(long, default_value = "none", value_name = "none|wb|wc|wd|we|wf|wj|wk")]
+    pub weighting: String,
     /// Write the CSV here instead of stdout
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
@@ -55,7 +78,7 @@ pub struct FrfArgs {
 /// Most frequencies one request may ask for.
 pub const MAX_POINTS: usize = 10_000_000;
 
-pub fn grid(args: &FrfArgs) -> CliResult<FrequencyGrid> {
+pub fn grid(args: &GridArgs) -> CliResult<FrequencyGrid> {
     if let Some(list) = &args.frequencies {
         let f = number_list("--frequencies", list)?;
         if let Some(bad) = f.iter().find(|v| **v < 0.0) {
@@ -100,13 +123,23 @@ pub fn grid(args: &FrfArgs) -> CliResult<FrequencyGrid> {
 
 pub fn run(args: &FrfArgs) -> CliResult {
     let model = args.model.load()?;
-    let grid = grid(args)?;
+    let grid = grid(&args.grid)?;
+    let weighting = parse_weighting(&args.weighting)?.map(Weighting::new);
     let method = match args.method {
         MethodArg::Direct => Method::Direct,
         MethodArg::Modal => Method::Modal,
     };
-    let resp = FrequencyResponse::compute(&model, &grid, method)
+    let mut resp = FrequencyResponse::compute(&model, &grid, method)
         .map_err(|e| CliError::failure(e.to_string()))?;
+    if let Some(w) = &weighting {
+        // Weighted transmissibility W·H; the STHT and SEAT ratios are unchanged by it.
+        for (i, f) in grid.0.iter().enumerate() {
+            let g = w.response(*f);
+            for v in &mut resp.values[i * resp.dofs..(i + 1) * resp.dofs] {
+                *v *= g;
+            }
+        }
+    }
     let names = model.dof_names();
     let roles = model.roles();
     let stht = roles.head.zip(roles.seat_surface);
@@ -160,9 +193,16 @@ pub fn run(args: &FrfArgs) -> CliResult {
         if let Some(c) = &seat_curve {
             series.push(Series::dashed("SEAT |H_st/H_cf|", &grid.0, c));
         }
-        let log_x = args.spacing == Spacing::Log && grid.0.iter().all(|f| *f > 0.0);
+        let log_x = args.grid.spacing == Spacing::Log && grid.0.iter().all(|f| *f > 0.0);
         let plot = Plot {
-            title: format!("Transmissibility, model {}", model.name()),
+            title: match &weighting {
+                Some(w) => format!(
+                    "Transmissibility weighted by {}, model {}",
+                    w.curve(),
+                    model.name()
+                ),
+                None => format!("Transmissibility, model {}", model.name()),
+            },
             x: Axis::new("frequency [Hz]", log_x),
             y: Axis::new("|X/Y| [-]", true),
             series,

@@ -5,3 +5,4 @@ pub mod frf;
 pub mod modes;
 pub mod simulate;
 pub mod spectral;
+pub mod weighting;

@@ -4,7 +4,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 use ride_freq::{Band, FrequencyGrid, Integration, SpectralOptions, SpectralPlan};
-use ride_iso::{RoadClass, RoadPsd, TemporalRoadPsd};
+use ride_iso::{
+    comfort_label, comfort_labels, RoadClass, RoadPsd, TemporalRoadPsd, Weighting, WeightingCurve,
+};
 use serde_json::{json, Map, Value};
 
 use crate::common::{
@@ -124,6 +126,9 @@ pub struct SpectralArgs {
     /// Frequency band F1,F2 in Hz, or full for (0, inf)
     #[arg(long, default_value = "0.5,80")]
     pub band: String,
+    /// ISO 2631-1 weighting of the accelerations: none, wb, wc, wd, we, wf, wj, wk
+    #[arg(long, default_value = "none", value_name = "none|wb|wc|wd|we|wf|wj|wk")]
+    pub weighting: String,
     /// Target relative error of each mean square
     #[arg(long, default_value_t = 1e-8)]
     pub tol: f64,
@@ -149,6 +154,7 @@ pub fn run(args: &SpectralArgs) -> CliResult {
         .at_speed(speed_m_s(args.speed_kmh)?)
         .map_err(|e| CliError::input(format!("--speed-kmh {}: {e}", args.speed_kmh)))?;
     let band = parse_band(&args.band)?;
+    let weighting = crate::cmd::frf::parse_weighting(&args.weighting)?;
     if !(args.tol.is_finite() && args.tol >= 1e-14 && args.tol <= 0.1) {
         return Err(CliError::input(format!(
             "--tol {}: must be in [1e-14, 0.1]",
@@ -166,12 +172,29 @@ pub fn run(args: &SpectralArgs) -> CliResult {
     let options = SpectralOptions {
         band,
         rel_tol: args.tol,
+        weighting,
         ..SpectralOptions::default()
     };
     let result = plan
         .evaluate(&road, &options)
         .map_err(|e| CliError::failure(e.to_string()))?;
     ensure_finite("ride spectral", result.rms_m_s2.iter().copied())?;
+    // ISO 2631-1 evaluation at the seat surface: with the requested weighting, or Wk (vertical,
+    // seat surface) when the accelerations above are unweighted.
+    let iso = match weighting {
+        Some(_) => result.clone(),
+        None => plan
+            .evaluate(
+                &road,
+                &SpectralOptions {
+                    weighting: Some(WeightingCurve::Wk),
+                    ..options
+                },
+            )
+            .map_err(|e| CliError::failure(e.to_string()))?,
+    };
+    let iso_curve = weighting.unwrap_or(WeightingCurve::Wk);
+    let roles = model.roles();
     let names = model.dof_names();
 
     if let Some(path) = &args.psd_out {
@@ -186,8 +209,13 @@ pub fn run(args: &SpectralArgs) -> CliResult {
         }
         csv.push('\n');
         let mut psd = vec![0.0; names.len()];
+        let wt = weighting.map(Weighting::new);
         for &f in &grid.0 {
             plan.acceleration_psd(&road, f, &mut psd);
+            if let Some(w) = &wt {
+                let g = w.magnitude_squared(f);
+                psd.iter_mut().for_each(|v| *v *= g);
+            }
             ensure_finite("--psd-out", psd.iter().copied())?;
             let _ = write!(csv, "{f},{}", road.displacement_m2_hz(f));
             for v in &psd {
@@ -206,6 +234,21 @@ pub fn run(args: &SpectralArgs) -> CliResult {
         Integration::Quadrature => "adaptive Gauss-Kronrod quadrature",
         Integration::ClosedForm => "closed form (pole-residue, white road velocity)",
     };
+    let comfort = roles.seat_surface.map(|st| {
+        let a = iso.rms_m_s2[st];
+        json!({
+            "value_m_s2": a,
+            "dof": names[st],
+            "weighting": iso_curve.name(),
+            "label": comfort_label(a),
+            "labels": comfort_labels(a),
+            "scale": "ISO 2631-1:1997 Annex C",
+        })
+    });
+    let seat_percent = match (roles.seat_surface, roles.seat_base) {
+        (Some(st), Some(cf)) => Some(100.0 * iso.rms_m_s2[st] / iso.rms_m_s2[cf]),
+        _ => None,
+    };
     match args.format {
         Format::Json => {
             let mut rms = Map::new();
@@ -218,11 +261,14 @@ pub fn run(args: &SpectralArgs) -> CliResult {
                 "model": model.name(),
                 "road": road_json(&road),
                 "band_hz": band_json,
-                "weighting": "none",
+                "weighting": weighting.map_or("none", |w| w.name()),
                 "rms_acceleration_m_s2": rms,
                 "rms_relative_error_estimate": err,
                 "seat": json_opt(result.seat),
                 "stht": json_opt(result.stht),
+                "seat_percent": json_opt(seat_percent),
+                "seat_percent_weighting": iso_curve.name(),
+                "comfort": comfort.clone().unwrap_or(Value::Null),
                 "integration": integration,
                 "frequency_evaluations": result.evaluations,
                 "converged": result.converged,
@@ -244,7 +290,13 @@ pub fn run(args: &SpectralArgs) -> CliResult {
                     Band::Full => "full (0, inf)".to_string(),
                 }
             );
-            println!("{:>4} {:>16} {:>12}", "dof", "RMS acc [m/s2]", "rel. error");
+            println!(
+                "{:>4} {:>16} {:>12}   weighting {}",
+                "dof",
+                "RMS acc [m/s2]",
+                "rel. error",
+                weighting.map_or("none", |w| w.name())
+            );
             for (d, n) in names.iter().enumerate() {
                 println!(
                     "{n:>4} {:>16.6} {:>12.1e}",
@@ -256,6 +308,17 @@ pub fn run(args: &SpectralArgs) -> CliResult {
             }
             if let Some(s) = result.stht {
                 println!("STHT (RMS h / RMS st)  = {s:.6}");
+            }
+            if let Some(p) = seat_percent {
+                println!("SEAT% (Griffin, {iso_curve}-weighted) = {p:.2} %");
+            }
+            if let Some(c) = &comfort {
+                println!(
+                    "comfort (ISO 2631-1 Annex C, {iso_curve}-weighted RMS at {} = {:.4} m/s2): {}",
+                    c["dof"].as_str().unwrap_or("?"),
+                    c["value_m_s2"].as_f64().unwrap_or(f64::NAN),
+                    c["label"].as_str().unwrap_or("?")
+                );
             }
             println!(
                 "{integration}, {} frequency evaluations",

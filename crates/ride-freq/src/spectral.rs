@@ -6,11 +6,14 @@
 //! bisects the interval with the largest error estimate until every DOF meets the relative tolerance.
 //! The error estimate `|K15 − G7|` is conservative for these smooth integrands.
 //!
-//! `Band::Full` means `(0, ∞)`: for waviness 2 it is computed in closed form ([`crate::exact`]);
+//! With an ISO 2631-1 weighting ([`SpectralOptions::weighting`]) the PSD is multiplied by `|W(j2πf)|²`
+//! and the weighting's corner frequencies join the breakpoints.
+//!
+//! `Band::Full` means `(0, ∞)`: unweighted with waviness 2 it is computed in closed form ([`crate::exact`]);
 //! otherwise by quadrature over `[f_lo, f_hi]` = `[10⁻³, 10⁴] ×` the modal frequency range, plus the
 //! low-frequency tail in closed form (`H → 1`) and the high-frequency tail of the fitted power law.
 use num_complex::Complex64 as C64;
-use ride_iso::TemporalRoadPsd;
+use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
 use ride_model::{Model, Roles};
 
 use crate::{exact, DirectScratch, DirectSolver, FreqError, ModalForm};
@@ -55,6 +58,8 @@ pub struct SpectralOptions {
     pub rel_tol: f64,
     /// Cap on the number of quadrature intervals.
     pub max_intervals: usize,
+    /// ISO 2631-1 frequency weighting applied to every acceleration PSD (`None`: unweighted).
+    pub weighting: Option<WeightingCurve>,
 }
 
 impl Default for SpectralOptions {
@@ -63,6 +68,7 @@ impl Default for SpectralOptions {
             band: Band::DEFAULT,
             rel_tol: 1e-8,
             max_intervals: 2000,
+            weighting: None,
         }
     }
 }
@@ -196,18 +202,20 @@ impl SpectralPlan {
         road: &TemporalRoadPsd,
         options: &SpectralOptions,
     ) -> Result<SpectralResult, FreqError> {
+        let weighting = options.weighting.map(Weighting::new);
         let result = match options.band {
-            Band::Full if road.white_velocity_level().is_some() => {
+            Band::Full if road.white_velocity_level().is_some() && weighting.is_none() => {
                 let names: Vec<&str> = self.dof_names.iter().map(String::as_str).collect();
                 let ms = exact::mean_square_white_velocity(&self.modal, road, Band::Full, &names)?;
                 self.finish(&ms, vec![0.0; self.n], Integration::ClosedForm, 0, 0, true)
             }
-            Band::Full => self.full_band_quadrature(road, options)?,
+            Band::Full => self.full_band_quadrature(road, options, weighting.as_ref())?,
             Band::Hz { f1_hz, f2_hz } => {
                 if !(f1_hz > 0.0 && f1_hz < f2_hz && f2_hz.is_finite()) {
                     return Err(FreqError::Band { f1_hz, f2_hz });
                 }
-                let (ms, err, evals, segs, ok) = self.quadrature(road, f1_hz, f2_hz, options)?;
+                let (ms, err, evals, segs, ok) =
+                    self.quadrature(road, f1_hz, f2_hz, options, weighting.as_ref())?;
                 self.finish(&ms, err, Integration::Quadrature, evals, segs, ok)
             }
         };
@@ -249,6 +257,7 @@ impl SpectralPlan {
         &mut self,
         road: &TemporalRoadPsd,
         options: &SpectralOptions,
+        weighting: Option<&Weighting>,
     ) -> Result<SpectralResult, FreqError> {
         let w = road.road().waviness();
         let lo = self.breaks_hz.first().copied().unwrap_or(1.0) * 1e-3;
@@ -259,16 +268,24 @@ impl SpectralPlan {
             .map(|p| p.norm() / (2.0 * std::f64::consts::PI))
             .fold(0.0, f64::max)
             * 1e4;
-        let (mut ms, mut err, evals, segs, ok) = self.quadrature(road, lo, hi, options)?;
+        let (mut ms, mut err, evals, segs, ok) =
+            self.quadrature(road, lo, hi, options, weighting)?;
         let n = self.n;
         // Low tail: H → 1, PSD → (2π)⁴ G f^(4−w); ∫₀^lo = (2π)⁴ G lo^(5−w)/(5−w) (needs w < 5).
+        // A weighting's high-pass makes it smaller still; |W(lo)|² bounds it.
         let g = road.displacement_coefficient();
-        let low = (2.0 * std::f64::consts::PI).powi(4) * g * lo.powf(5.0 - w) / (5.0 - w);
+        let gain = weighting.map_or(1.0, |wt| wt.magnitude_squared(lo));
+        let low = gain * (2.0 * std::f64::consts::PI).powi(4) * g * lo.powf(5.0 - w) / (5.0 - w);
         // High tail: fit PSD ∝ f^(−p) from hi/2 and hi; ∫_hi^∞ = PSD(hi)·hi/(p − 1).
         let mut at_hi = vec![0.0; n];
         let mut at_half = vec![0.0; n];
         self.acceleration_psd(road, hi, &mut at_hi);
         self.acceleration_psd(road, hi / 2.0, &mut at_half);
+        if let Some(wt) = weighting {
+            let (g1, g2) = (wt.magnitude_squared(hi), wt.magnitude_squared(hi / 2.0));
+            at_hi.iter_mut().for_each(|v| *v *= g1);
+            at_half.iter_mut().for_each(|v| *v *= g2);
+        }
         for d in 0..n {
             let p = (at_half[d] / at_hi[d]).log2();
             if p.is_nan() || p <= 1.0 {
@@ -284,7 +301,14 @@ impl SpectralPlan {
     }
 
     /// Gauss–Kronrod on `[ln a, ln b]` of `g(u) = f·PSD(f)`; writes values and errors to `out`.
-    fn kronrod(&mut self, road: &TemporalRoadPsd, ua: f64, ub: f64, out: &mut [f64]) {
+    fn kronrod(
+        &mut self,
+        road: &TemporalRoadPsd,
+        ua: f64,
+        ub: f64,
+        weighting: Option<&Weighting>,
+        out: &mut [f64],
+    ) {
         let n = self.n;
         let half = 0.5 * (ub - ua);
         let mid = 0.5 * (ua + ub);
@@ -305,6 +329,9 @@ impl SpectralPlan {
             self.nodes_omega[j] = two_pi * f;
             // f·(2πf)⁴·G·f^(−w), times |H|² below
             scale[j] = two_pi4 * coef * f.powf(5.0 - w);
+            if let Some(wt) = weighting {
+                scale[j] *= wt.magnitude_squared(f);
+            }
         }
         self.solver
             .solve_batch(&self.nodes_omega, &mut self.nodes_h, &mut self.scratch);
@@ -333,13 +360,19 @@ impl SpectralPlan {
         f1: f64,
         f2: f64,
         options: &SpectralOptions,
+        weighting: Option<&Weighting>,
     ) -> Result<(Vec<f64>, Vec<f64>, usize, usize, bool), FreqError> {
         let n = self.n;
         let stride = 2 + 2 * n;
         let (u1, u2) = (f1.ln(), f2.ln());
         // Initial breakpoints: the band edges, the modal frequencies inside, at most one e-fold apart.
         let mut cuts = vec![u1];
-        for &fb in &self.breaks_hz {
+        let corners = weighting
+            .map(|w| w.corner_frequencies_hz())
+            .unwrap_or_default();
+        let mut inside: Vec<f64> = self.breaks_hz.iter().chain(&corners).copied().collect();
+        inside.sort_by(f64::total_cmp);
+        for &fb in &inside {
             let ub = fb.ln();
             if ub > u1 && ub < u2 {
                 cuts.push(ub);
@@ -358,7 +391,7 @@ impl SpectralPlan {
         let mut evals = 0;
         let mut tmp = std::mem::take(&mut self.tmp);
         for w in breaks.windows(2) {
-            self.kronrod(road, w[0], w[1], &mut tmp);
+            self.kronrod(road, w[0], w[1], weighting, &mut tmp);
             evals += 15;
             self.segs.push(w[0]);
             self.segs.push(w[1]);
@@ -404,10 +437,10 @@ impl SpectralPlan {
             }
             let (a, b) = (self.segs[worst * stride], self.segs[worst * stride + 1]);
             let m = 0.5 * (a + b);
-            self.kronrod(road, a, m, &mut tmp);
+            self.kronrod(road, a, m, weighting, &mut tmp);
             self.segs[worst * stride..(worst + 1) * stride][..2].copy_from_slice(&[a, m]);
             self.segs[worst * stride + 2..(worst + 1) * stride].copy_from_slice(&tmp);
-            self.kronrod(road, m, b, &mut tmp);
+            self.kronrod(road, m, b, weighting, &mut tmp);
             self.segs.push(m);
             self.segs.push(b);
             self.segs.extend_from_slice(&tmp);

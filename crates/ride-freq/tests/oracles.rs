@@ -543,3 +543,70 @@ fn batched_kernels_equal_the_one_at_a_time_kernels() {
         }
     }
 }
+
+#[test]
+fn weighted_band_rms_equals_simpson_on_the_weighted_psd() {
+    // Independent of the adaptive rule and its breakpoints: composite Simpson in ln f of
+    // |W(j2πf)|²·PSD(f), for Wk and Wd on a w = 2 and a w = 2.5 road.
+    let model = presets::paper_8dof();
+    let mut plan = ride_freq::SpectralPlan::new(&model).unwrap();
+    for (curve, w) in [
+        (ride_iso::WeightingCurve::Wk, 2.0),
+        (ride_iso::WeightingCurve::Wd, 2.5),
+    ] {
+        let weighting = ride_iso::Weighting::new(curve);
+        let road = RoadPsd::from_gd0(1e-3, w).unwrap().at_speed(25.0).unwrap();
+        let band = Band::Hz {
+            f1_hz: 0.5,
+            f2_hz: 80.0,
+        };
+        let r = plan
+            .evaluate(
+                &road,
+                &SpectralOptions {
+                    band,
+                    weighting: Some(curve),
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+        let n = 40000;
+        let (u1, u2) = (0.5f64.ln(), 80f64.ln());
+        let h = (u2 - u1) / n as f64;
+        let mut acc = [0.0; 8];
+        let mut psd = vec![0.0; 8];
+        for i in 0..=n {
+            let f = (u1 + h * i as f64).exp();
+            let wgt = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            plan.acceleration_psd(&road, f, &mut psd);
+            for d in 0..8 {
+                acc[d] += wgt * psd[d] * weighting.magnitude_squared(f) * f * h / 3.0;
+            }
+        }
+        for d in 0..8 {
+            assert_rel(
+                &format!("{curve} dof {d}"),
+                r.rms_m_s2[d],
+                acc[d].sqrt(),
+                1e-8,
+            );
+        }
+        // Weighting lowers every RMS here (|W| ≤ 1.06 and < 1 over most of the band).
+        let plain = plan
+            .evaluate(
+                &road,
+                &SpectralOptions {
+                    band,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+        assert!((0..8).all(|d| r.rms_m_s2[d] < plain.rms_m_s2[d]));
+    }
+}
