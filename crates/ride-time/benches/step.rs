@@ -1,6 +1,6 @@
 //! `cargo bench -p ride-time`: ns per time step for an hour of 200 Hz driving (sizes in
 //! `ride_time::bench`).
-use ride_time::bench::{time_steps, DURATION_S, FS_HZ};
+use ride_time::bench::{time_steps, Consumer, DURATION_S, FS_HZ};
 use ride_time::Hold;
 
 fn main() {
@@ -11,10 +11,16 @@ fn main() {
         2 * model.len(),
         model.len()
     );
-    for hold in [Hold::Foh, Hold::Zoh] {
-        let t = time_steps(&model, FS_HZ, DURATION_S, hold, 11).expect("paper model discretises");
+    for (hold, consumer) in [
+        (Hold::Foh, Consumer::Minimal),
+        (Hold::Foh, Consumer::Metrics),
+        (Hold::Zoh, Consumer::Minimal),
+        (Hold::Zoh, Consumer::Metrics),
+    ] {
+        let t = time_steps(&model, FS_HZ, DURATION_S, hold, consumer, 11)
+            .expect("paper model discretises");
         println!(
-            "{}: {} steps, best {:.2} ms ({:.2} ns/step), median {:.2} ms ({:.2} ns/step); discretise {:.1} µs",
+            "{} {consumer:?}: {} steps, best {:.2} ms ({:.2} ns/step), median {:.2} ms ({:.2} ns/step); discretise {:.1} µs",
             hold.name(),
             t.steps,
             t.best_s * 1e3,

@@ -12,6 +12,16 @@ pub const FS_HZ: f64 = 200.0;
 /// Record length, s.
 pub const DURATION_S: f64 = 3600.0;
 
+/// What consumes the samples in the timed loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Consumer {
+    /// Every sample fed to [`Metrics`] (max, min, sums of squares and fourth powers of all outputs):
+    /// what `ride simulate` does without `--out`.
+    Metrics,
+    /// Only the head's and the last DOF's accelerations summed: the kernel's own cost.
+    Minimal,
+}
+
 /// Best and median time of repeated simulations.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepTiming {
@@ -30,13 +40,13 @@ pub struct StepTiming {
 }
 
 /// Times `repeats` simulations of `duration_s` at `fs_hz` with `hold`: a precomputed road (a sum of
-/// two sines, so that the road's cost is not measured), every sample fed to [`Metrics`] (max, min,
-/// sums of squares and fourth powers of all outputs), nothing stored.
+/// two sines, so that the road's cost is not measured), consumed by `consumer`, nothing stored.
 pub fn time_steps(
     model: &Model,
     fs_hz: f64,
     duration_s: f64,
     hold: Hold,
+    consumer: Consumer,
     repeats: usize,
 ) -> Result<StepTiming, TimeError> {
     let mut discretise = f64::INFINITY;
@@ -59,10 +69,21 @@ pub fn time_steps(
     let mut times: Vec<f64> = (0..repeats.max(1))
         .map(|_| {
             let mut metrics = Metrics::new(dofs, 0);
+            let mut sum = 0.0;
             let t = Instant::now();
-            plan.simulate(road.iter().copied(), |s| metrics.observe(&s));
+            match consumer {
+                Consumer::Metrics => {
+                    plan.simulate(road.iter().copied(), |s| metrics.observe(&s));
+                }
+                Consumer::Minimal => {
+                    plan.simulate(road.iter().copied(), |s| {
+                        let a = s.acceleration_m_s2;
+                        sum += a[0] * a[0] + a[a.len() - 1];
+                    });
+                }
+            }
             let elapsed = t.elapsed().as_secs_f64();
-            black_box(&metrics);
+            black_box((&metrics, sum));
             elapsed
         })
         .collect();

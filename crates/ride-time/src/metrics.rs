@@ -53,7 +53,7 @@ impl Metrics {
     }
 
     /// Adds one sample.
-    #[inline]
+    #[inline(always)]
     pub fn observe(&mut self, s: &Sample<'_>) {
         if s.index < self.start {
             return;
