@@ -26,12 +26,12 @@
 //! ## Principal types
 //! - [`expm`]: `e^A` by scaling and squaring with Padé 13 (Higham 2005).
 //! - [`Discretised`]: plan once (`Φ, Γ₀, Γ₁`), then [`Discretised::simulate`] over any road iterator
-//!   with a sink closure; an hour at 200 Hz of the 8-DOF chain takes ≈ 20 ms.
+//!   with a sink closure; an hour at 200 Hz of the 8-DOF chain takes 20–30 ms (`benches/step.rs`).
 //! - [`Excitation`] with [`Trapezoid`], [`HalfSine`], [`Sine`], [`RandomRoad`] ([`RoadSpec`]) and
 //!   [`Profile`].
 //! - [`Metrics`] → [`Summary`] (max, min, RMS, VDV, crest factor, SEAT, STHT over a window) and
-//!   [`welch`] / [`Welch`] → [`Psd`].
-//! - [`bench`]: ns per time step, for `ride bench`.
+//!   [`welch()`] / [`Welch`] → [`Psd`].
+//! - [`mod@bench`]: ns per time step, for `ride bench`.
 //!
 //! ```
 //! use ride_time::{Discretised, Excitation, Hold, Metrics, Passage, Trapezoid};
