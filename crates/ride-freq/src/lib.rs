@@ -26,6 +26,7 @@
 //!   pole–residue form when the road velocity is white (waviness 2).
 #![deny(missing_docs)]
 
+pub mod closed;
 pub mod direct;
 pub mod exact;
 mod linalg;
@@ -71,6 +72,17 @@ pub enum FreqError {
         /// The road's waviness.
         waviness: f64,
     },
+    /// The fast closed form needs a chain with the road at its last DOF.
+    NotChain,
+    /// A parameter vector of the wrong length.
+    ParameterCount {
+        /// Number of model parameters.
+        expected: usize,
+        /// Length given.
+        got: usize,
+    },
+    /// A parameter value outside its range (the message names it).
+    Parameter(String),
     /// The full-band integral diverges (e.g. a road damper makes acceleration ∝ road velocity at
     /// high frequency).
     Divergent {
@@ -102,6 +114,15 @@ impl fmt::Display for FreqError {
                 f,
                 "the closed form needs waviness 2 (white road velocity), got {waviness}"
             ),
+            FreqError::NotChain => write!(
+                f,
+                "the polynomial closed form needs a chain (springs and dampers only between neighbouring DOFs) with the road at the last DOF"
+            ),
+            FreqError::ParameterCount { expected, got } => write!(
+                f,
+                "parameter vector has {got} values; the model has {expected} parameters"
+            ),
+            FreqError::Parameter(m) => write!(f, "{m}"),
             FreqError::Divergent { dof } => write!(
                 f,
                 "the full-band RMS of DOF {dof} diverges: give a finite band"

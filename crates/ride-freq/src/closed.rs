@@ -1,0 +1,519 @@
+//! Exact full-band metrics of a chain for white road velocity (ISO 8608 waviness 2), and their
+//! analytic parameter gradients: the fast path of studies.
+//!
+//! For a chain with the road at its last DOF, Cramer's rule on the tridiagonal dynamic stiffness
+//! gives every transfer function as a ratio of polynomials:
+//! `x_i/y = Q_i(s) P_{i−1}(s) f(s) / P_{n−1}(s)`, where `P_k = z_kk P_{k−1} − l_{k−1}² P_{k−2}` are the
+//! leading principal minors of `Z(s) = M s² + C s + K` (`P_{−1} = 1`), `l_k = c_k s + k_k` the link
+//! polynomials, `Q_i = Π_{j≥i} l_j` and `f = k_u + c_u s` the road coupling. With white road velocity
+//! the acceleration of DOF `i` is `T_i = s x_i/y` times the velocity, optionally times a weighting
+//! `W(s)`. For a stable `D(s)` of even degree `n` and `deg N < n`,
+//!
+//! `∫_{−∞}^{∞} |N(jω)/D(jω)|² dω = −(π/d_0) Σ_j e_{n−1−j} u_j`,  `H u = e_0`,
+//!
+//! (Gradshteyn–Ryzhik 3.112 in real form) with `H_{rc} = d_{2c+1−r}` the Hurwitz matrix of `D`
+//! (`d_k` the coefficient of `s^{n−k}`) and `e_m` the coefficient of `s^{2m}` in `N(s)N(−s)`. One
+//! Hurwitz solve serves every DOF. RMS² = `L/(4π)·∫`, `L` the one-sided road-velocity PSD.
+//!
+//! Gradients are forward-mode: the same arithmetic on dual numbers `v + ε·dv/dp`, one pass per
+//! parameter, so they are exact to rounding (no step size).
+use std::f64::consts::PI;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
+use ride_model::{ElementKind, Model, Node, ParameterKind};
+
+use crate::FreqError;
+
+/// Arithmetic the evaluator runs on: `f64` for values, [`Dual`] for derivatives.
+pub trait Scalar:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// A constant.
+    fn constant(x: f64) -> Self;
+    /// The value part.
+    fn value(self) -> f64;
+    /// The derivative part (0 for plain numbers).
+    fn derivative(self) -> f64;
+    /// A value with an infinite derivative (a metric whose derivative diverges).
+    fn with_infinite_derivative(self) -> Self;
+}
+
+impl Scalar for f64 {
+    #[inline]
+    fn constant(x: f64) -> Self {
+        x
+    }
+    #[inline]
+    fn value(self) -> f64 {
+        self
+    }
+    #[inline]
+    fn derivative(self) -> f64 {
+        0.0
+    }
+    fn with_infinite_derivative(self) -> Self {
+        self
+    }
+}
+
+/// A dual number `v + ε d` with `ε² = 0`: forward-mode differentiation.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Dual {
+    /// Value.
+    pub v: f64,
+    /// Derivative.
+    pub d: f64,
+}
+
+impl Add for Dual {
+    type Output = Dual;
+    #[inline]
+    fn add(self, o: Dual) -> Dual {
+        Dual {
+            v: self.v + o.v,
+            d: self.d + o.d,
+        }
+    }
+}
+impl Sub for Dual {
+    type Output = Dual;
+    #[inline]
+    fn sub(self, o: Dual) -> Dual {
+        Dual {
+            v: self.v - o.v,
+            d: self.d - o.d,
+        }
+    }
+}
+impl Mul for Dual {
+    type Output = Dual;
+    #[inline]
+    fn mul(self, o: Dual) -> Dual {
+        Dual {
+            v: self.v * o.v,
+            d: self.d * o.v + self.v * o.d,
+        }
+    }
+}
+impl Div for Dual {
+    type Output = Dual;
+    #[inline]
+    fn div(self, o: Dual) -> Dual {
+        let q = self.v / o.v;
+        Dual {
+            v: q,
+            d: (self.d - q * o.d) / o.v,
+        }
+    }
+}
+impl Neg for Dual {
+    type Output = Dual;
+    #[inline]
+    fn neg(self) -> Dual {
+        Dual {
+            v: -self.v,
+            d: -self.d,
+        }
+    }
+}
+impl Scalar for Dual {
+    #[inline]
+    fn constant(x: f64) -> Self {
+        Dual { v: x, d: 0.0 }
+    }
+    #[inline]
+    fn value(self) -> f64 {
+        self.v
+    }
+    #[inline]
+    fn derivative(self) -> f64 {
+        self.d
+    }
+    fn with_infinite_derivative(self) -> Self {
+        Dual {
+            v: self.v,
+            d: f64::INFINITY,
+        }
+    }
+}
+
+/// Where one parameter lands in the chain's polynomial coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Slot {
+    /// `K_ii` (`z_ii`'s constant term).
+    K(usize),
+    /// `C_ii`.
+    C(usize),
+    /// `m_i`.
+    M(usize),
+    /// Link `i`'s stiffness (i–i+1).
+    LinkK(usize),
+    /// Link `i`'s damping.
+    LinkC(usize),
+    /// Road stiffness at the last DOF.
+    RoadK,
+    /// Road damping at the last DOF.
+    RoadC,
+}
+
+/// All metrics of one evaluation. A DOF whose full-band RMS diverges (an unweighted DOF with a
+/// damper to the road) has `f64::INFINITY`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactMetrics {
+    /// RMS acceleration per DOF (m/s²), weighted when the evaluator has a weighting.
+    pub rms_m_s2: Vec<f64>,
+    /// SEAT (seat surface / seat base), if the model has both roles.
+    pub seat: Option<f64>,
+    /// STHT (head / seat surface), if the model has both roles.
+    pub stht: Option<f64>,
+}
+
+/// Derivatives of every metric with respect to every parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactGradient {
+    /// The metrics at the point.
+    pub metrics: ExactMetrics,
+    /// `d_rms[p][d]` = ∂RMS_d/∂p_p.
+    pub d_rms: Vec<Vec<f64>>,
+    /// ∂SEAT/∂p per parameter.
+    pub d_seat: Option<Vec<f64>>,
+    /// ∂STHT/∂p per parameter.
+    pub d_stht: Option<Vec<f64>>,
+}
+
+/// Exact full-band evaluator for a chain model, planned once and evaluated for any parameter vector.
+#[derive(Debug, Clone)]
+pub struct ChainEvaluator {
+    n: usize,
+    /// Per parameter: the slots it adds into (with sign +1).
+    slots: Vec<Vec<Slot>>,
+    kinds: Vec<ParameterKind>,
+    nominal: Vec<f64>,
+    weighting: Option<(Vec<f64>, Vec<f64>)>,
+    roles: ride_model::Roles,
+    names: Vec<String>,
+    dof_names: Vec<String>,
+}
+
+impl ChainEvaluator {
+    /// Plans the evaluator. Needs a chain (`K`, `C` tridiagonal in DOF order) whose only road
+    /// coupling is at the last DOF, as the seed paper's model.
+    pub fn new(model: &Model, weighting: Option<WeightingCurve>) -> Result<Self, FreqError> {
+        let n = model.len();
+        let mut slots = vec![Vec::new(); model.parameters().len()];
+        for (i, d) in model.dofs().iter().enumerate() {
+            slots[d.mass].push(Slot::M(i));
+        }
+        for e in model.elements() {
+            let spring = e.kind == ElementKind::Spring;
+            let s = &mut slots[e.parameter];
+            match e.other {
+                Node::Road if e.dof == n - 1 => {
+                    s.push(if spring {
+                        Slot::K(e.dof)
+                    } else {
+                        Slot::C(e.dof)
+                    });
+                    s.push(if spring { Slot::RoadK } else { Slot::RoadC });
+                }
+                Node::Dof(j) if j.abs_diff(e.dof) == 1 => {
+                    let link = e.dof.min(j);
+                    for i in [e.dof, j] {
+                        s.push(if spring { Slot::K(i) } else { Slot::C(i) });
+                    }
+                    s.push(if spring {
+                        Slot::LinkK(link)
+                    } else {
+                        Slot::LinkC(link)
+                    });
+                }
+                _ => return Err(FreqError::NotChain),
+            }
+        }
+        let weighting = weighting.map(|c| Weighting::new(c).polynomials());
+        Ok(ChainEvaluator {
+            n,
+            slots,
+            kinds: model.parameters().iter().map(|p| p.kind).collect(),
+            nominal: model.parameters().iter().map(|p| p.value).collect(),
+            weighting,
+            roles: model.roles(),
+            names: model.parameter_names(),
+            dof_names: model.dof_names().iter().map(|s| s.to_string()).collect(),
+        })
+    }
+
+    /// The model's parameter values (the nominal point).
+    pub fn nominal(&self) -> &[f64] {
+        &self.nominal
+    }
+
+    /// Parameter names, in the order of parameter vectors.
+    pub fn parameter_names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Metrics at parameter vector `p` (model parameter order) for the white-velocity road `road`.
+    pub fn evaluate(&self, p: &[f64], road: &TemporalRoadPsd) -> Result<ExactMetrics, FreqError> {
+        let level = white_level(road)?;
+        self.check(p)?;
+        let x: Vec<f64> = p.to_vec();
+        let ms = self.mean_squares::<f64>(&x, level)?;
+        Ok(self.metrics(&ms))
+    }
+
+    /// Metrics and their derivatives with respect to every parameter at `p`.
+    pub fn gradient(&self, p: &[f64], road: &TemporalRoadPsd) -> Result<ExactGradient, FreqError> {
+        let level = white_level(road)?;
+        self.check(p)?;
+        let ms = self.mean_squares::<f64>(p, level)?;
+        let metrics = self.metrics(&ms);
+        let np = p.len();
+        let mut d_rms = Vec::with_capacity(np);
+        for j in 0..np {
+            let x: Vec<Dual> = p
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| Dual {
+                    v,
+                    d: if i == j { 1.0 } else { 0.0 },
+                })
+                .collect();
+            let dms = self.mean_squares::<Dual>(&x, level)?;
+            // ∂RMS = ∂(ms)/(2 RMS)
+            d_rms.push(
+                dms.iter()
+                    .zip(&metrics.rms_m_s2)
+                    .map(|(m, r)| m.d / (2.0 * r))
+                    .collect::<Vec<f64>>(),
+            );
+        }
+        let ratio_grad = |a: Option<usize>, b: Option<usize>| match (a, b) {
+            (Some(a), Some(b)) => {
+                let (ra, rb) = (metrics.rms_m_s2[a], metrics.rms_m_s2[b]);
+                Some(
+                    d_rms
+                        .iter()
+                        .map(|g| (g[a] * rb - ra * g[b]) / (rb * rb))
+                        .collect(),
+                )
+            }
+            _ => None,
+        };
+        let d_seat = ratio_grad(self.roles.seat_surface, self.roles.seat_base);
+        let d_stht = ratio_grad(self.roles.head, self.roles.seat_surface);
+        Ok(ExactGradient {
+            metrics,
+            d_rms,
+            d_seat,
+            d_stht,
+        })
+    }
+
+    fn check(&self, p: &[f64]) -> Result<(), FreqError> {
+        if p.len() != self.kinds.len() {
+            return Err(FreqError::ParameterCount {
+                expected: self.kinds.len(),
+                got: p.len(),
+            });
+        }
+        for ((k, v), name) in self.kinds.iter().zip(p).zip(&self.names) {
+            k.check(name, *v)
+                .map_err(|e| FreqError::Parameter(e.to_string()))?;
+        }
+        Ok(())
+    }
+
+    fn metrics(&self, ms: &[f64]) -> ExactMetrics {
+        let rms: Vec<f64> = ms.iter().map(|v| v.sqrt()).collect();
+        let ratio = |a: Option<usize>, b: Option<usize>| a.zip(b).map(|(a, b)| rms[a] / rms[b]);
+        ExactMetrics {
+            seat: ratio(self.roles.seat_surface, self.roles.seat_base),
+            stht: ratio(self.roles.head, self.roles.seat_surface),
+            rms_m_s2: rms,
+        }
+    }
+
+    /// Mean square acceleration of every DOF at parameter vector `p`.
+    fn mean_squares<T: Scalar>(&self, p: &[T], level: f64) -> Result<Vec<T>, FreqError> {
+        let n = self.n;
+        let zero = T::constant(0.0);
+        let mut kd = vec![zero; n];
+        let mut cd = vec![zero; n];
+        let mut m = vec![zero; n];
+        let mut lk = vec![zero; n.saturating_sub(1)];
+        let mut lc = vec![zero; n.saturating_sub(1)];
+        let (mut rk, mut rc) = (zero, zero);
+        for (slots, &v) in self.slots.iter().zip(p) {
+            for s in slots {
+                match *s {
+                    Slot::K(i) => kd[i] = kd[i] + v,
+                    Slot::C(i) => cd[i] = cd[i] + v,
+                    Slot::M(i) => m[i] = m[i] + v,
+                    Slot::LinkK(i) => lk[i] = lk[i] + v,
+                    Slot::LinkC(i) => lc[i] = lc[i] + v,
+                    Slot::RoadK => rk = rk + v,
+                    Slot::RoadC => rc = rc + v,
+                }
+            }
+        }
+        // Leading principal minors P_k (ascending coefficients).
+        let mut minors: Vec<Vec<T>> = Vec::with_capacity(n + 1);
+        minors.push(vec![T::constant(1.0)]); // P_{-1}
+        for k in 0..n {
+            let z = [kd[k], cd[k], m[k]];
+            let mut next = poly_mul(&z, &minors[k]);
+            if k > 0 {
+                let l = [lk[k - 1], lc[k - 1]];
+                let l2 = poly_mul(&l, &l);
+                let t = poly_mul(&l2, &minors[k - 1]);
+                for (a, b) in next.iter_mut().zip(&t) {
+                    *a = *a - *b;
+                }
+            }
+            minors.push(next);
+        }
+        let mut den = minors[n].clone();
+        let road = [rk, rc];
+        // Q_i = Π_{j=i}^{n−2} l_j, built from the bottom.
+        let mut q = vec![T::constant(1.0)];
+        let mut nums: Vec<Vec<T>> = vec![Vec::new(); n];
+        for i in (0..n).rev() {
+            if i + 1 < n {
+                q = poly_mul(&[lk[i], lc[i]], &q);
+            }
+            // s · f · Q_i · P_{i−1}
+            let mut num = vec![zero];
+            num.extend(poly_mul(&poly_mul(&road, &q), &minors[i]));
+            nums[i] = num;
+        }
+        if let Some((wn, wd)) = &self.weighting {
+            let wn: Vec<T> = wn.iter().map(|&c| T::constant(c)).collect();
+            let wd: Vec<T> = wd.iter().map(|&c| T::constant(c)).collect();
+            den = poly_mul(&den, &wd);
+            for num in nums.iter_mut() {
+                *num = poly_mul(num, &wn);
+            }
+        }
+        let deg = den.len() - 1;
+        // Descending coefficients d_k of s^(deg−k).
+        let d: Vec<T> = den.iter().rev().copied().collect();
+        let u = hurwitz_first_column(&d)?;
+        let mut out = Vec::with_capacity(n);
+        for (i, num) in nums.iter().enumerate() {
+            // Drop exactly-zero leading coefficients. One whose value is zero but whose derivative is
+            // not (the tire damper c_u at 0 for the unsprung mass) makes the derivative diverge.
+            let mut top = num.len();
+            let mut derivative_diverges = false;
+            while top > 0 && num[top - 1].value() == 0.0 {
+                derivative_diverges |= top > deg && num[top - 1].derivative() != 0.0;
+                top -= 1;
+            }
+            if top > deg {
+                // Not strictly proper (a road damper at this DOF, unweighted): the full-band mean
+                // square is infinite. Reported as +∞ for this DOF only.
+                let _ = &self.dof_names[i];
+                out.push(T::constant(f64::INFINITY));
+                continue;
+            }
+            // e_m: coefficient of s^(2m) in N(s)N(−s).
+            let mut acc = zero;
+            for j in 0..deg {
+                let mm = deg - 1 - j;
+                let mut e = zero;
+                for a in 0..=2 * mm {
+                    let b = 2 * mm - a;
+                    if a < top && b < top {
+                        let t = num[a] * num[b];
+                        e = if b % 2 == 0 { e + t } else { e - t };
+                    }
+                }
+                acc = acc + e * u[j];
+            }
+            let integral = -(T::constant(PI) / d[0]) * acc;
+            let ms = integral * T::constant(level / (4.0 * PI));
+            out.push(if derivative_diverges {
+                ms.with_infinite_derivative()
+            } else {
+                ms
+            });
+        }
+        Ok(out)
+    }
+}
+
+fn white_level(road: &TemporalRoadPsd) -> Result<f64, FreqError> {
+    road.white_velocity_level().ok_or(FreqError::NotWhite {
+        waviness: road.road().waviness(),
+    })
+}
+
+fn poly_mul<T: Scalar>(a: &[T], b: &[T]) -> Vec<T> {
+    let mut out = vec![T::constant(0.0); a.len() + b.len() - 1];
+    for (i, &x) in a.iter().enumerate() {
+        for (j, &y) in b.iter().enumerate() {
+            out[i + j] = out[i + j] + x * y;
+        }
+    }
+    out
+}
+
+/// Solves `H u = e_0` for the Hurwitz matrix `H_{rc} = d_{2c+1−r}` of the descending coefficients `d`
+/// (LU with partial pivoting on the values). Fails if `D` is not stable enough to pivot.
+fn hurwitz_first_column<T: Scalar>(d: &[T]) -> Result<Vec<T>, FreqError> {
+    let n = d.len() - 1;
+    let zero = T::constant(0.0);
+    let mut h = vec![zero; n * n];
+    for r in 0..n {
+        for c in 0..n {
+            let k = 2 * c + 1;
+            if k >= r && k - r <= n {
+                h[r * n + c] = d[k - r];
+            }
+        }
+    }
+    let mut rhs = vec![zero; n];
+    rhs[0] = T::constant(1.0);
+    for k in 0..n {
+        let mut p = k;
+        for i in k + 1..n {
+            if h[i * n + k].value().abs() > h[p * n + k].value().abs() {
+                p = i;
+            }
+        }
+        if h[p * n + k].value() == 0.0 {
+            return Err(FreqError::Defective);
+        }
+        if p != k {
+            for j in 0..n {
+                h.swap(k * n + j, p * n + j);
+            }
+            rhs.swap(k, p);
+        }
+        let piv = h[k * n + k];
+        for i in k + 1..n {
+            let f = h[i * n + k] / piv;
+            if f.value() == 0.0 {
+                continue;
+            }
+            for j in k + 1..n {
+                h[i * n + j] = h[i * n + j] - f * h[k * n + j];
+            }
+            rhs[i] = rhs[i] - f * rhs[k];
+        }
+    }
+    for k in (0..n).rev() {
+        let mut s = rhs[k];
+        for j in k + 1..n {
+            s = s - h[k * n + j] * rhs[j];
+        }
+        rhs[k] = s / h[k * n + k];
+    }
+    Ok(rhs)
+}

@@ -1,0 +1,164 @@
+//! The exact full-band closed forms against each other, quadrature and references; gradients against
+//! central finite differences.
+mod common;
+
+use common::{assert_rel, reference};
+use ride_freq::closed::ChainEvaluator;
+use ride_freq::{spectral, Band, SpectralOptions};
+use ride_iso::{RoadPsd, WeightingCurve};
+use ride_model::presets;
+
+#[test]
+fn polynomial_closed_form_matches_mpmath_full_band() {
+    let (_, rows) = reference("paper8_fullband_rms.csv");
+    let model = presets::paper_8dof();
+    let ev = ChainEvaluator::new(&model, None).unwrap();
+    for row in &rows {
+        let road = RoadPsd::from_gd0(row[0], row[1])
+            .unwrap()
+            .at_speed(row[2])
+            .unwrap();
+        let m = ev.evaluate(ev.nominal(), &road).unwrap();
+        for d in 0..8 {
+            assert_rel(&format!("dof {d}"), m.rms_m_s2[d], row[3 + d], 1e-10);
+        }
+    }
+}
+
+#[test]
+fn polynomial_and_pole_residue_closed_forms_agree_for_perturbed_models() {
+    let model = presets::paper_8dof();
+    let road = RoadPsd::from_gd0(1e-3, 2.0)
+        .unwrap()
+        .at_speed(20.0)
+        .unwrap();
+    let ev = ChainEvaluator::new(&model, None).unwrap();
+    for (k, factor) in [(0, 1.0), (3, 1.3), (9, 0.6), (19, 2.0), (12, 0.8)] {
+        let mut m = model.clone();
+        let name = &model.parameters()[k].name;
+        m.set(name, model.parameters()[k].value * factor).unwrap();
+        let p: Vec<f64> = m.parameters().iter().map(|p| p.value).collect();
+        let a = ev.evaluate(&p, &road).unwrap();
+        let b = spectral(
+            &m,
+            &road,
+            &SpectralOptions {
+                band: Band::Full,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        for d in 0..8 {
+            assert_rel(
+                &format!("{name}×{factor} dof {d}"),
+                a.rms_m_s2[d],
+                b.rms_m_s2[d],
+                1e-10,
+            );
+        }
+        assert_rel("seat", a.seat.unwrap(), b.seat.unwrap(), 1e-10);
+        assert_rel("stht", a.stht.unwrap(), b.stht.unwrap(), 1e-10);
+    }
+}
+
+#[test]
+fn weighted_closed_form_matches_weighted_quadrature() {
+    let model = presets::paper_8dof();
+    let road = RoadPsd::from_class(ride_iso::RoadClass::E, 2.0)
+        .unwrap()
+        .at_speed(80.0 / 3.6)
+        .unwrap();
+    for curve in [WeightingCurve::Wk, WeightingCurve::Wd, WeightingCurve::Wf] {
+        let ev = ChainEvaluator::new(&model, Some(curve)).unwrap();
+        let a = ev.evaluate(ev.nominal(), &road).unwrap();
+        let q = spectral(
+            &model,
+            &road,
+            &SpectralOptions {
+                band: Band::Full,
+                weighting: Some(curve),
+                rel_tol: 1e-10,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        for d in 0..8 {
+            assert_rel(
+                &format!("{curve} dof {d}"),
+                a.rms_m_s2[d],
+                q.rms_m_s2[d],
+                1e-8,
+            );
+        }
+    }
+}
+
+#[test]
+fn gradients_match_central_finite_differences() {
+    let model = presets::paper_8dof();
+    let road = RoadPsd::from_class(ride_iso::RoadClass::C, 2.0)
+        .unwrap()
+        .at_speed(15.0)
+        .unwrap();
+    let mut damped = model.clone();
+    damped.set("c_u", 50.0).unwrap();
+    for (weighting, model) in [
+        (None, &model),
+        (Some(WeightingCurve::Wk), &model),
+        (Some(WeightingCurve::Wk), &damped),
+        (None, &damped),
+    ] {
+        let ev = ChainEvaluator::new(model, weighting).unwrap();
+        let p0 = ev.nominal().to_vec();
+        let g = ev.gradient(&p0, &road).unwrap();
+        for j in 0..p0.len() {
+            let name = &ev.parameter_names()[j];
+            if p0[j] == 0.0 {
+                // c_u at its bound 0: unweighted, the unsprung mass's full-band RMS has an infinite
+                // slope (any tire damping makes its acceleration ∝ road velocity at high frequency).
+                // The finite-difference check of c_u is done at c_u = 50 below.
+                if weighting.is_none() {
+                    assert!(g.d_rms[j][7].is_infinite(), "{name}");
+                }
+                continue;
+            }
+            let h = 1e-4 * p0[j];
+            let (mut up, mut dn) = (p0.clone(), p0.clone());
+            up[j] += h;
+            dn[j] -= h;
+            let (a, b) = (
+                ev.evaluate(&up, &road).unwrap(),
+                ev.evaluate(&dn, &road).unwrap(),
+            );
+            for d in 0..8 {
+                if !g.metrics.rms_m_s2[d].is_finite() {
+                    continue;
+                }
+                let fd = (a.rms_m_s2[d] - b.rms_m_s2[d]) / (2.0 * h);
+                let an = g.d_rms[j][d];
+                // Relative to the metric's elasticity scale, so that near-zero slopes are meaningful.
+                let scale = (g.metrics.rms_m_s2[d] / p0[j]).abs();
+                assert!(
+                    (an - fd).abs() <= 1e-6 * scale.max(an.abs()),
+                    "{name} dof {d}: {an:e} vs FD {fd:e}"
+                );
+            }
+            for (an, num) in [
+                (
+                    g.d_seat.as_ref().unwrap()[j],
+                    (a.seat.unwrap() - b.seat.unwrap()) / (2.0 * h),
+                ),
+                (
+                    g.d_stht.as_ref().unwrap()[j],
+                    (a.stht.unwrap() - b.stht.unwrap()) / (2.0 * h),
+                ),
+            ] {
+                let scale = 1.0 / p0[j].abs();
+                assert!(
+                    (an - num).abs() <= 1e-6 * scale.max(an.abs()),
+                    "{name} ratio: {an:e} vs {num:e}"
+                );
+            }
+        }
+    }
+}
