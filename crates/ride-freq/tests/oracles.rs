@@ -466,7 +466,7 @@ fn parseval_the_psd_integrates_to_the_mean_square() {
     let n = 20000;
     let (u1, u2) = (1f64.ln(), 30f64.ln());
     let h = (u2 - u1) / n as f64;
-    let mut acc = vec![0.0; 8];
+    let mut acc = [0.0; 8];
     let mut psd = vec![0.0; 8];
     for i in 0..=n {
         let u = u1 + h * i as f64;
