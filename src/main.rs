@@ -32,6 +32,9 @@ enum Command {
     /// Time-domain RMS on a synthesised ISO 8608 road against the spectral RMS, per DOF
     #[command(allow_negative_numbers = true)]
     Crosscheck(cmd::crosscheck::CrosscheckArgs),
+    /// Analytic derivatives and elasticities of every spectral metric w.r.t. every parameter
+    #[command(allow_negative_numbers = true)]
+    Gradient(cmd::gradient::GradientArgs),
     /// An ISO 2631-1 frequency weighting curve as CSV (frequency_hz,magnitude,phase_deg)
     #[command(allow_negative_numbers = true)]
     Weighting(cmd::weighting::WeightingArgs),
@@ -48,6 +51,7 @@ fn main() -> ExitCode {
         Command::Spectral(a) => cmd::spectral::run(&a),
         Command::Bench(a) => cmd::bench::run(&a),
         Command::Weighting(a) => cmd::weighting::run(&a),
+        Command::Gradient(a) => cmd::gradient::run(&a),
         Command::Simulate(a) => cmd::simulate::run(&a),
         Command::Crosscheck(a) => cmd::crosscheck::run(&a),
     };

@@ -152,10 +152,32 @@ pub fn run(args: &BenchArgs) -> CliResult {
     });
     println!(
         "{:<44} {:>10.2} {:>10.2} µs/eval",
-        "spectral full band, closed form",
+        "spectral full band, pole-residue closed form",
         b * 1e6,
         m * 1e6
     );
+    if let Ok(ev) = ride_freq::closed::ChainEvaluator::new(&model, None) {
+        let p = ev.nominal().to_vec();
+        let (b, m) = time(repeats.max(200), || {
+            black_box(ev.evaluate(black_box(&p), &road).ok());
+        });
+        println!(
+            "{:<44} {:>10.2} {:>10.2} µs/eval",
+            "exact full band, chain polynomials + Hurwitz",
+            b * 1e6,
+            m * 1e6
+        );
+        let (b, m) = time(repeats.max(20), || {
+            black_box(ev.gradient(black_box(&p), &road).ok());
+        });
+        println!(
+            "{:<44} {:>10.2} {:>10.2} µs/gradient ({} parameters)",
+            "exact full-band gradient, forward mode",
+            b * 1e6,
+            m * 1e6,
+            p.len()
+        );
+    }
     let (b, m) = time(repeats.max(50), || {
         let mut p = SpectralPlan::new(black_box(&model)).expect("valid model");
         black_box(

@@ -2,6 +2,7 @@
 pub mod bench;
 pub mod crosscheck;
 pub mod frf;
+pub mod gradient;
 pub mod modes;
 pub mod simulate;
 pub mod spectral;

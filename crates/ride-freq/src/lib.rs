@@ -29,6 +29,7 @@
 pub mod closed;
 pub mod direct;
 pub mod exact;
+pub mod gradient;
 mod linalg;
 pub mod modal;
 pub mod response;

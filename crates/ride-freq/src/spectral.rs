@@ -9,13 +9,15 @@
 //! With an ISO 2631-1 weighting ([`SpectralOptions::weighting`]) the PSD is multiplied by `|W(j2πf)|²`
 //! and the weighting's corner frequencies join the breakpoints.
 //!
-//! `Band::Full` means `(0, ∞)`: unweighted with waviness 2 it is computed in closed form ([`crate::exact`]);
+//! `Band::Full` means `(0, ∞)`: with waviness 2 it is computed in closed form, unweighted by the
+//! pole–residue sum ([`crate::exact`]) and weighted, for a chain, by [`crate::closed`];
 //! otherwise by quadrature over `[f_lo, f_hi]` = `[10⁻³, 10⁴] ×` the modal frequency range, plus the
 //! low-frequency tail in closed form (`H → 1`) and the high-frequency tail of the fitted power law.
 use num_complex::Complex64 as C64;
 use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
 use ride_model::{Model, Roles};
 
+use crate::closed::ChainEvaluator;
 use crate::{exact, DirectScratch, DirectSolver, FreqError, ModalForm};
 
 /// A frequency band.
@@ -95,7 +97,7 @@ pub struct SpectralResult {
 }
 
 // Gauss–Kronrod 7/15 nodes and weights (QUADPACK qk15), abscissae on [−1, 1] as ± pairs.
-const XGK: [f64; 8] = [
+pub(crate) const XGK: [f64; 8] = [
     0.991_455_371_120_812_6,
     0.949_107_912_342_758_5,
     0.864_864_423_359_769_1,
@@ -105,7 +107,7 @@ const XGK: [f64; 8] = [
     0.207_784_955_007_898_5,
     0.0,
 ];
-const WGK: [f64; 8] = [
+pub(crate) const WGK: [f64; 8] = [
     0.022_935_322_010_529_22,
     0.063_092_092_629_978_55,
     0.104_790_010_322_250_2,
@@ -141,6 +143,8 @@ pub struct SpectralPlan {
     // Interval pool: a, b, then n values and n errors each.
     segs: Vec<f64>,
     tmp: Vec<f64>,
+    /// The model, when the polynomial closed form applies to it (a chain with the road at its end).
+    chain_closed: Option<Model>,
 }
 
 impl SpectralPlan {
@@ -176,7 +180,18 @@ impl SpectralPlan {
             nodes_h: vec![C64::new(0.0, 0.0); 15 * n],
             segs: Vec::new(),
             tmp: vec![0.0; 2 * n],
+            chain_closed: ChainEvaluator::new(model, None).ok().map(|_| model.clone()),
         })
+    }
+
+    /// The intervals `(ln f_a, ln f_b)` of the last quadrature, in pool order (for integrating other
+    /// quantities, e.g. derivatives, on the partition the values converged on).
+    pub fn last_partition(&self) -> Vec<(f64, f64)> {
+        let stride = 2 + 2 * self.n;
+        self.segs
+            .chunks_exact(stride)
+            .map(|s| (s[0], s[1]))
+            .collect()
     }
 
     /// The modal form the plan was built on.
@@ -207,6 +222,16 @@ impl SpectralPlan {
             Band::Full if road.white_velocity_level().is_some() && weighting.is_none() => {
                 let names: Vec<&str> = self.dof_names.iter().map(String::as_str).collect();
                 let ms = exact::mean_square_white_velocity(&self.modal, road, Band::Full, &names)?;
+                self.finish(&ms, vec![0.0; self.n], Integration::ClosedForm, 0, 0, true)
+            }
+            Band::Full if road.white_velocity_level().is_some() && self.chain_closed.is_some() => {
+                // Weighted, white road velocity, a chain: the exact polynomial closed form.
+                let ev = ChainEvaluator::new(
+                    self.chain_closed.as_ref().expect("checked"),
+                    options.weighting,
+                )?;
+                let m = ev.evaluate(ev.nominal(), road)?;
+                let ms: Vec<f64> = m.rms_m_s2.iter().map(|r| r * r).collect();
                 self.finish(&ms, vec![0.0; self.n], Integration::ClosedForm, 0, 0, true)
             }
             Band::Full => self.full_band_quadrature(road, options, weighting.as_ref())?,

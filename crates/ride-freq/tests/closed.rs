@@ -71,17 +71,18 @@ fn weighted_closed_form_matches_weighted_quadrature() {
     for curve in [WeightingCurve::Wk, WeightingCurve::Wd, WeightingCurve::Wf] {
         let ev = ChainEvaluator::new(&model, Some(curve)).unwrap();
         let a = ev.evaluate(ev.nominal(), &road).unwrap();
-        let q = spectral(
-            &model,
-            &road,
-            &SpectralOptions {
-                band: Band::Full,
-                weighting: Some(curve),
-                rel_tol: 1e-10,
-                ..Default::default()
-            },
-        )
-        .unwrap();
+        // Quadrature over 1e-3..1e4 Hz: the weighting's band limits make both tails < 1e-12 relative.
+        let band = Band::Hz {
+            f1_hz: 1e-3,
+            f2_hz: 1e4,
+        };
+        let options = SpectralOptions {
+            band,
+            weighting: Some(curve),
+            rel_tol: 1e-11,
+            ..Default::default()
+        };
+        let q = spectral(&model, &road, &options).unwrap();
         for d in 0..8 {
             assert_rel(
                 &format!("{curve} dof {d}"),
@@ -90,6 +91,15 @@ fn weighted_closed_form_matches_weighted_quadrature() {
                 1e-8,
             );
         }
+        // `Band::Full` routes weighted white-velocity requests on a chain to this closed form.
+        let full = SpectralOptions {
+            band: Band::Full,
+            weighting: Some(curve),
+            ..Default::default()
+        };
+        let f = spectral(&model, &road, &full).unwrap();
+        assert_eq!(f.integration, ride_freq::Integration::ClosedForm);
+        assert_eq!(f.rms_m_s2, a.rms_m_s2);
     }
 }
 
@@ -157,6 +167,54 @@ fn gradients_match_central_finite_differences() {
                 assert!(
                     (an - num).abs() <= 1e-6 * scale.max(an.abs()),
                     "{name} ratio: {an:e} vs {num:e}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn band_gradients_match_central_finite_differences() {
+    use ride_freq::gradient::band_gradient;
+    let model = presets::paper_8dof();
+    let road = RoadPsd::from_gd0(4096e-6, 2.5)
+        .unwrap()
+        .at_speed(80.0 / 3.6)
+        .unwrap();
+    for weighting in [None, Some(WeightingCurve::Wk)] {
+        let options = SpectralOptions {
+            band: Band::Hz {
+                f1_hz: 0.5,
+                f2_hz: 80.0,
+            },
+            weighting,
+            rel_tol: 1e-11,
+            ..Default::default()
+        };
+        let g = band_gradient(&model, &road, &options).unwrap();
+        for (j, p) in model.parameters().iter().enumerate() {
+            let h = if p.value == 0.0 { 1e-3 } else { 1e-4 * p.value };
+            let at = |x: f64| {
+                let mut m = model.clone();
+                m.set(&p.name, x).unwrap();
+                spectral(&m, &road, &options).unwrap()
+            };
+            let (a, b) = if p.value == 0.0 {
+                (at(h), at(0.0))
+            } else {
+                (at(p.value + h), at(p.value - h))
+            };
+            let step = if p.value == 0.0 { h } else { 2.0 * h };
+            for d in 0..8 {
+                let fd = (a.rms_m_s2[d] - b.rms_m_s2[d]) / step;
+                let an = g.d_rms[j][d];
+                let scale = g.result.rms_m_s2[d] / p.value.max(1.0);
+                // One-sided for c_u at 0: first-order, so looser there.
+                let tol = if p.value == 0.0 { 1e-3 } else { 1e-6 };
+                assert!(
+                    (an - fd).abs() <= tol * scale.max(an.abs()),
+                    "{} dof {d}: {an:e} vs FD {fd:e}",
+                    p.name
                 );
             }
         }
