@@ -177,6 +177,35 @@ pub fn run(args: &BenchArgs) -> CliResult {
             m * 1e6,
             p.len()
         );
+        // Throughput over many parameter sets (±20 % around nominal, fixed pattern), all threads.
+        let sets_n = if args.quick { 10_000 } else { 100_000 };
+        let mut state = 12345u64;
+        let mut sets = Vec::with_capacity(sets_n * p.len());
+        for _ in 0..sets_n {
+            for &v in &p {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                sets.push(v * (0.8 + 0.4 * u));
+            }
+        }
+        for threads in [1, rayon::current_num_threads()] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("thread pool");
+            let (b, m) = time(3, || {
+                black_box(pool.install(|| ev.evaluate_many(black_box(&sets), &road)));
+            });
+            println!(
+                "{:<44} {:>10.0} {:>10.0} sets/s ({sets_n} sets, {threads} thread{})",
+                "exact evaluations, batch",
+                sets_n as f64 / b,
+                sets_n as f64 / m,
+                if threads == 1 { "" } else { "s" }
+            );
+        }
     }
     let (b, m) = time(repeats.max(50), || {
         let mut p = SpectralPlan::new(black_box(&model)).expect("valid model");

@@ -198,7 +198,6 @@ pub struct ChainEvaluator {
     weighting: Option<(Vec<f64>, Vec<f64>)>,
     roles: ride_model::Roles,
     names: Vec<String>,
-    dof_names: Vec<String>,
 }
 
 impl ChainEvaluator {
@@ -245,7 +244,6 @@ impl ChainEvaluator {
             weighting,
             roles: model.roles(),
             names: model.parameter_names(),
-            dof_names: model.dof_names().iter().map(|s| s.to_string()).collect(),
         })
     }
 
@@ -266,6 +264,31 @@ impl ChainEvaluator {
         let x: Vec<f64> = p.to_vec();
         let ms = self.mean_squares::<f64>(&x, level)?;
         Ok(self.metrics(&ms))
+    }
+
+    /// Metrics for many parameter sets (`sets` holds one parameter vector after another), in
+    /// parallel over the sets with rayon. The result for each set does not depend on the number of
+    /// threads.
+    pub fn evaluate_many(
+        &self,
+        sets: &[f64],
+        road: &TemporalRoadPsd,
+    ) -> Vec<Result<ExactMetrics, FreqError>> {
+        use rayon::prelude::*;
+        let np = self.kinds.len().max(1);
+        sets.par_chunks(np)
+            .map_init(
+                || (self.scratch::<f64>(), vec![0.0; self.n]),
+                |(s, rms), p| {
+                    let (seat, stht) = self.evaluate_with(p, road, s, rms)?;
+                    Ok(ExactMetrics {
+                        rms_m_s2: rms.clone(),
+                        seat,
+                        stht,
+                    })
+                },
+            )
+            .collect()
     }
 
     /// Metrics and their derivatives with respect to every parameter at `p`.
@@ -340,73 +363,152 @@ impl ChainEvaluator {
         }
     }
 
-    /// Mean square acceleration of every DOF at parameter vector `p`.
+    /// Allocates the scratch of [`ChainEvaluator::evaluate_with`] (and of the dual passes).
+    pub fn scratch<T: Scalar>(&self) -> ChainScratch<T> {
+        let n = self.n;
+        let wdeg = self.weighting.as_ref().map_or(0, |(_, d)| d.len() - 1);
+        let cap = 2 * n + 2 + wdeg;
+        let buf = || Vec::with_capacity(cap);
+        ChainScratch {
+            kd: Vec::with_capacity(n),
+            cd: Vec::with_capacity(n),
+            m: Vec::with_capacity(n),
+            lk: Vec::with_capacity(n),
+            lc: Vec::with_capacity(n),
+            minors: (0..=n).map(|_| buf()).collect(),
+            nums: (0..n).map(|_| buf()).collect(),
+            q: buf(),
+            t1: buf(),
+            t2: buf(),
+            den: buf(),
+            d: buf(),
+            h: Vec::with_capacity(cap * cap),
+            u: buf(),
+            out: Vec::with_capacity(n),
+        }
+    }
+
+    /// [`ChainEvaluator::evaluate`] without allocation: the RMS values go to `rms` (length n) and
+    /// `(seat, stht)` is returned.
+    pub fn evaluate_with(
+        &self,
+        p: &[f64],
+        road: &TemporalRoadPsd,
+        scratch: &mut ChainScratch<f64>,
+        rms: &mut [f64],
+    ) -> Result<(Option<f64>, Option<f64>), FreqError> {
+        let level = white_level(road)?;
+        self.check(p)?;
+        self.mean_squares_into(p, level, scratch)?;
+        for (r, m) in rms.iter_mut().zip(&scratch.out) {
+            *r = m.sqrt();
+        }
+        let ratio = |a: Option<usize>, b: Option<usize>| a.zip(b).map(|(a, b)| rms[a] / rms[b]);
+        Ok((
+            ratio(self.roles.seat_surface, self.roles.seat_base),
+            ratio(self.roles.head, self.roles.seat_surface),
+        ))
+    }
+
+    /// Mean square acceleration of every DOF at parameter vector `p` (allocating form).
     fn mean_squares<T: Scalar>(&self, p: &[T], level: f64) -> Result<Vec<T>, FreqError> {
+        let mut s = self.scratch::<T>();
+        self.mean_squares_into(p, level, &mut s)?;
+        Ok(s.out)
+    }
+
+    /// Mean squares into `s.out`; every buffer lives in `s`, so a reused scratch allocates nothing.
+    fn mean_squares_into<T: Scalar>(
+        &self,
+        p: &[T],
+        level: f64,
+        s: &mut ChainScratch<T>,
+    ) -> Result<(), FreqError> {
         let n = self.n;
         let zero = T::constant(0.0);
-        let mut kd = vec![zero; n];
-        let mut cd = vec![zero; n];
-        let mut m = vec![zero; n];
-        let mut lk = vec![zero; n.saturating_sub(1)];
-        let mut lc = vec![zero; n.saturating_sub(1)];
+        let one = T::constant(1.0);
+        for v in [&mut s.kd, &mut s.cd, &mut s.m] {
+            v.clear();
+            v.resize(n, zero);
+        }
+        for v in [&mut s.lk, &mut s.lc] {
+            v.clear();
+            v.resize(n.saturating_sub(1), zero);
+        }
         let (mut rk, mut rc) = (zero, zero);
         for (slots, &v) in self.slots.iter().zip(p) {
-            for s in slots {
-                match *s {
-                    Slot::K(i) => kd[i] = kd[i] + v,
-                    Slot::C(i) => cd[i] = cd[i] + v,
-                    Slot::M(i) => m[i] = m[i] + v,
-                    Slot::LinkK(i) => lk[i] = lk[i] + v,
-                    Slot::LinkC(i) => lc[i] = lc[i] + v,
+            for slot in slots {
+                match *slot {
+                    Slot::K(i) => s.kd[i] = s.kd[i] + v,
+                    Slot::C(i) => s.cd[i] = s.cd[i] + v,
+                    Slot::M(i) => s.m[i] = s.m[i] + v,
+                    Slot::LinkK(i) => s.lk[i] = s.lk[i] + v,
+                    Slot::LinkC(i) => s.lc[i] = s.lc[i] + v,
                     Slot::RoadK => rk = rk + v,
                     Slot::RoadC => rc = rc + v,
                 }
             }
         }
-        // Leading principal minors P_k (ascending coefficients).
-        let mut minors: Vec<Vec<T>> = Vec::with_capacity(n + 1);
-        minors.push(vec![T::constant(1.0)]); // P_{-1}
+        // Leading principal minors P_k (ascending coefficients); minors[k + 1] = P_k.
+        s.minors[0].clear();
+        s.minors[0].push(one);
         for k in 0..n {
-            let z = [kd[k], cd[k], m[k]];
-            let mut next = poly_mul(&z, &minors[k]);
+            let z = [s.kd[k], s.cd[k], s.m[k]];
+            poly_mul_into(&z, &s.minors[k], &mut s.t1);
             if k > 0 {
-                let l = [lk[k - 1], lc[k - 1]];
-                let l2 = poly_mul(&l, &l);
-                let t = poly_mul(&l2, &minors[k - 1]);
-                for (a, b) in next.iter_mut().zip(&t) {
+                let l = [s.lk[k - 1], s.lc[k - 1]];
+                poly_mul_into(&l, &l, &mut s.q);
+                poly_mul_into(&s.q, &s.minors[k - 1], &mut s.t2);
+                for (a, b) in s.t1.iter_mut().zip(&s.t2) {
                     *a = *a - *b;
                 }
             }
-            minors.push(next);
+            let (head, tail) = s.minors.split_at_mut(k + 1);
+            let _ = head;
+            tail[0].clear();
+            tail[0].extend_from_slice(&s.t1);
         }
-        let mut den = minors[n].clone();
+        s.den.clear();
+        s.den.extend_from_slice(&s.minors[n]);
         let road = [rk, rc];
-        // Q_i = Π_{j=i}^{n−2} l_j, built from the bottom.
-        let mut q = vec![T::constant(1.0)];
-        let mut nums: Vec<Vec<T>> = vec![Vec::new(); n];
+        // Q_i = Π_{j=i}^{n−2} l_j, built from the bottom; N_i = s · f · Q_i · P_{i−1}.
+        s.q.clear();
+        s.q.push(one);
         for i in (0..n).rev() {
             if i + 1 < n {
-                q = poly_mul(&[lk[i], lc[i]], &q);
+                poly_mul_into(&[s.lk[i], s.lc[i]], &s.q, &mut s.t1);
+                s.q.clear();
+                s.q.extend_from_slice(&s.t1);
             }
-            // s · f · Q_i · P_{i−1}
-            let mut num = vec![zero];
-            num.extend(poly_mul(&poly_mul(&road, &q), &minors[i]));
-            nums[i] = num;
+            poly_mul_into(&road, &s.q, &mut s.t1);
+            poly_mul_into(&s.t1, &s.minors[i], &mut s.t2);
+            let num = &mut s.nums[i];
+            num.clear();
+            num.push(zero);
+            num.extend_from_slice(&s.t2);
         }
         if let Some((wn, wd)) = &self.weighting {
-            let wn: Vec<T> = wn.iter().map(|&c| T::constant(c)).collect();
-            let wd: Vec<T> = wd.iter().map(|&c| T::constant(c)).collect();
-            den = poly_mul(&den, &wd);
-            for num in nums.iter_mut() {
-                *num = poly_mul(num, &wn);
+            s.t1.clear();
+            s.t1.extend(wd.iter().map(|&c| T::constant(c)));
+            poly_mul_into(&s.den, &s.t1, &mut s.t2);
+            s.den.clear();
+            s.den.extend_from_slice(&s.t2);
+            s.t1.clear();
+            s.t1.extend(wn.iter().map(|&c| T::constant(c)));
+            for i in 0..n {
+                poly_mul_into(&s.nums[i], &s.t1, &mut s.t2);
+                s.nums[i].clear();
+                s.nums[i].extend_from_slice(&s.t2);
             }
         }
-        let deg = den.len() - 1;
+        let deg = s.den.len() - 1;
         // Descending coefficients d_k of s^(deg−k).
-        let d: Vec<T> = den.iter().rev().copied().collect();
-        let u = hurwitz_first_column(&d)?;
-        let mut out = Vec::with_capacity(n);
-        for (i, num) in nums.iter().enumerate() {
+        s.d.clear();
+        s.d.extend(s.den.iter().rev().copied());
+        hurwitz_first_column(&s.d, &mut s.h, &mut s.u)?;
+        s.out.clear();
+        for i in 0..n {
+            let num = &s.nums[i];
             // Drop exactly-zero leading coefficients. One whose value is zero but whose derivative is
             // not (the tire damper c_u at 0 for the unsprung mass) makes the derivative diverge.
             let mut top = num.len();
@@ -418,34 +520,55 @@ impl ChainEvaluator {
             if top > deg {
                 // Not strictly proper (a road damper at this DOF, unweighted): the full-band mean
                 // square is infinite. Reported as +∞ for this DOF only.
-                let _ = &self.dof_names[i];
-                out.push(T::constant(f64::INFINITY));
+                s.out.push(T::constant(f64::INFINITY));
                 continue;
             }
-            // e_m: coefficient of s^(2m) in N(s)N(−s).
+            // e_m: coefficient of s^(2m) in N(s)N(−s), dotted with the Hurwitz solution.
             let mut acc = zero;
             for j in 0..deg {
                 let mm = deg - 1 - j;
-                let mut e = zero;
-                for a in 0..=2 * mm {
-                    let b = 2 * mm - a;
-                    if a < top && b < top {
-                        let t = num[a] * num[b];
-                        e = if b % 2 == 0 { e + t } else { e - t };
-                    }
+                if 2 * mm > 2 * (top - 1) {
+                    continue;
                 }
-                acc = acc + e * u[j];
+                let mut e = zero;
+                let lo = (2 * mm).saturating_sub(top - 1);
+                for a in lo..=(2 * mm).min(top - 1) {
+                    let b = 2 * mm - a;
+                    let t = num[a] * num[b];
+                    e = if b % 2 == 0 { e + t } else { e - t };
+                }
+                acc = acc + e * s.u[j];
             }
-            let integral = -(T::constant(PI) / d[0]) * acc;
+            let integral = -(T::constant(PI) / s.d[0]) * acc;
             let ms = integral * T::constant(level / (4.0 * PI));
-            out.push(if derivative_diverges {
+            s.out.push(if derivative_diverges {
                 ms.with_infinite_derivative()
             } else {
                 ms
             });
         }
-        Ok(out)
+        Ok(())
     }
+}
+
+/// Reusable buffers of [`ChainEvaluator`] (one per thread).
+#[derive(Debug, Clone)]
+pub struct ChainScratch<T> {
+    kd: Vec<T>,
+    cd: Vec<T>,
+    m: Vec<T>,
+    lk: Vec<T>,
+    lc: Vec<T>,
+    minors: Vec<Vec<T>>,
+    nums: Vec<Vec<T>>,
+    q: Vec<T>,
+    t1: Vec<T>,
+    t2: Vec<T>,
+    den: Vec<T>,
+    d: Vec<T>,
+    h: Vec<T>,
+    u: Vec<T>,
+    out: Vec<T>,
 }
 
 fn white_level(road: &TemporalRoadPsd) -> Result<f64, FreqError> {
@@ -454,22 +577,27 @@ fn white_level(road: &TemporalRoadPsd) -> Result<f64, FreqError> {
     })
 }
 
-fn poly_mul<T: Scalar>(a: &[T], b: &[T]) -> Vec<T> {
-    let mut out = vec![T::constant(0.0); a.len() + b.len() - 1];
+fn poly_mul_into<T: Scalar>(a: &[T], b: &[T], out: &mut Vec<T>) {
+    out.clear();
+    out.resize(a.len() + b.len() - 1, T::constant(0.0));
     for (i, &x) in a.iter().enumerate() {
         for (j, &y) in b.iter().enumerate() {
             out[i + j] = out[i + j] + x * y;
         }
     }
-    out
 }
 
 /// Solves `H u = e_0` for the Hurwitz matrix `H_{rc} = d_{2c+1−r}` of the descending coefficients `d`
 /// (LU with partial pivoting on the values). Fails if `D` is not stable enough to pivot.
-fn hurwitz_first_column<T: Scalar>(d: &[T]) -> Result<Vec<T>, FreqError> {
+fn hurwitz_first_column<T: Scalar>(
+    d: &[T],
+    h: &mut Vec<T>,
+    rhs: &mut Vec<T>,
+) -> Result<(), FreqError> {
     let n = d.len() - 1;
     let zero = T::constant(0.0);
-    let mut h = vec![zero; n * n];
+    h.clear();
+    h.resize(n * n, zero);
     for r in 0..n {
         for c in 0..n {
             let k = 2 * c + 1;
@@ -478,7 +606,8 @@ fn hurwitz_first_column<T: Scalar>(d: &[T]) -> Result<Vec<T>, FreqError> {
             }
         }
     }
-    let mut rhs = vec![zero; n];
+    rhs.clear();
+    rhs.resize(n, zero);
     rhs[0] = T::constant(1.0);
     for k in 0..n {
         let mut p = k;
@@ -515,5 +644,5 @@ fn hurwitz_first_column<T: Scalar>(d: &[T]) -> Result<Vec<T>, FreqError> {
         }
         rhs[k] = s / h[k * n + k];
     }
-    Ok(rhs)
+    Ok(())
 }

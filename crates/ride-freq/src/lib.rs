@@ -31,6 +31,7 @@ pub mod direct;
 pub mod exact;
 pub mod gradient;
 mod linalg;
+pub mod lyapunov;
 pub mod modal;
 pub mod response;
 pub mod spectral;

@@ -220,3 +220,109 @@ fn band_gradients_match_central_finite_differences() {
         }
     }
 }
+
+#[test]
+fn lyapunov_polynomial_and_pole_residue_agree() {
+    // Three independent routes to the full-band mean square: a Lyapunov solve of the state space,
+    // the pole–residue double sum, and the chain polynomials with a Hurwitz solve.
+    let model = presets::paper_8dof();
+    let road = RoadPsd::from_class(ride_iso::RoadClass::E, 2.0)
+        .unwrap()
+        .at_speed(80.0 / 3.6)
+        .unwrap();
+    let lyap = ride_freq::lyapunov::mean_squares(&model, &road, None).unwrap();
+    let pr = spectral(
+        &model,
+        &road,
+        &SpectralOptions {
+            band: Band::Full,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let ev = ChainEvaluator::new(&model, None).unwrap();
+    let poly = ev.evaluate(ev.nominal(), &road).unwrap();
+    for d in 0..8 {
+        assert_rel(
+            &format!("lyapunov vs pole-residue dof {d}"),
+            lyap[d].sqrt(),
+            pr.rms_m_s2[d],
+            1e-10,
+        );
+        assert_rel(
+            &format!("lyapunov vs polynomial dof {d}"),
+            lyap[d].sqrt(),
+            poly.rms_m_s2[d],
+            1e-10,
+        );
+    }
+    let wl = ride_freq::lyapunov::mean_squares(&model, &road, Some(WeightingCurve::Wk)).unwrap();
+    let wev = ChainEvaluator::new(&model, Some(WeightingCurve::Wk)).unwrap();
+    let wp = wev.evaluate(wev.nominal(), &road).unwrap();
+    for d in 0..8 {
+        assert_rel(
+            &format!("weighted lyapunov vs polynomial dof {d}"),
+            wl[d].sqrt(),
+            wp.rms_m_s2[d],
+            1e-10,
+        );
+    }
+}
+
+#[test]
+fn sdof_full_band_diverges_unweighted_and_routes_agree_weighted() {
+    // SDOF with its damper to the road: |jωH|² → c²/m² at high frequency, so the unweighted full band
+    // diverges (every route says so); a hand check of a finite case uses the quarter car instead.
+    let text = "name = \"sdof\"\n[[dof]]\nname = \"x\"\nmass_kg = 80.0\n[[spring]]\nname = \"k\"\nbetween = [\"x\", \"road\"]\nstiffness_n_m = 60000.0\n[[damper]]\nname = \"c\"\nbetween = [\"x\", \"road\"]\ndamping_n_s_m = 1500.0\n";
+    let model = ride_model::file::from_toml_str(text).unwrap();
+    let road = RoadPsd::from_gd0(1e-4, 2.0)
+        .unwrap()
+        .at_speed(10.0)
+        .unwrap();
+    let ev = ChainEvaluator::new(&model, None).unwrap();
+    assert!(ev.evaluate(ev.nominal(), &road).unwrap().rms_m_s2[0].is_infinite());
+    assert!(ride_freq::lyapunov::mean_squares(&model, &road, None).unwrap()[0].is_infinite());
+    // Weighted, it is finite, and the two routes agree.
+    let wev = ChainEvaluator::new(&model, Some(WeightingCurve::Wk)).unwrap();
+    let a = wev.evaluate(wev.nominal(), &road).unwrap().rms_m_s2[0];
+    let b = ride_freq::lyapunov::mean_squares(&model, &road, Some(WeightingCurve::Wk)).unwrap()[0]
+        .sqrt();
+    assert_rel("weighted sdof", a, b, 1e-10);
+}
+
+#[test]
+fn parallel_batch_equals_one_at_a_time_whatever_the_thread_count() {
+    let model = presets::paper_8dof();
+    let road = RoadPsd::from_class(ride_iso::RoadClass::D, 2.0)
+        .unwrap()
+        .at_speed(20.0)
+        .unwrap();
+    let ev = ChainEvaluator::new(&model, Some(WeightingCurve::Wk)).unwrap();
+    let np = ev.nominal().len();
+    // ±20 % around the nominal values, a fixed pseudo-random pattern.
+    let mut state = 12345u64;
+    let mut sets = Vec::new();
+    for _ in 0..200 {
+        for &v in ev.nominal() {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            sets.push(v * (0.8 + 0.4 * u));
+        }
+    }
+    let serial: Vec<_> = sets
+        .chunks(np)
+        .map(|p| ev.evaluate(p, &road).unwrap())
+        .collect();
+    for threads in [1, 2, 3] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let par = pool.install(|| ev.evaluate_many(&sets, &road));
+        for (a, b) in par.iter().zip(&serial) {
+            assert_eq!(a.as_ref().unwrap(), b);
+        }
+    }
+}
