@@ -4,10 +4,12 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
+use ride_iso::{comfort_label, comfort_labels, Weighting, WeightingCurve};
 use ride_model::Model;
 use ride_time::{
-    Amplitudes, Discretised, Excitation, HalfSine, Hold, Metrics, Passage, Profile, RandomRoad,
-    RoadSpec, Sine, Summary, Trapezoid,
+    weight_fft, Amplitudes, Excitation, Extension, HalfSine, Hold, Metrics, Passage, Profile,
+    RandomRoad, RoadSpec, Sample, SimulationOptions, Sine, Summary, Trapezoid, WeightedMetrics,
+    WeightedSimulation, WeightedSummary, MTVV_INTEGRATION_TIME_S,
 };
 use serde_json::{json, Map, Value};
 
@@ -64,6 +66,95 @@ impl HoldArg {
             HoldArg::Zoh => Hold::Zoh,
         }
     }
+}
+
+/// How an ISO 2631-1 weighting is applied to the simulated accelerations.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WeightingMethod {
+    /// Exact FOH discretisation of the weighting's state space, stepped with the simulation
+    /// (streaming; oversampled by --oversample auto when fs <= 2 f2)
+    Filter,
+    /// FFT of the recorded series, times W(j2 pi f), inverse FFT (stores the record)
+    Fft,
+}
+
+impl WeightingMethod {
+    pub fn name(self) -> &'static str {
+        match self {
+            WeightingMethod::Filter => "filter",
+            WeightingMethod::Fft => "fft",
+        }
+    }
+}
+
+/// With `--oversample auto` and a filter weighting whose `f2` is at or above Nyquist, the smallest
+/// `K` with `K·fs ≥ AUTO_SIMULATION_RATE_HZ` (4 at 200 Hz); see docs/time-domain.md for the errors.
+pub const AUTO_SIMULATION_RATE_HZ: f64 = 800.0;
+
+/// The resolved weighting options shared by `simulate` and `crosscheck`.
+#[derive(Debug, Clone, Copy)]
+pub struct WeightingChoice {
+    pub curve: Option<WeightingCurve>,
+    pub method: WeightingMethod,
+    pub oversample: usize,
+}
+
+/// Parses `--weighting`, `--weighting-method` and `--oversample auto|K` against `fs`.
+pub fn weighting_choice(
+    weighting: &str,
+    method: Option<WeightingMethod>,
+    oversample: &str,
+    fs: f64,
+) -> CliResult<WeightingChoice> {
+    let curve = crate::cmd::frf::parse_weighting(weighting)?;
+    if curve.is_none() {
+        if let Some(m) = method {
+            return Err(CliError::input(format!(
+                "--weighting-method {}: needs --weighting wb|wc|wd|we|wf|wj|wk (the weighting is none)",
+                m.name()
+            )));
+        }
+    }
+    let method = method.unwrap_or(WeightingMethod::Filter);
+    let max = ride_time::weighting::MAX_OVERSAMPLE;
+    let oversample = if oversample.trim().eq_ignore_ascii_case("auto") {
+        match curve {
+            Some(c) if method == WeightingMethod::Filter && fs <= 2.0 * c.parameters().f2_hz => {
+                ((AUTO_SIMULATION_RATE_HZ / fs).ceil() as usize).clamp(1, max)
+            }
+            _ => 1,
+        }
+    } else {
+        match oversample.trim().parse::<usize>() {
+            Ok(k) if (1..=max).contains(&k) => k,
+            _ => {
+                return Err(CliError::input(format!(
+                    "--oversample {oversample}: must be auto or an integer from 1 to {max}"
+                )))
+            }
+        }
+    };
+    Ok(WeightingChoice {
+        curve,
+        method,
+        oversample,
+    })
+}
+
+/// The ISO 2631-1 Annex C comfort reaction at the seat surface, as JSON (`None` without that role).
+pub fn comfort_json(model: &Model, weighted_rms: &[f64], curve: WeightingCurve) -> Option<Value> {
+    let names = model.dof_names();
+    model.roles().seat_surface.map(|st| {
+        let a = weighted_rms[st];
+        json!({
+            "value_m_s2": a,
+            "dof": names[st],
+            "weighting": curve.name(),
+            "label": comfort_label(a),
+            "labels": comfort_labels(a),
+            "scale": "ISO 2631-1:1997 Annex C",
+        })
+    })
 }
 
 /// Amplitudes of the random road's harmonics.
@@ -144,7 +235,17 @@ pub struct SimulateArgs {
     /// Metrics exclude t < settle, s
     #[arg(long, value_name = "S", default_value_t = 0.0)]
     pub settle: f64,
-    /// Write the time series (time_s,road_m,acc_<dof>...) to this CSV
+    /// ISO 2631-1 weighting of every DOF's acceleration: none, wb, wc, wd, we, wf, wj, wk
+    #[arg(long, default_value = "none", value_name = "none|wb|wc|wd|we|wf|wj|wk")]
+    pub weighting: String,
+    /// How the weighting is applied [default: filter]
+    #[arg(long, value_enum)]
+    pub weighting_method: Option<WeightingMethod>,
+    /// Simulate at K fs and hand out every K-th sample; auto: K = ceil(800 Hz / fs) when a filter
+    /// weighting's f2 is at or above fs/2, else 1
+    #[arg(long, value_name = "auto|K", default_value = "auto")]
+    pub oversample: String,
+    /// Write the time series (time_s,road_m,acc_<dof>...[,acc_w_<dof>...]) to this CSV
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
     /// Output format
@@ -174,8 +275,13 @@ fn non_negative(flag: &str, value: f64, unit: &str) -> CliResult<f64> {
     }
 }
 
-/// The excitation, its JSON description and the default duration.
-fn build_excitation(args: &SimulateArgs, fs: f64) -> CliResult<(Excitation, Value, f64)> {
+/// The excitation, its JSON description and the default duration; a random road is synthesised at
+/// the simulation rate `oversample·fs`.
+fn build_excitation(
+    args: &SimulateArgs,
+    fs: f64,
+    oversample: usize,
+) -> CliResult<(Excitation, Value, f64)> {
     use ExcitationKind as K;
     let kind = args.excitation;
     let obstacle = matches!(kind, K::Bump | K::Pothole | K::Halfsine);
@@ -317,6 +423,13 @@ fn build_excitation(args: &SimulateArgs, fs: f64) -> CliResult<(Excitation, Valu
                     )))
                 }
             };
+            if f2 >= 0.5 * fs {
+                return Err(CliError::input(format!(
+                    "--band {}: F2 = {f2} Hz must be below fs/2 = {} Hz (--fs {fs})",
+                    args.band,
+                    0.5 * fs
+                )));
+            }
             let spec = RoadSpec {
                 psd,
                 speed_m_s: v,
@@ -326,12 +439,13 @@ fn build_excitation(args: &SimulateArgs, fs: f64) -> CliResult<(Excitation, Valu
             };
             let duration = args.duration.unwrap_or(600.0);
             let n = samples(duration, fs)?;
-            let road = RandomRoad::synthesise(&spec, fs, n).map_err(|e| {
-                CliError::input(format!(
-                    "--excitation road (--band {}, --duration {duration}): {e}",
-                    args.band
-                ))
-            })?;
+            let road = RandomRoad::synthesise(&spec, fs * oversample as f64, n * oversample)
+                .map_err(|e| {
+                    CliError::input(format!(
+                        "--excitation road (--band {}, --duration {duration}): {e}",
+                        args.band
+                    ))
+                })?;
             let desc = describe(
                 json!({"kind": "road", "class": psd.class().map(|c| c.to_string()),
                 "gd0_m3": psd.gd0_m3(), "waviness": psd.waviness(), "seed": args.seed,
@@ -401,12 +515,66 @@ fn check_summary(s: &Summary) -> CliResult {
     )
 }
 
+fn check_weighted(s: &WeightedSummary) -> CliResult {
+    ensure_finite(
+        "ride simulate (weighted)",
+        s.rms_m_s2
+            .iter()
+            .chain(&s.vdv_m_s175)
+            .chain(s.mtvv_m_s2.iter().flatten())
+            .chain(&s.peak_m_s2)
+            .chain(&s.crest_factor)
+            .copied()
+            .chain(s.seat_percent),
+    )
+}
+
+/// What the sink does with every output sample: metrics, weighted metrics and the CSV row.
+struct Recorder {
+    fs: f64,
+    metrics: Metrics,
+    weighted: Option<WeightedMetrics>,
+    csv: Option<String>,
+    finite: bool,
+}
+
+impl Recorder {
+    fn record(&mut self, sample: &Sample<'_>, weighted: Option<&[f64]>) {
+        self.metrics.observe(sample);
+        if let (Some(m), Some(w)) = (self.weighted.as_mut(), weighted) {
+            m.observe(sample.index, w);
+        }
+        if let Some(csv) = self.csv.as_mut() {
+            let acc = sample.acceleration_m_s2;
+            self.finite &= sample.road_m.is_finite()
+                && acc
+                    .iter()
+                    .chain(weighted.unwrap_or(&[]))
+                    .all(|a| a.is_finite());
+            let _ = write!(csv, "{},{}", sample.index as f64 / self.fs, sample.road_m);
+            for a in acc.iter().chain(weighted.unwrap_or(&[])) {
+                let _ = write!(csv, ",{a}");
+            }
+            csv.push('\n');
+        }
+    }
+}
+
 pub fn run(args: &SimulateArgs) -> CliResult {
     let model: Model = args.model.load()?;
     let fs = positive("--fs", args.fs, "Hz")?;
-    let (excitation, description, default_duration) = build_excitation(args, fs)?;
+    let choice = weighting_choice(&args.weighting, args.weighting_method, &args.oversample, fs)?;
+    let k = choice.oversample;
+    let (excitation, description, default_duration) = build_excitation(args, fs, k)?;
     let duration = positive("--duration", args.duration.unwrap_or(default_duration), "s")?;
     let n = samples(duration, fs)?;
+    if (n as f64) * (k as f64) > 2e9 {
+        return Err(CliError::input(format!(
+            "--oversample {k}: --duration {duration} s at {} Hz needs {} samples; at most 2e9",
+            k as f64 * fs,
+            n * k
+        )));
+    }
     let settle = non_negative("--settle", args.settle, "s")?;
     let start = (settle * fs).ceil() as usize;
     if start >= n {
@@ -415,69 +583,180 @@ pub fn run(args: &SimulateArgs) -> CliResult {
         )));
     }
     let hold = args.hold.hold();
-    let plan = Discretised::new(&model, fs, hold)
-        .map_err(|e| CliError::failure(format!("discretisation of model {}: {e}", model.name())))?;
+    let filter_curve = choice
+        .curve
+        .filter(|_| choice.method == WeightingMethod::Filter);
+    let sim = WeightedSimulation::new(
+        &model,
+        &SimulationOptions {
+            fs_hz: fs,
+            hold,
+            oversample: k,
+            weighting: filter_curve,
+        },
+    )
+    .map_err(|e| CliError::failure(format!("discretisation of model {}: {e}", model.name())))?;
+    let warnings: Vec<String> = sim
+        .warnings()
+        .iter()
+        .map(|w| {
+            format!("{w} (ride: --oversample K with K fs > 400 Hz, or --weighting-method fft)")
+        })
+        .collect();
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
     let names = model.dof_names();
-    let mut metrics = Metrics::new(model.len(), start);
-    let mut csv = args.out.as_ref().map(|_| {
-        let mut s = String::from("time_s,road_m");
-        for d in &names {
-            let _ = write!(s, ",acc_{d}");
-        }
-        s.push('\n');
-        s
-    });
-    let mut finite = true;
-    plan.simulate(excitation.samples(fs, n), |s| {
-        metrics.observe(&s);
-        if let Some(csv) = csv.as_mut() {
-            finite &= s.road_m.is_finite() && s.acceleration_m_s2.iter().all(|a| a.is_finite());
-            let _ = write!(csv, "{},{}", s.index as f64 / fs, s.road_m);
-            for a in s.acceleration_m_s2 {
-                let _ = write!(csv, ",{a}");
+    let dofs = model.len();
+    let mut rec = Recorder {
+        fs,
+        metrics: Metrics::new(dofs, start),
+        weighted: choice
+            .curve
+            .map(|_| WeightedMetrics::new(dofs, start, fs).expect("fs checked > 0")),
+        csv: args.out.as_ref().map(|_| {
+            let mut s = String::from("time_s,road_m");
+            for d in &names {
+                let _ = write!(s, ",acc_{d}");
             }
-            csv.push('\n');
+            if choice.curve.is_some() {
+                for d in &names {
+                    let _ = write!(s, ",acc_w_{d}");
+                }
+            }
+            s.push('\n');
+            s
+        }),
+        finite: true,
+    };
+    let fine_fs = sim.simulation_fs_hz();
+    let road = excitation.samples(fine_fs, sim.simulation_samples(n));
+    match (choice.curve, choice.method) {
+        (Some(curve), WeightingMethod::Fft) => {
+            // Record the series, weight every DOF in the frequency domain (the record starts from
+            // rest: zero-padded), then hand the samples to the metrics.
+            let mut road_m = Vec::with_capacity(n);
+            let mut acc: Vec<Vec<f64>> = vec![Vec::with_capacity(n); dofs];
+            sim.simulate(road, |s, _| {
+                road_m.push(s.road_m);
+                for (d, &a) in s.acceleration_m_s2.iter().enumerate() {
+                    acc[d].push(a);
+                }
+            });
+            let w = Weighting::new(curve);
+            let weighted: Vec<Vec<f64>> = acc
+                .iter()
+                .map(|series| weight_fft(series, fs, &w, Extension::ZeroPadded))
+                .collect::<Result<_, _>>()
+                .map_err(|e| CliError::failure(format!("--weighting-method fft: {e}")))?;
+            let (mut a, mut aw) = (vec![0.0; dofs], vec![0.0; dofs]);
+            for (i, &y) in road_m.iter().enumerate() {
+                for d in 0..dofs {
+                    a[d] = acc[d][i];
+                    aw[d] = weighted[d][i];
+                }
+                let sample = Sample {
+                    index: i,
+                    road_m: y,
+                    acceleration_m_s2: &a,
+                    state: &[],
+                };
+                rec.record(&sample, Some(&aw));
+            }
         }
-    });
-    let summary = metrics
+        _ => {
+            sim.simulate(road, |s, w| rec.record(&s, w));
+        }
+    }
+    let summary = rec
+        .metrics
         .summary(fs, model.roles())
         .ok_or_else(|| CliError::failure("ride simulate: empty metrics window"))?;
     check_summary(&summary)?;
-    if let (Some(path), Some(csv)) = (&args.out, csv) {
-        if !finite {
+    let weighted = match &rec.weighted {
+        Some(m) => {
+            let w = m
+                .summary(model.roles())
+                .ok_or_else(|| CliError::failure("ride simulate: empty metrics window"))?;
+            check_weighted(&w)?;
+            Some(w)
+        }
+        None => None,
+    };
+    if let (Some(path), Some(csv)) = (&args.out, &rec.csv) {
+        if !rec.finite {
             return Err(CliError::failure(
                 "--out: the time series has a non-finite value; nothing was written",
             ));
         }
         write_atomic(path, csv.as_bytes())?;
     }
+    let comfort = match (choice.curve, &weighted) {
+        (Some(c), Some(w)) => comfort_json(&model, &w.rms_m_s2, c),
+        _ => None,
+    };
+    let method = choice.curve.map(|_| choice.method.name());
     match args.format {
-        Format::Json => print_json(&json!({
-            "model": model.name(),
-            "excitation": description,
-            "hold": hold.name(),
-            "fs_hz": fs,
-            "duration_s": duration,
-            "settle_s": settle,
-            "samples": n,
-            "window_samples": summary.samples,
-            "max_acceleration_m_s2": per_dof(&names, &summary.max_m_s2),
-            "min_acceleration_m_s2": per_dof(&names, &summary.min_m_s2),
-            "rms_acceleration_m_s2": per_dof(&names, &summary.rms_m_s2),
-            "vdv_unweighted_m_s1_75": per_dof(&names, &summary.vdv_m_s175),
-            "crest_factor": per_dof(&names, &summary.crest_factor),
-            "road_rms_m": summary.road_rms_m,
-            "seat": json_opt(summary.seat),
-            "stht": json_opt(summary.stht),
-            "weighting": "none",
-        })),
+        Format::Json => {
+            let mut out = json!({
+                "model": model.name(),
+                "excitation": description,
+                "hold": hold.name(),
+                "fs_hz": fs,
+                "oversample": k,
+                "simulation_fs_hz": fine_fs,
+                "duration_s": duration,
+                "settle_s": settle,
+                "samples": n,
+                "window_samples": summary.samples,
+                "max_acceleration_m_s2": per_dof(&names, &summary.max_m_s2),
+                "min_acceleration_m_s2": per_dof(&names, &summary.min_m_s2),
+                "rms_acceleration_m_s2": per_dof(&names, &summary.rms_m_s2),
+                "vdv_unweighted_m_s1_75": per_dof(&names, &summary.vdv_m_s175),
+                "crest_factor": per_dof(&names, &summary.crest_factor),
+                "crest_factor_unweighted": per_dof(&names, &summary.crest_factor),
+                "road_rms_m": summary.road_rms_m,
+                "seat": json_opt(summary.seat),
+                "stht": json_opt(summary.stht),
+                "weighting": choice.curve.map_or("none", |c| c.name()),
+                "weighting_method": method,
+                "warnings": warnings,
+                "comfort": comfort.clone().unwrap_or(Value::Null),
+                "seat_percent": json_opt(weighted.as_ref().and_then(|w| w.seat_percent)),
+            });
+            if let Some(w) = &weighted {
+                let o = out.as_object_mut().expect("object");
+                o.insert("weighted_rms_m_s2".into(), per_dof(&names, &w.rms_m_s2));
+                o.insert("vdv_m_s1_75".into(), per_dof(&names, &w.vdv_m_s175));
+                o.insert(
+                    "mtvv_m_s2".into(),
+                    w.mtvv_m_s2
+                        .as_ref()
+                        .map_or(Value::Null, |m| per_dof(&names, m)),
+                );
+                o.insert(
+                    "mtvv_integration".into(),
+                    json!({"window": "linear", "tau_s": MTVV_INTEGRATION_TIME_S,
+                           "samples": w.mtvv_window_samples}),
+                );
+                o.insert("weighted_peak_m_s2".into(), per_dof(&names, &w.peak_m_s2));
+                // ISO 2631-1 defines the crest factor on the weighted signal.
+                o.insert("crest_factor".into(), per_dof(&names, &w.crest_factor));
+            }
+            print_json(&out);
+        }
         Format::Table => {
             println!(
-                "model {}; excitation {}; {} samples at {fs} Hz ({}), metrics over t >= {settle} s ({} samples)",
+                "model {}; excitation {}; {} samples at {fs} Hz ({}{}), metrics over t >= {settle} s ({} samples)",
                 model.name(),
                 description,
                 n,
                 hold.name(),
+                if k > 1 {
+                    format!(", simulated at {fine_fs} Hz = {k} x fs")
+                } else {
+                    String::new()
+                },
                 summary.samples
             );
             println!(
@@ -495,6 +774,37 @@ pub fn run(args: &SimulateArgs) -> CliResult {
             }
             if let Some(s) = summary.stht {
                 println!("STHT (RMS h / RMS st)  = {s:.6}");
+            }
+            if let (Some(curve), Some(w)) = (choice.curve, &weighted) {
+                println!(
+                    "ISO 2631-1 {curve}-weighted ({}), MTVV over a linear {MTVV_INTEGRATION_TIME_S} s window:",
+                    choice.method.name()
+                );
+                println!(
+                    "{:>4} {:>14} {:>14} {:>14} {:>8}",
+                    "dof", "a_w RMS [m/s2]", "VDV [m/s1.75]", "MTVV [m/s2]", "crest"
+                );
+                for (d, name) in names.iter().enumerate() {
+                    let mtvv = w
+                        .mtvv_m_s2
+                        .as_ref()
+                        .map_or("-".to_string(), |m| format!("{:.6}", m[d]));
+                    println!(
+                        "{name:>4} {:>14.6} {:>14.6} {:>14} {:>8.3}",
+                        w.rms_m_s2[d], w.vdv_m_s175[d], mtvv, w.crest_factor[d]
+                    );
+                }
+                if let Some(p) = w.seat_percent {
+                    println!("SEAT% (Griffin, {curve}-weighted) = {p:.2} %");
+                }
+                if let Some(c) = &comfort {
+                    println!(
+                        "comfort (ISO 2631-1 Annex C, {curve}-weighted RMS at {} = {:.4} m/s2): {}",
+                        c["dof"].as_str().unwrap_or("?"),
+                        c["value_m_s2"].as_f64().unwrap_or(0.0),
+                        c["label"].as_str().unwrap_or("?")
+                    );
+                }
             }
         }
     }

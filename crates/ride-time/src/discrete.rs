@@ -16,6 +16,30 @@ use ride_model::{Matrix, Model, StateSpace};
 
 use crate::{expm, TimeError};
 
+/// `(Φ, Γ, Γ₁)` of `ẋ = A x + B u` with step `h`, from one exponential of the `(n+2)`-square
+/// augmented matrix (see the module documentation): `Φ = e^{Ah}`, `Γ = ∫₀ʰ e^{Aτ}dτ B`,
+/// `Γ₁ = ∫₀ʰ e^{A(h−s)} B s/h ds`. ZOH uses `(Φ, Γ)`; FOH uses `(Φ, Γ − Γ₁, Γ₁)`.
+pub(crate) fn van_loan(
+    a: &Matrix,
+    b: &[f64],
+    h: f64,
+) -> Result<(Matrix, Vec<f64>, Vec<f64>), TimeError> {
+    let n = b.len();
+    let mut f = Matrix::zeros(n + 2, n + 2);
+    for i in 0..n {
+        for j in 0..n {
+            f[(i, j)] = a[(i, j)] * h;
+        }
+        f[(i, n)] = b[i] * h;
+    }
+    f[(n, n + 1)] = 1.0;
+    let e = expm(&f)?;
+    let phi = Matrix::from_fn(n, n, |i, j| e[(i, j)]);
+    let gamma: Vec<f64> = (0..n).map(|i| e[(i, n)]).collect();
+    let gamma_slope: Vec<f64> = (0..n).map(|i| e[(i, n + 1)]).collect();
+    Ok((phi, gamma, gamma_slope))
+}
+
 /// How the road behaves between two samples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Hold {
@@ -77,22 +101,9 @@ impl Discretised {
         if !(fs_hz.is_finite() && fs_hz > 0.0) {
             return Err(TimeError::SamplingRate(fs_hz));
         }
-        let n = ss.states();
-        let h = 1.0 / fs_hz;
-        let mut f = Matrix::zeros(n + 2, n + 2);
-        for i in 0..n {
-            for j in 0..n {
-                f[(i, j)] = ss.a[(i, j)] * h;
-            }
-            f[(i, n)] = ss.b[i] * h;
-        }
-        f[(n, n + 1)] = 1.0;
-        let e = expm(&f)?;
-        let phi = Matrix::from_fn(n, n, |i, j| e[(i, j)]);
-        let gamma: Vec<f64> = (0..n).map(|i| e[(i, n)]).collect();
-        let gamma_slope: Vec<f64> = (0..n).map(|i| e[(i, n + 1)]).collect();
+        let (phi, gamma, gamma_slope) = van_loan(&ss.a, &ss.b, 1.0 / fs_hz)?;
         let (gamma0, gamma1) = match hold {
-            Hold::Zoh => (gamma, vec![0.0; n]),
+            Hold::Zoh => (gamma, vec![0.0; ss.states()]),
             Hold::Foh => (
                 gamma.iter().zip(&gamma_slope).map(|(g, s)| g - s).collect(),
                 gamma_slope,

@@ -56,6 +56,7 @@ mod linalg;
 mod metrics;
 pub mod profile;
 pub mod road;
+pub mod weighting;
 pub mod welch;
 
 pub use discrete::{Discretised, Hold, Sample};
@@ -64,6 +65,10 @@ pub use expm::expm;
 pub use metrics::{Metrics, Summary};
 pub use profile::{Profile, ProfileError, ProfileErrorKind};
 pub use road::{Amplitudes, Harmonic, RandomRoad, RoadError, RoadSpec};
+pub use weighting::{
+    weight_fft, Extension, FilterBank, RunningRms, SimulationOptions, TimeWarning, WeightedMetrics,
+    WeightedSimulation, WeightedSummary, WeightingFilter, MAX_OVERSAMPLE, MTVV_INTEGRATION_TIME_S,
+};
 pub use welch::{welch, Psd, Welch, WelchError};
 
 use std::fmt;
@@ -84,6 +89,10 @@ pub enum TimeError {
     },
     /// The Padé denominator of the matrix exponential is singular.
     SingularPade,
+    /// An oversampling factor outside `1 ..= MAX_OVERSAMPLE`.
+    Oversample(usize),
+    /// A running-RMS integration time that is not finite and > 0, s.
+    IntegrationTime(f64),
 }
 
 impl fmt::Display for TimeError {
@@ -94,6 +103,14 @@ impl fmt::Display for TimeError {
             }
             TimeError::NonFiniteMatrix { row, col, value } => {
                 write!(f, "matrix entry ({row}, {col}) = {value} is not finite")
+            }
+            TimeError::Oversample(k) => write!(
+                f,
+                "oversampling factor {k}: must be an integer from 1 to {}",
+                weighting::MAX_OVERSAMPLE
+            ),
+            TimeError::IntegrationTime(t) => {
+                write!(f, "integration time {t} s: must be finite and > 0")
             }
             TimeError::SingularPade => {
                 write!(
