@@ -23,13 +23,16 @@ pub struct MorrisIndex {
     pub sigma: f64,
 }
 
+/// One trajectory: `k + 1` unit-cube points, and the factor moved at each step.
+pub type Trajectory = (Vec<Vec<f64>>, Vec<usize>);
+
 /// The trajectories: `r` lists of `k + 1` unit-cube points and the factor moved at each step.
 pub fn trajectories(
     k: usize,
     r: usize,
     levels: usize,
     seed: u64,
-) -> Result<Vec<(Vec<Vec<f64>>, Vec<usize>)>, StudyError> {
+) -> Result<Vec<Trajectory>, StudyError> {
     if levels < 2 || levels % 2 != 0 {
         return Err(StudyError::Design(format!(
             "--levels {levels}: must be an even number >= 2"
