@@ -405,6 +405,47 @@ fn weighted_spectral_and_frf() {
 }
 
 #[test]
+fn gradient_json_and_csv_contract() {
+    for band in ["0.5,80", "full"] {
+        let v = json(&["gradient", "--band", band, "--format", "json"]);
+        let params = v["parameters"].as_object().unwrap();
+        assert_eq!(params.len(), 24, "every named parameter");
+        let rms_h = v["rms_acceleration_m_s2"]["h"].as_f64().unwrap();
+        for (name, p) in params {
+            let value = p["value"].as_f64().unwrap();
+            for key in [
+                "d_rms_h",
+                "d_rms_ut",
+                "d_rms_st",
+                "d_seat",
+                "d_stht",
+                "elasticity_rms_h",
+                "elasticity_seat",
+                "elasticity_stht",
+            ] {
+                assert!(p.get(key).is_some(), "{name} lacks {key}");
+            }
+            let d = p["d_rms_h"].as_f64().unwrap();
+            let e = p["elasticity_rms_h"].as_f64().unwrap();
+            assert!(
+                (e - value / rms_h * d).abs() <= 1e-12 * e.abs().max(1e-300),
+                "{name}: elasticity"
+            );
+        }
+        // Unweighted full band: the unsprung mass's slope with respect to a zero tire damper diverges.
+        if band == "full" {
+            assert!(params["c_u"]["d_rms_u"].is_null());
+        }
+    }
+    let csv = check(&["gradient", "--format", "csv", "--weighting", "wk"]);
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with("parameter,value,d_rms_h,d_rms_ut"));
+    assert!(header.ends_with("elasticity_seat,elasticity_stht"));
+    assert_eq!(lines.count(), 24);
+}
+
+#[test]
 fn bad_inputs_exit_2_with_a_message_naming_the_flag_and_write_nothing() {
     let dir = scratch_dir("bad");
     let out = dir.join("out.csv");
@@ -533,6 +574,22 @@ fn bad_inputs_exit_2_with_a_message_naming_the_flag_and_write_nothing() {
             "--weighting iso",
         ),
         (vec!["weighting", "--curve", "wq", "--out", o], "--curve wq"),
+        (
+            vec![
+                "gradient",
+                "--band",
+                "full",
+                "--waviness",
+                "2.5",
+                "--out",
+                o,
+            ],
+            "--band full",
+        ),
+        (
+            vec!["gradient", "--speed-kmh", "0", "--out", o],
+            "--speed-kmh 0",
+        ),
         (
             vec!["weighting", "--curve", "wk", "--points", "0", "--out", o],
             "--points 0",

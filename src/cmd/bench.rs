@@ -207,6 +207,47 @@ pub fn run(args: &BenchArgs) -> CliResult {
             );
         }
     }
+    // Time domain: an hour at 200 Hz (ride-time's own timing helper, shared with `cargo bench`).
+    let duration = if args.quick {
+        60.0
+    } else {
+        ride_time::bench::DURATION_S
+    };
+    for (label, hold, consumer) in [
+        (
+            "time domain FOH, kernel only",
+            ride_time::Hold::Foh,
+            ride_time::bench::Consumer::Minimal,
+        ),
+        (
+            "time domain FOH, all outputs to metrics",
+            ride_time::Hold::Foh,
+            ride_time::bench::Consumer::Metrics,
+        ),
+        (
+            "time domain ZOH, all outputs to metrics",
+            ride_time::Hold::Zoh,
+            ride_time::bench::Consumer::Metrics,
+        ),
+    ] {
+        let t = ride_time::bench::time_steps(
+            &model,
+            ride_time::bench::FS_HZ,
+            duration,
+            hold,
+            consumer,
+            repeats.min(5),
+        )
+        .map_err(|e| CliError::failure(e.to_string()))?;
+        println!(
+            "{:<44} {:>10.2} {:>10.2} ns/step ({} steps: {:.1} ms best)",
+            label,
+            t.best_ns_per_step,
+            t.median_ns_per_step,
+            t.steps,
+            t.best_s * 1e3
+        );
+    }
     let (b, m) = time(repeats.max(50), || {
         let mut p = SpectralPlan::new(black_box(&model)).expect("valid model");
         black_box(
