@@ -1,4 +1,6 @@
-//! End-to-end tests of `ride simulate` and `ride crosscheck` (issue 3's CLI contract).
+//! End-to-end tests of `ride simulate` and `ride crosscheck`: issue 3's CLI contract and issue 4's
+//! ISO 2631-1 evaluation in the time domain.
+use std::f64::consts::SQRT_2;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -332,4 +334,360 @@ fn crosscheck_contract_and_agreement_on_a_short_record() {
         ],
         &["--duration"],
     );
+}
+
+/// Runs `args` and returns (JSON on stdout, stderr).
+fn json_and_stderr(args: &[&str]) -> (Value, String) {
+    let out = ride(args);
+    assert!(
+        out.status.success(),
+        "ride {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (
+        serde_json::from_slice(&out.stdout).expect("JSON on stdout"),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+#[test]
+fn simulate_weighted_json_has_the_iso_keys_and_the_sine_values() {
+    // Issue 4: a 2 Hz road sine, 10 s of settling, then 20 s (40 periods, 2 per MTVV window).
+    let args = [
+        "simulate",
+        "--excitation",
+        "sine",
+        "--frequency-hz",
+        "2",
+        "--settle",
+        "10",
+        "--duration",
+        "30",
+        "--weighting",
+        "wk",
+        "--format",
+        "json",
+    ];
+    let (v, stderr) = json_and_stderr(&args);
+    assert!(
+        stderr.is_empty(),
+        "auto oversampling leaves no warning: {stderr}"
+    );
+    assert_eq!(v["weighting"], "wk");
+    assert_eq!(v["weighting_method"], "filter");
+    assert_eq!(v["oversample"], 4);
+    assert_eq!(v["simulation_fs_hz"], 800.0);
+    assert_eq!(v["samples"], 6000);
+    assert_eq!(v["mtvv_integration"]["window"], "linear");
+    assert_eq!(v["mtvv_integration"]["samples"], 200);
+    // |Wk(2 Hz)| from the weighting command.
+    let csv = ride(&["weighting", "--curve", "wk", "--frequencies", "2"]);
+    let text = String::from_utf8(csv.stdout).unwrap();
+    let wk2: f64 = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
+    let t = 20.0;
+    for d in DOFS {
+        let rms = f(&v["rms_acceleration_m_s2"][d]);
+        let aw = f(&v["weighted_rms_m_s2"][d]);
+        // Weighted RMS of a steady sine = |W(f)|·RMS; the filter's hold at 800 Hz and its images
+        // cost < 1e-4 (the unsprung mass's acceleration also carries the road's images: 1e-3).
+        let tol = if d == "u" || d == "s" || d == "cf" {
+            1e-3
+        } else {
+            1e-4
+        };
+        assert!(
+            (aw / (wk2 * rms) - 1.0).abs() < tol,
+            "{d}: {aw} vs {}",
+            wk2 * rms
+        );
+        // VDV of a sine of amplitude √2·a_w over T: √2·a_w·(3T/8)^¼.
+        let vdv = f(&v["vdv_m_s1_75"][d]);
+        let want = SQRT_2 * aw * (3.0 * t / 8.0f64).powf(0.25);
+        assert!((vdv / want - 1.0).abs() < 1e-3, "{d} VDV {vdv} vs {want}");
+        // Crest factor √2 (200 Hz samples of a 2 Hz sine miss the crest by < 1 − cos(π/100)).
+        let cf = f(&v["crest_factor"][d]);
+        assert!((cf - SQRT_2).abs() < 2e-3, "{d} crest {cf}");
+        // MTVV of a stationary sine (whole periods per window) = its RMS.
+        let mtvv = f(&v["mtvv_m_s2"][d]);
+        assert!((mtvv / aw - 1.0).abs() < 1e-6, "{d} MTVV {mtvv} vs {aw}");
+        assert!(v["crest_factor_unweighted"][d].is_f64());
+        assert!(v["weighted_peak_m_s2"][d].is_f64());
+    }
+    let c = &v["comfort"];
+    assert_eq!(c["dof"], "st");
+    assert_eq!(c["weighting"], "wk");
+    let value = f(&c["value_m_s2"]);
+    assert_eq!(value, f(&v["weighted_rms_m_s2"]["st"]));
+    assert_eq!(c["label"], ride_iso::comfort_label(value).as_str());
+    let labels: Vec<&str> = c["labels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l.as_str().unwrap())
+        .collect();
+    assert_eq!(labels, ride_iso::comfort_labels(value));
+    let seat = f(&v["seat_percent"]);
+    let want = 100.0 * f(&v["weighted_rms_m_s2"]["st"]) / f(&v["weighted_rms_m_s2"]["cf"]);
+    assert!((seat - want).abs() < 1e-12 * want);
+    // The unweighted keys stay as they were.
+    let plain = json(&[
+        "simulate",
+        "--excitation",
+        "sine",
+        "--frequency-hz",
+        "2",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(plain["weighting"], "none");
+    assert_eq!(plain["oversample"], 1);
+    assert!(plain["comfort"].is_null() && plain["seat_percent"].is_null());
+    assert!(plain.get("weighted_rms_m_s2").is_none());
+    assert_eq!(plain["crest_factor"], plain["crest_factor_unweighted"]);
+}
+
+#[test]
+fn simulate_weighting_at_nyquist_warns_and_both_remedies_agree() {
+    let base = [
+        "simulate",
+        "--excitation",
+        "sine",
+        "--frequency-hz",
+        "6",
+        "--settle",
+        "10",
+        "--duration",
+        "20",
+        "--weighting",
+        "wk",
+        "--format",
+        "json",
+    ];
+    let with = |extra: &[&str]| {
+        let mut a = base.to_vec();
+        a.extend_from_slice(extra);
+        json_and_stderr(&a)
+    };
+    let (plain, stderr) = with(&["--oversample", "1"]);
+    let first = stderr.lines().next().unwrap_or("");
+    for word in [
+        "warning",
+        "wk",
+        "100 Hz",
+        "--oversample",
+        "--weighting-method fft",
+    ] {
+        assert!(first.contains(word), "{first:?} lacks {word:?}");
+    }
+    assert_eq!(plain["warnings"].as_array().unwrap().len(), 1);
+    let (over, e1) = with(&[]);
+    let (fft, e2) = with(&["--weighting-method", "fft"]);
+    assert!(e1.is_empty() && e2.is_empty(), "{e1} {e2}");
+    assert_eq!(fft["weighting_method"], "fft");
+    assert_eq!(fft["oversample"], 1);
+    assert!(over["warnings"].as_array().unwrap().is_empty());
+    // |Wk(6 Hz)| from the weighting command.
+    let csv = ride(&["weighting", "--curve", "wk", "--frequencies", "6"]);
+    let text = String::from_utf8(csv.stdout).unwrap();
+    let wk6: f64 = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
+    let sinc2 = |x: f64| ((std::f64::consts::PI * x).sin() / (std::f64::consts::PI * x)).powi(2);
+    for d in ["h", "ut", "lt", "tp", "st"] {
+        let ratio = |v: &Value| f(&v["weighted_rms_m_s2"][d]) / f(&v["rms_acceleration_m_s2"][d]);
+        // The filter's FOH costs sinc²(f/fs) at the rate it runs at (0.3 % at 6 Hz and 200 Hz,
+        // 0.02 % at 800 Hz) and, through its images at fs ± f, 2e-5 more at 200 Hz; FFT weighting
+        // applies W exactly.
+        for (v, want) in [
+            (&plain, wk6 * sinc2(6.0 / 200.0)),
+            (&over, wk6 * sinc2(6.0 / 800.0)),
+            (&fft, wk6),
+        ] {
+            assert!(
+                (ratio(v) / want - 1.0).abs() < 5e-5,
+                "{d}: {} vs {want}",
+                ratio(v)
+            );
+        }
+        // Without a remedy the weighted RMS is short by both holds at 200 Hz (the model's and the
+        // filter's, ≈ 0.6 %); oversampling removes both, FFT weighting the filter's.
+        let (a, b, c) = (
+            f(&plain["weighted_rms_m_s2"][d]),
+            f(&over["weighted_rms_m_s2"][d]),
+            f(&fft["weighted_rms_m_s2"][d]),
+        );
+        assert!(a / b - 1.0 < -4e-3, "{d}: {a} vs {b}");
+        assert!(
+            (c / b - 1.0) < -1e-3 && (c / b - 1.0) > -4e-3,
+            "{d}: {c} vs {b}"
+        );
+    }
+}
+
+#[test]
+fn simulate_weighted_csv_has_the_weighted_columns() {
+    let path = scratch("weighted.csv");
+    let out = ride(&[
+        "simulate",
+        "--excitation",
+        "bump",
+        "--duration",
+        "2",
+        "--weighting",
+        "wd",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(table.contains("wd-weighted"), "{table}");
+    assert!(table.contains("comfort (ISO 2631-1 Annex C"), "{table}");
+    assert!(table.contains("SEAT% (Griffin, wd-weighted)"), "{table}");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let header = text.lines().next().unwrap();
+    let want: Vec<String> = ["time_s", "road_m"]
+        .iter()
+        .map(|s| s.to_string())
+        .chain(DOFS.iter().map(|d| format!("acc_{d}")))
+        .chain(DOFS.iter().map(|d| format!("acc_w_{d}")))
+        .collect();
+    assert_eq!(header, want.join(","));
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 400);
+    // At rest until the bump at 0.5 s, weighted too; then the weighted head moves.
+    assert!(rows[..100].iter().all(|r| r[2..].iter().all(|&v| v == 0.0)));
+    assert!(rows.iter().any(|r| r[10].abs() > 1e-3));
+}
+
+#[test]
+fn weighting_flags_refuse_bad_values_naming_the_flag() {
+    let s = "simulate";
+    check_refused(
+        &[s, "--excitation", "bump", "--weighting", "wz"],
+        &["--weighting", "wz", "none, wb, wc, wd, we, wf, wj, wk"],
+    );
+    check_refused(
+        &[s, "--excitation", "bump", "--oversample", "0"],
+        &["--oversample", "0", "auto", "64"],
+    );
+    check_refused(
+        &[s, "--excitation", "bump", "--oversample", "two"],
+        &["--oversample", "two"],
+    );
+    check_refused(
+        &[s, "--excitation", "bump", "--weighting-method", "fft"],
+        &["--weighting-method", "fft", "--weighting"],
+    );
+    check_refused(
+        &[
+            s,
+            "--excitation",
+            "bump",
+            "--weighting",
+            "wk",
+            "--weighting-method",
+            "iir",
+        ],
+        &["iir"],
+    );
+    check_refused(
+        &[
+            "crosscheck",
+            "--road-class",
+            "E",
+            "--speed-kmh",
+            "80",
+            "--weighting",
+            "iso",
+        ],
+        &["--weighting", "iso", "wk"],
+    );
+}
+
+#[test]
+fn weighted_crosscheck_on_the_600_s_class_e_road_within_3_percent() {
+    // Issue 4: the weighted time-domain RMS of a 600 s class E road at 80 km/h within 3 % of the
+    // weighted spectral RMS for every DOF, with either remedy of the 200 Hz Nyquist problem.
+    let base = [
+        "crosscheck",
+        "--road-class",
+        "E",
+        "--speed-kmh",
+        "80",
+        "--duration",
+        "600",
+        "--weighting",
+        "wk",
+        "--format",
+        "json",
+    ];
+    let spectral = json(&[
+        "spectral",
+        "--road-class",
+        "E",
+        "--weighting",
+        "wk",
+        "--format",
+        "json",
+    ]);
+    for (extra, bound) in [(&[][..], 0.005), (&["--weighting-method", "fft"][..], 0.02)] {
+        let mut a = base.to_vec();
+        a.extend_from_slice(extra);
+        let (v, stderr) = json_and_stderr(&a);
+        assert!(stderr.is_empty(), "{stderr}");
+        assert_eq!(v["weighting"], "wk");
+        for d in DOFS {
+            let e = &v["dofs"][d];
+            let (s, t, r) = (
+                f(&e["spectral_rms"]),
+                f(&e["time_rms"]),
+                f(&e["relative_difference"]),
+            );
+            // The same weighted spectral RMS as `ride spectral --weighting wk`.
+            let sp = f(&spectral["rms_acceleration_m_s2"][d]);
+            assert!((s / sp - 1.0).abs() < 1e-7, "{d}: {s} vs spectral {sp}");
+            assert!((r - (t - s) / s).abs() < 1e-12);
+            assert!(r.abs() < 0.03 && r.abs() < bound, "{extra:?} {d}: {r}");
+        }
+        // Above the seat base the time RMS is the prediction from H, W and the holds.
+        for d in ["h", "ut", "lt", "tp", "st"] {
+            let p = f(&v["dofs"][d]["relative_difference_to_prediction"]);
+            assert!(p.abs() < 1e-6, "{extra:?} {d}: {p}");
+        }
+        let sp = &v["seat_percent"];
+        assert!((f(&sp["time"]) / f(&sp["spectral"]) - 1.0).abs() < 0.02);
+        assert_eq!(v["comfort"]["time"]["label"], "extremely uncomfortable");
+        assert_eq!(
+            v["comfort"]["spectral"]["label"],
+            spectral["comfort"]["label"]
+        );
+    }
+    // Without a remedy the filter at 200 Hz warns and loses > 3 % on the unsprung mass.
+    let mut a = base.to_vec();
+    a.extend_from_slice(&["--oversample", "1"]);
+    let (v, stderr) = json_and_stderr(&a);
+    assert!(stderr.starts_with("warning: weighting wk"), "{stderr}");
+    assert!(f(&v["dofs"]["u"]["relative_difference"]) < -0.03);
 }
