@@ -38,6 +38,17 @@ enum Command {
     /// An ISO 2631-1 frequency weighting curve as CSV (frequency_hz,magnitude,phase_deg)
     #[command(allow_negative_numbers = true)]
     Weighting(cmd::weighting::WeightingArgs),
+    /// One-at-a-time sweep of a parameter (or the seed paper's 12 sweeps) over an analysis
+    #[command(allow_negative_numbers = true)]
+    Sweep(cmd::study::SweepArgs),
+    /// Global Sobol indices (first order, total, bootstrap intervals) of every metric; shardable
+    #[command(allow_negative_numbers = true)]
+    Sobol(cmd::study::SobolArgs),
+    /// Morris elementary effects (mu*, mu, sigma) of every metric
+    #[command(allow_negative_numbers = true)]
+    Morris(cmd::study::MorrisArgs),
+    /// Merge partial files of ride sobol --shard into the indices of the whole design
+    Merge(cmd::study::MergeArgs),
     /// Time the numerical kernels (ns per frequency point, µs per spectral evaluation)
     #[command(allow_negative_numbers = true)]
     Bench(cmd::bench::BenchArgs),
@@ -52,6 +63,10 @@ fn main() -> ExitCode {
         Command::Bench(a) => cmd::bench::run(&a),
         Command::Weighting(a) => cmd::weighting::run(&a),
         Command::Gradient(a) => cmd::gradient::run(&a),
+        Command::Sweep(a) => cmd::study::run_sweep(&a),
+        Command::Sobol(a) => cmd::study::run_sobol(&a),
+        Command::Morris(a) => cmd::study::run_morris(&a),
+        Command::Merge(a) => cmd::study::run_merge(&a),
         Command::Simulate(a) => cmd::simulate::run(&a),
         Command::Crosscheck(a) => cmd::crosscheck::run(&a),
     };

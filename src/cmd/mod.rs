@@ -5,5 +5,7 @@ pub mod frf;
 pub mod gradient;
 pub mod modes;
 pub mod simulate;
+pub mod simulate_request;
 pub mod spectral;
+pub mod study;
 pub mod weighting;

@@ -265,7 +265,7 @@ fn unused(flag: &str, given: bool, kind: ExcitationKind) -> CliResult {
     }
 }
 
-fn non_negative(flag: &str, value: f64, unit: &str) -> CliResult<f64> {
+pub(crate) fn non_negative(flag: &str, value: f64, unit: &str) -> CliResult<f64> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
@@ -277,7 +277,7 @@ fn non_negative(flag: &str, value: f64, unit: &str) -> CliResult<f64> {
 
 /// The excitation, its JSON description and the default duration; a random road is synthesised at
 /// the simulation rate `oversample·fs`.
-fn build_excitation(
+pub(crate) fn build_excitation(
     args: &SimulateArgs,
     fs: f64,
     oversample: usize,

@@ -7,6 +7,7 @@ use ride_freq::{Band, FrequencyGrid, Integration, SpectralOptions, SpectralPlan}
 use ride_iso::{
     comfort_label, comfort_labels, RoadClass, RoadPsd, TemporalRoadPsd, Weighting, WeightingCurve,
 };
+use ride_model::Model;
 use serde_json::{json, Map, Value};
 
 use crate::common::{
@@ -143,24 +144,106 @@ pub struct SpectralArgs {
     pub psd_points: usize,
 }
 
+/// The validated request of `ride spectral`: what a study evaluates for each parameter set.
+#[derive(Debug, Clone)]
+pub struct SpectralRequest {
+    /// The road at the speed.
+    pub road: TemporalRoadPsd,
+    /// Band, tolerance, weighting.
+    pub options: SpectralOptions,
+}
+
+impl SpectralRequest {
+    /// Validates the road, band, weighting and tolerance flags.
+    pub fn new(args: &SpectralArgs) -> CliResult<Self> {
+        // Without a level flag: the seed paper's class E road.
+        let road = args
+            .road
+            .psd()?
+            .map_or_else(|| RoadPsd::from_class(RoadClass::E, args.road.waviness), Ok)
+            .map_err(|e| CliError::input(format!("--waviness {}: {e}", args.road.waviness)))?
+            .at_speed(speed_m_s(args.speed_kmh)?)
+            .map_err(|e| CliError::input(format!("--speed-kmh {}: {e}", args.speed_kmh)))?;
+        let band = parse_band(&args.band)?;
+        let weighting = crate::cmd::frf::parse_weighting(&args.weighting)?;
+        if !(args.tol.is_finite() && args.tol >= 1e-14 && args.tol <= 0.1) {
+            return Err(CliError::input(format!(
+                "--tol {}: must be in [1e-14, 0.1]",
+                args.tol
+            )));
+        }
+        Ok(SpectralRequest {
+            road,
+            options: SpectralOptions {
+                band,
+                rel_tol: args.tol,
+                weighting,
+                ..SpectralOptions::default()
+            },
+        })
+    }
+
+    /// Names of the metrics [`SpectralRequest::metrics`] returns: `rms_<dof>` for every DOF, then
+    /// `seat` and `stht` when the model has those roles.
+    pub fn metric_names(&self, model: &Model) -> Vec<String> {
+        let mut v: Vec<String> = model
+            .dof_names()
+            .iter()
+            .map(|d| format!("rms_{d}"))
+            .collect();
+        let r = model.roles();
+        if r.seat_surface.is_some() && r.seat_base.is_some() {
+            v.push("seat".into());
+        }
+        if r.head.is_some() && r.seat_surface.is_some() {
+            v.push("stht".into());
+        }
+        v
+    }
+
+    /// The metrics of one model (the fast exact closed form for a chain over the full band with
+    /// waviness 2, else a spectral plan).
+    pub fn metrics(&self, model: &Model) -> Result<Vec<f64>, String> {
+        let r = if self.options.band == Band::Full && self.road.white_velocity_level().is_some() {
+            match ride_freq::closed::ChainEvaluator::new(model, self.options.weighting) {
+                Ok(ev) => {
+                    let m = ev
+                        .evaluate(ev.nominal(), &self.road)
+                        .map_err(|e| e.to_string())?;
+                    (m.rms_m_s2, m.seat, m.stht)
+                }
+                Err(_) => self.planned(model)?,
+            }
+        } else {
+            self.planned(model)?
+        };
+        let (mut v, seat, stht) = r;
+        v.extend(seat);
+        v.extend(stht);
+        if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
+            return Err(format!(
+                "a metric is not finite ({bad}) for model {}",
+                model.name()
+            ));
+        }
+        Ok(v)
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn planned(&self, model: &Model) -> Result<(Vec<f64>, Option<f64>, Option<f64>), String> {
+        let mut plan = SpectralPlan::new(model).map_err(|e| e.to_string())?;
+        let r = plan
+            .evaluate(&self.road, &self.options)
+            .map_err(|e| e.to_string())?;
+        Ok((r.rms_m_s2, r.seat, r.stht))
+    }
+}
+
 pub fn run(args: &SpectralArgs) -> CliResult {
     let model = args.model.load()?;
-    // Without a level flag: the seed paper's class E road.
-    let road = args
-        .road
-        .psd()?
-        .map_or_else(|| RoadPsd::from_class(RoadClass::E, args.road.waviness), Ok)
-        .map_err(|e| CliError::input(format!("--waviness {}: {e}", args.road.waviness)))?
-        .at_speed(speed_m_s(args.speed_kmh)?)
-        .map_err(|e| CliError::input(format!("--speed-kmh {}: {e}", args.speed_kmh)))?;
-    let band = parse_band(&args.band)?;
-    let weighting = crate::cmd::frf::parse_weighting(&args.weighting)?;
-    if !(args.tol.is_finite() && args.tol >= 1e-14 && args.tol <= 0.1) {
-        return Err(CliError::input(format!(
-            "--tol {}: must be in [1e-14, 0.1]",
-            args.tol
-        )));
-    }
+    let SpectralRequest { road, options } = SpectralRequest::new(args)?;
+    let band = options.band;
+    let weighting = options.weighting;
     if args.psd_out.is_some() && !(2..=1_000_000).contains(&args.psd_points) {
         return Err(CliError::input(format!(
             "--psd-points {}: must be between 2 and 1000000",
@@ -169,12 +252,6 @@ pub fn run(args: &SpectralArgs) -> CliResult {
     }
     let mut plan = SpectralPlan::new(&model)
         .map_err(|e| CliError::input(format!("model {}: {e}", model.name())))?;
-    let options = SpectralOptions {
-        band,
-        rel_tol: args.tol,
-        weighting,
-        ..SpectralOptions::default()
-    };
     let result = plan
         .evaluate(&road, &options)
         .map_err(|e| CliError::failure(e.to_string()))?;
