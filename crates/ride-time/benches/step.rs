@@ -1,6 +1,7 @@
 //! `cargo bench -p ride-time`: ns per time step for an hour of 200 Hz driving (sizes in
 //! `ride_time::bench`).
-use ride_time::bench::{time_steps, Consumer, DURATION_S, FS_HZ};
+use ride_iso::WeightingCurve;
+use ride_time::bench::{time_steps, time_weighted_steps, Consumer, DURATION_S, FS_HZ};
 use ride_time::Hold;
 
 fn main() {
@@ -27,6 +28,25 @@ fn main() {
             t.best_ns_per_step,
             t.median_s * 1e3,
             t.median_ns_per_step,
+            t.discretise_us
+        );
+    }
+    // ISO 2631-1 weighting: the model at K·fs, one Wk filter per DOF, both metrics.
+    for (k, curve) in [
+        (1, None),
+        (1, Some(WeightingCurve::Wk)),
+        (4, None),
+        (4, Some(WeightingCurve::Wk)),
+    ] {
+        let t = time_weighted_steps(&model, FS_HZ, DURATION_S, k, curve, 11)
+            .expect("paper model discretises");
+        println!(
+            "weighted K {k} {}: {} steps, best {:.2} ms ({:.2} ns/step), median {:.2} ms; discretise {:.1} µs",
+            curve.map_or("none", |c| c.name()),
+            t.steps,
+            t.best_s * 1e3,
+            t.best_ns_per_step,
+            t.median_s * 1e3,
             t.discretise_us
         );
     }

@@ -5,7 +5,9 @@ use std::time::Instant;
 
 use ride_model::Model;
 
-use crate::{Discretised, Hold, Metrics, TimeError};
+use crate::{
+    Discretised, Hold, Metrics, SimulationOptions, TimeError, WeightedMetrics, WeightedSimulation,
+};
 
 /// The benchmark's record: an hour of driving at 200 Hz (720 000 steps).
 pub const FS_HZ: f64 = 200.0;
@@ -87,6 +89,71 @@ pub fn time_steps(
             elapsed
         })
         .collect();
+    times.sort_by(f64::total_cmp);
+    let (best, median) = (times[0], times[times.len() / 2]);
+    Ok(StepTiming {
+        steps,
+        best_s: best,
+        median_s: median,
+        best_ns_per_step: best / steps.max(1) as f64 * 1e9,
+        median_ns_per_step: median / steps.max(1) as f64 * 1e9,
+        discretise_us: discretise * 1e6,
+    })
+}
+
+/// Times `repeats` weighted simulations of `duration_s` of output at `fs_hz` (FOH road): the model
+/// at `oversample·fs_hz`, one `curve` filter per DOF at that rate, and every output sample fed to
+/// [`Metrics`] and [`WeightedMetrics`]; `steps` in the result counts simulation-rate steps.
+///
+/// # Errors
+/// The errors of [`WeightedSimulation::new`] and [`WeightedMetrics::new`].
+pub fn time_weighted_steps(
+    model: &Model,
+    fs_hz: f64,
+    duration_s: f64,
+    oversample: usize,
+    curve: Option<ride_iso::WeightingCurve>,
+    repeats: usize,
+) -> Result<StepTiming, TimeError> {
+    let options = SimulationOptions {
+        fs_hz,
+        hold: Hold::Foh,
+        oversample,
+        weighting: curve,
+    };
+    let mut discretise = f64::INFINITY;
+    let mut sim = None;
+    for _ in 0..repeats.max(1) {
+        let t = Instant::now();
+        sim = Some(WeightedSimulation::new(black_box(model), &options)?);
+        discretise = discretise.min(t.elapsed().as_secs_f64());
+    }
+    let sim = sim.expect("at least one repeat");
+    let n = (duration_s * fs_hz).round() as usize;
+    let steps = sim.simulation_samples(n);
+    let fine = sim.simulation_fs_hz();
+    let road: Vec<f64> = (0..steps)
+        .map(|k| {
+            let t = k as f64 / fine;
+            0.005 * (2.0 * std::f64::consts::PI * 1.3 * t).sin()
+                + 0.001 * (2.0 * std::f64::consts::PI * 11.0 * t).sin()
+        })
+        .collect();
+    let dofs = sim.plan().dofs();
+    let mut times = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let mut metrics = Metrics::new(dofs, 0);
+        let mut weighted = WeightedMetrics::new(dofs, 0, fs_hz)?;
+        let t = Instant::now();
+        sim.simulate(road.iter().copied(), |s, w| {
+            metrics.observe(&s);
+            if let Some(w) = w {
+                weighted.observe(s.index, w);
+            }
+        });
+        times.push(t.elapsed().as_secs_f64());
+        black_box((&metrics, &weighted));
+    }
     times.sort_by(f64::total_cmp);
     let (best, median) = (times[0], times[times.len() / 2]);
     Ok(StepTiming {

@@ -211,15 +211,7 @@ impl WeightingFilter {
 
     /// A bank of `channels` independent filter instances (one per DOF), at rest.
     pub fn bank(&self, channels: usize) -> FilterBank<'_> {
-        let n = self.states();
-        FilterBank {
-            filter: self,
-            channels,
-            x: vec![0.0; n * channels],
-            next: vec![0.0; n * channels],
-            previous: vec![0.0; channels],
-            started: false,
-        }
+        FilterBank::new(self, channels)
     }
 }
 
@@ -300,20 +292,157 @@ fn solve_complex(n: usize, m: &mut [C64], rhs: &mut [C64]) {
     }
 }
 
-/// `channels` instances of one discretised weighting, stepped together (states stored
-/// state-major, so that the update runs across the channels). Memory: `2·states·channels + channels`.
+/// Channels per block of the fixed-size kernel (one AVX2 register of f64).
+const LANES: usize = 4;
+/// States of the fixed-size kernel (every ISO 2631-1 curve has at most four sections).
+const FIXED_STATES: usize = 8;
+
+/// The filter zero-padded to [`FIXED_STATES`] states, column-major `Φ`.
+#[derive(Debug, Clone)]
+struct FixedFilter {
+    phi_cols: [[f64; FIXED_STATES]; FIXED_STATES],
+    g0: [f64; FIXED_STATES],
+    g1: [f64; FIXED_STATES],
+    c: [f64; FIXED_STATES],
+    d: f64,
+}
+
+impl FixedFilter {
+    fn new(f: &WeightingFilter) -> Option<Self> {
+        let n = f.states();
+        if n > FIXED_STATES {
+            return None;
+        }
+        let mut k = FixedFilter {
+            phi_cols: [[0.0; FIXED_STATES]; FIXED_STATES],
+            g0: [0.0; FIXED_STATES],
+            g1: [0.0; FIXED_STATES],
+            c: [0.0; FIXED_STATES],
+            d: f.d,
+        };
+        for j in 0..n {
+            for i in 0..n {
+                k.phi_cols[j][i] = f.phi[(i, j)];
+            }
+        }
+        k.g0[..n].copy_from_slice(&f.g0);
+        k.g1[..n].copy_from_slice(&f.g1);
+        k.c[..n].copy_from_slice(&f.c);
+        Some(k)
+    }
+
+    /// One step of a block of [`LANES`] channels: `x ← Φ x + Γ₀ u_prev + Γ₁ u` (when `advance`),
+    /// then `C x + D u`. Plain multiply-then-add in a fixed order on every SIMD level.
+    #[inline(always)]
+    fn step(
+        &self,
+        x: &mut [[f64; LANES]; FIXED_STATES],
+        previous: &[f64; LANES],
+        u: &[f64; LANES],
+        advance: bool,
+    ) -> [f64; LANES] {
+        if advance {
+            let mut next = [[0.0; LANES]; FIXED_STATES];
+            for i in 0..FIXED_STATES {
+                for l in 0..LANES {
+                    next[i][l] = self.g0[i] * previous[l] + self.g1[i] * u[l];
+                }
+            }
+            for j in 0..FIXED_STATES {
+                let xj = x[j];
+                for i in 0..FIXED_STATES {
+                    let p = self.phi_cols[j][i];
+                    for l in 0..LANES {
+                        next[i][l] += p * xj[l];
+                    }
+                }
+            }
+            *x = next;
+        }
+        let mut out = [0.0; LANES];
+        for l in 0..LANES {
+            out[l] = self.d * u[l];
+        }
+        for j in 0..FIXED_STATES {
+            for l in 0..LANES {
+                out[l] += self.c[j] * x[j][l];
+            }
+        }
+        out
+    }
+}
+
+/// One step of every block, packaged for [`pulp::Arch::dispatch`], which compiles it for the CPU's
+/// SIMD level.
+struct BankStep<'a> {
+    kernel: &'a FixedFilter,
+    x: &'a mut [[[f64; LANES]; FIXED_STATES]],
+    previous: &'a mut [[f64; LANES]],
+    input: &'a [f64],
+    output: &'a mut [f64],
+    advance: bool,
+}
+
+impl pulp::WithSimd for BankStep<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<Simd: pulp::Simd>(self, _simd: Simd) {
+        let p = self.input.len();
+        for (b, (xb, prev)) in self.x.iter_mut().zip(self.previous.iter_mut()).enumerate() {
+            let lo = b * LANES;
+            let hi = (lo + LANES).min(p);
+            let mut u = [0.0; LANES];
+            u[..hi - lo].copy_from_slice(&self.input[lo..hi]);
+            let out = self.kernel.step(xb, prev, &u, self.advance);
+            self.output[lo..hi].copy_from_slice(&out[..hi - lo]);
+            *prev = u;
+        }
+    }
+}
+
+/// `channels` instances of one discretised weighting, stepped together in blocks of four channels
+/// (fixed-size arrays dispatched to AVX2 by `pulp` where the CPU has it, like the model's kernel).
+/// Memory: `8·⌈channels/4⌉·4` states and one previous input per channel.
 #[derive(Debug, Clone)]
 pub struct FilterBank<'a> {
     filter: &'a WeightingFilter,
+    fixed: Option<FixedFilter>,
     channels: usize,
-    /// `x[i·channels + c]`: state `i` of channel `c`.
-    x: Vec<f64>,
-    next: Vec<f64>,
-    previous: Vec<f64>,
+    /// Per block of [`LANES`] channels: state `i` of each lane.
+    x: Vec<[[f64; LANES]; FIXED_STATES]>,
+    previous: Vec<[f64; LANES]>,
+    /// Plain-loop states for filters above [`FIXED_STATES`] states: `x[i·channels + c]`.
+    dynamic: Vec<f64>,
+    dynamic_next: Vec<f64>,
+    dynamic_previous: Vec<f64>,
     started: bool,
+    arch: pulp::Arch,
 }
 
 impl FilterBank<'_> {
+    fn new(filter: &WeightingFilter, channels: usize) -> FilterBank<'_> {
+        let fixed = FixedFilter::new(filter);
+        let blocks = channels.div_ceil(LANES);
+        let dynamic = if fixed.is_some() {
+            0
+        } else {
+            filter.states() * channels
+        };
+        FilterBank {
+            filter,
+            fixed,
+            channels,
+            x: vec![[[0.0; LANES]; FIXED_STATES]; blocks],
+            previous: vec![[0.0; LANES]; blocks],
+            dynamic: vec![0.0; dynamic],
+            dynamic_next: vec![0.0; dynamic],
+            dynamic_previous: vec![0.0; if dynamic > 0 { channels } else { 0 }],
+            started: false,
+            arch: pulp::Arch::new(),
+        }
+    }
+
     /// Number of channels.
     pub fn channels(&self) -> usize {
         self.channels
@@ -331,46 +460,58 @@ impl FilterBank<'_> {
             input.len() == p && output.len() == p,
             "filter bank of {p} channels"
         );
-        let f = self.filter;
+        let advance = self.started;
+        self.started = true;
+        match &self.fixed {
+            Some(kernel) => self.arch.dispatch(BankStep {
+                kernel,
+                x: &mut self.x,
+                previous: &mut self.previous,
+                input,
+                output,
+                advance,
+            }),
+            None => self.process_dynamic(input, output, advance),
+        }
+    }
+
+    /// Plain loops for filters above [`FIXED_STATES`] states.
+    fn process_dynamic(&mut self, input: &[f64], output: &mut [f64], advance: bool) {
+        let (f, p) = (self.filter, self.channels);
         let n = f.states();
-        if self.started {
-            // x_k = Φ x_{k−1} + Γ₀ a_{k−1} + Γ₁ a_k.
+        if advance {
             let phi = f.phi.as_slice();
             for i in 0..n {
-                let row = &mut self.next[i * p..(i + 1) * p];
-                let (g0, g1) = (f.g0[i], f.g1[i]);
-                for ((o, &up), &u) in row.iter_mut().zip(&self.previous).zip(input) {
-                    *o = g0 * up + g1 * u;
+                let row = &mut self.dynamic_next[i * p..(i + 1) * p];
+                for ((o, &up), &u) in row.iter_mut().zip(&self.dynamic_previous).zip(input) {
+                    *o = f.g0[i] * up + f.g1[i] * u;
                 }
                 for j in 0..n {
                     let pij = phi[i * n + j];
-                    if pij == 0.0 {
-                        continue;
-                    }
-                    for (o, &x) in row.iter_mut().zip(&self.x[j * p..(j + 1) * p]) {
+                    for (o, &x) in row.iter_mut().zip(&self.dynamic[j * p..(j + 1) * p]) {
                         *o += pij * x;
                     }
                 }
             }
-            std::mem::swap(&mut self.x, &mut self.next);
-        } else {
-            self.started = true;
+            std::mem::swap(&mut self.dynamic, &mut self.dynamic_next);
         }
         for (o, &u) in output.iter_mut().zip(input) {
             *o = f.d * u;
         }
         for j in 0..n {
-            let cj = f.c[j];
-            for (o, &x) in output.iter_mut().zip(&self.x[j * p..(j + 1) * p]) {
-                *o += cj * x;
+            for (o, &x) in output.iter_mut().zip(&self.dynamic[j * p..(j + 1) * p]) {
+                *o += f.c[j] * x;
             }
         }
-        self.previous.copy_from_slice(input);
+        self.dynamic_previous.copy_from_slice(input);
     }
 
     /// Back to rest: the next call of [`FilterBank::process`] is sample 0 again.
     pub fn reset(&mut self) {
-        self.x.iter_mut().for_each(|v| *v = 0.0);
+        self.x
+            .iter_mut()
+            .for_each(|b| *b = [[0.0; LANES]; FIXED_STATES]);
+        self.dynamic.iter_mut().for_each(|v| *v = 0.0);
         self.started = false;
     }
 }
@@ -388,7 +529,8 @@ pub struct RunningRms {
     position: usize,
     full: bool,
     sum: f64,
-    max_mean_square: f64,
+    /// The largest window sum of squares so far (divided by the window only when asked).
+    max_sum: f64,
 }
 
 impl RunningRms {
@@ -403,7 +545,7 @@ impl RunningRms {
             position: 0,
             full: false,
             sum: 0.0,
-            max_mean_square: 0.0,
+            max_sum: 0.0,
         }
     }
 
@@ -424,11 +566,8 @@ impl RunningRms {
             self.full = true;
             self.sum = self.squares.iter().sum();
         }
-        if self.full {
-            let ms = (self.sum / self.squares.len() as f64).max(0.0);
-            if ms > self.max_mean_square {
-                self.max_mean_square = ms;
-            }
+        if self.full && self.sum > self.max_sum {
+            self.max_sum = self.sum;
         }
     }
 
@@ -440,7 +579,8 @@ impl RunningRms {
 
     /// The largest running RMS so far (the MTVV); `None` until `window` samples were pushed.
     pub fn max(&self) -> Option<f64> {
-        self.full.then(|| self.max_mean_square.sqrt())
+        self.full
+            .then(|| (self.max_sum / self.squares.len() as f64).sqrt())
     }
 }
 
