@@ -31,6 +31,11 @@
 //!   [`Profile`].
 //! - [`Metrics`] → [`Summary`] (max, min, RMS, VDV, crest factor, SEAT, STHT over a window) and
 //!   [`welch()`] / [`Welch`] → [`Psd`].
+//! - [`mod@weighting`], ISO 2631-1 in the time domain: [`WeightingFilter`] (the exact FOH
+//!   discretisation of a weighting's state space, with a [`TimeWarning`] when `fs ≤ 2·f2`) stepped
+//!   per DOF by a [`FilterBank`]; [`WeightedSimulation`] (model and filters at `K·fs`, outputs at
+//!   `fs`: oversampling); [`weight_fft`] (frequency-domain weighting of a record); [`WeightedMetrics`]
+//!   → [`WeightedSummary`] (weighted RMS, VDV, MTVV by [`RunningRms`], crest factor, SEAT%).
 //! - [`mod@bench`]: ns per time step, for `ride bench`.
 //!
 //! ```
@@ -45,6 +50,34 @@
 //! plan.simulate(bump.samples(200.0, 1000), |s| metrics.observe(&s));
 //! let summary = metrics.summary(200.0, model.roles()).unwrap();
 //! assert!(summary.max_m_s2[0] > 0.0);
+//! ```
+//!
+//! The ISO 2631-1 evaluation of a sine road, Wk-weighted, simulated at 4 × 200 Hz:
+//!
+//! ```
+//! use ride_iso::WeightingCurve;
+//! use ride_time::{Excitation, Hold, SimulationOptions, Sine, WeightedMetrics, WeightedSimulation};
+//! let model = ride_model::presets::paper_8dof();
+//! let options = SimulationOptions {
+//!     fs_hz: 200.0,
+//!     hold: Hold::Foh,
+//!     oversample: 4,
+//!     weighting: Some(WeightingCurve::Wk),
+//! };
+//! let sim = WeightedSimulation::new(&model, &options).unwrap();
+//! assert!(sim.warnings().is_empty()); // the filters run at 800 Hz > 2·f2
+//! let road = Excitation::Sine(Sine::new(0.005, 2.0).unwrap());
+//! let n = 30 * 200;
+//! let mut iso = WeightedMetrics::new(model.len(), 10 * 200, 200.0).unwrap();
+//! sim.simulate(road.samples(sim.simulation_fs_hz(), sim.simulation_samples(n)), |s, w| {
+//!     iso.observe(s.index, w.unwrap())
+//! });
+//! let s = iso.summary(model.roles()).unwrap();
+//! let st = model.roles().seat_surface.unwrap();
+//! // A steady sine: MTVV = RMS, crest factor √2 (to the sampling of the crest).
+//! let mtvv = s.mtvv_m_s2.as_ref().unwrap()[st];
+//! assert!((mtvv / s.rms_m_s2[st] - 1.0).abs() < 1e-6);
+//! assert!((s.crest_factor[st] - 2f64.sqrt()).abs() < 2e-3);
 //! ```
 #![deny(missing_docs)]
 
