@@ -13,7 +13,8 @@
 //! (FOH): `x_{k+1} = Φ x_k + Γ₀ a_k + Γ₁ a_{k+1}`, `a_w,k = C_w x_k + D_w a_k`. Its error is
 //! second order in `h` and has no phase delay; ZOH (`Γ₁ = 0`) is first order and delays by half a
 //! sample. Both are exact for their hold, so the discrete filter's response to a sampled sine of
-//! frequency `f` is known in closed form (tests hold it to 1e-10):
+//! frequency `f` is known in closed form (tests hold the two forms below to 1e-9 of the curve's
+//! peak; observed 1e-13):
 //!
 //! ```text
 //! H_d(f) = C_w (z I − Φ)⁻¹ (Γ₀ + z Γ₁) + D_w,  z = e^{j2πf/fs}
@@ -114,6 +115,10 @@ impl WeightingFilter {
     ///
     /// # Errors
     /// [`TimeError::SamplingRate`] unless `fs_hz` is finite and > 0; the errors of [`crate::expm`].
+    ///
+    /// # Panics
+    /// If the curve's realisation has more than 8 states: every ISO 2631-1 curve of ride-iso has at
+    /// most four second-order sections (a contract between the two crates, tested for every curve).
     pub fn new(curve: WeightingCurve, fs_hz: f64, hold: Hold) -> Result<Self, TimeError> {
         if !(fs_hz.is_finite() && fs_hz > 0.0) {
             return Err(TimeError::SamplingRate(fs_hz));
@@ -121,6 +126,10 @@ impl WeightingFilter {
         let weighting = Weighting::new(curve);
         let ss = weighting.state_space();
         let n = ss.states;
+        assert!(
+            n <= FIXED_STATES,
+            "weighting {curve}: {n} states, the kernel holds {FIXED_STATES}"
+        );
         let mut a = Matrix::from_fn(n, n, |i, j| ss.a[i * n + j]);
         let scale = balance(&mut a);
         let b: Vec<f64> = (0..n).map(|i| ss.b[i] / scale[i]).collect();
@@ -210,7 +219,7 @@ impl WeightingFilter {
     }
 
     /// A bank of `channels` independent filter instances (one per DOF), at rest.
-    pub fn bank(&self, channels: usize) -> FilterBank<'_> {
+    pub fn bank(&self, channels: usize) -> FilterBank {
         FilterBank::new(self, channels)
     }
 }
@@ -308,11 +317,8 @@ struct FixedFilter {
 }
 
 impl FixedFilter {
-    fn new(f: &WeightingFilter) -> Option<Self> {
+    fn new(f: &WeightingFilter) -> Self {
         let n = f.states();
-        if n > FIXED_STATES {
-            return None;
-        }
         let mut k = FixedFilter {
             phi_cols: [[0.0; FIXED_STATES]; FIXED_STATES],
             g0: [0.0; FIXED_STATES],
@@ -328,7 +334,7 @@ impl FixedFilter {
         k.g0[..n].copy_from_slice(&f.g0);
         k.g1[..n].copy_from_slice(&f.g1);
         k.c[..n].copy_from_slice(&f.c);
-        Some(k)
+        k
     }
 
     /// One step of a block of [`LANES`] channels: `x ← Φ x + Γ₀ u_prev + Γ₁ u` (when `advance`),
@@ -405,39 +411,24 @@ impl pulp::WithSimd for BankStep<'_> {
 /// (fixed-size arrays dispatched to AVX2 by `pulp` where the CPU has it, like the model's kernel).
 /// Memory: `8·⌈channels/4⌉·4` states and one previous input per channel.
 #[derive(Debug, Clone)]
-pub struct FilterBank<'a> {
-    filter: &'a WeightingFilter,
-    fixed: Option<FixedFilter>,
+pub struct FilterBank {
+    kernel: FixedFilter,
     channels: usize,
     /// Per block of [`LANES`] channels: state `i` of each lane.
     x: Vec<[[f64; LANES]; FIXED_STATES]>,
     previous: Vec<[f64; LANES]>,
-    /// Plain-loop states for filters above [`FIXED_STATES`] states: `x[i·channels + c]`.
-    dynamic: Vec<f64>,
-    dynamic_next: Vec<f64>,
-    dynamic_previous: Vec<f64>,
     started: bool,
     arch: pulp::Arch,
 }
 
-impl FilterBank<'_> {
-    fn new(filter: &WeightingFilter, channels: usize) -> FilterBank<'_> {
-        let fixed = FixedFilter::new(filter);
+impl FilterBank {
+    fn new(filter: &WeightingFilter, channels: usize) -> FilterBank {
         let blocks = channels.div_ceil(LANES);
-        let dynamic = if fixed.is_some() {
-            0
-        } else {
-            filter.states() * channels
-        };
         FilterBank {
-            filter,
-            fixed,
+            kernel: FixedFilter::new(filter),
             channels,
             x: vec![[[0.0; LANES]; FIXED_STATES]; blocks],
             previous: vec![[0.0; LANES]; blocks],
-            dynamic: vec![0.0; dynamic],
-            dynamic_next: vec![0.0; dynamic],
-            dynamic_previous: vec![0.0; if dynamic > 0 { channels } else { 0 }],
             started: false,
             arch: pulp::Arch::new(),
         }
@@ -462,48 +453,14 @@ impl FilterBank<'_> {
         );
         let advance = self.started;
         self.started = true;
-        match &self.fixed {
-            Some(kernel) => self.arch.dispatch(BankStep {
-                kernel,
-                x: &mut self.x,
-                previous: &mut self.previous,
-                input,
-                output,
-                advance,
-            }),
-            None => self.process_dynamic(input, output, advance),
-        }
-    }
-
-    /// Plain loops for filters above [`FIXED_STATES`] states.
-    fn process_dynamic(&mut self, input: &[f64], output: &mut [f64], advance: bool) {
-        let (f, p) = (self.filter, self.channels);
-        let n = f.states();
-        if advance {
-            let phi = f.phi.as_slice();
-            for i in 0..n {
-                let row = &mut self.dynamic_next[i * p..(i + 1) * p];
-                for ((o, &up), &u) in row.iter_mut().zip(&self.dynamic_previous).zip(input) {
-                    *o = f.g0[i] * up + f.g1[i] * u;
-                }
-                for j in 0..n {
-                    let pij = phi[i * n + j];
-                    for (o, &x) in row.iter_mut().zip(&self.dynamic[j * p..(j + 1) * p]) {
-                        *o += pij * x;
-                    }
-                }
-            }
-            std::mem::swap(&mut self.dynamic, &mut self.dynamic_next);
-        }
-        for (o, &u) in output.iter_mut().zip(input) {
-            *o = f.d * u;
-        }
-        for j in 0..n {
-            for (o, &x) in output.iter_mut().zip(&self.dynamic[j * p..(j + 1) * p]) {
-                *o += f.c[j] * x;
-            }
-        }
-        self.dynamic_previous.copy_from_slice(input);
+        self.arch.dispatch(BankStep {
+            kernel: &self.kernel,
+            x: &mut self.x,
+            previous: &mut self.previous,
+            input,
+            output,
+            advance,
+        });
     }
 
     /// Back to rest: the next call of [`FilterBank::process`] is sample 0 again.
@@ -511,7 +468,6 @@ impl FilterBank<'_> {
         self.x
             .iter_mut()
             .for_each(|b| *b = [[0.0; LANES]; FIXED_STATES]);
-        self.dynamic.iter_mut().for_each(|v| *v = 0.0);
         self.started = false;
     }
 }
