@@ -17,6 +17,9 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// The seed paper's study redone: tables, sweeps, plots and an honest report (the main job)
+    #[command(allow_negative_numbers = true)]
+    Paper(cmd::paper::PaperArgs),
     /// Modes: natural frequencies, damping ratios and shapes
     #[command(allow_negative_numbers = true)]
     Modes(cmd::modes::ModesArgs),
@@ -57,6 +60,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Paper(a) => cmd::paper::run(&a),
         Command::Modes(a) => cmd::modes::run(&a),
         Command::Frf(a) => cmd::frf::run(&a),
         Command::Spectral(a) => cmd::spectral::run(&a),

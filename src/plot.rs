@@ -26,6 +26,8 @@ pub struct Series {
     pub x: Vec<f64>,
     pub y: Vec<f64>,
     pub dashed: bool,
+    /// Draw markers at the points instead of a line.
+    pub points: bool,
 }
 
 impl Series {
@@ -35,6 +37,14 @@ impl Series {
             x: x.to_vec(),
             y: y.to_vec(),
             dashed: false,
+            points: false,
+        }
+    }
+
+    pub fn points(label: &str, x: &[f64], y: &[f64]) -> Self {
+        Series {
+            points: true,
+            ..Series::line(label, x, y)
         }
     }
 
@@ -244,11 +254,28 @@ impl Plot {
             } else {
                 ""
             };
-            let _ = writeln!(
-                s,
-                r#"<path d="{}" fill="none" stroke="{colour}" stroke-width="1.6"{dash} clip-path="url(#plot)"/>"#,
-                d.trim_end()
-            );
+            if ser.points {
+                for (&x, &y) in ser.x.iter().zip(&ser.y) {
+                    let ok = x.is_finite()
+                        && y.is_finite()
+                        && (!self.x.log || x > 0.0)
+                        && (!self.y.log || y > 0.0);
+                    if ok {
+                        let _ = writeln!(
+                            s,
+                            r#"<circle cx="{:.2}" cy="{:.2}" r="4" fill="{colour}" clip-path="url(#plot)"/>"#,
+                            px(x),
+                            py(y)
+                        );
+                    }
+                }
+            } else {
+                let _ = writeln!(
+                    s,
+                    r#"<path d="{}" fill="none" stroke="{colour}" stroke-width="1.6"{dash} clip-path="url(#plot)"/>"#,
+                    d.trim_end()
+                );
+            }
             let ly = TOP + 14.0 + 18.0 * i as f64;
             let lx = LEFT + pw + 12.0;
             let _ = writeln!(
@@ -262,6 +289,117 @@ impl Plot {
                 lx + 30.0,
                 ly + 4.0,
                 escape(&ser.label)
+            );
+        }
+        s.push_str("</svg>\n");
+        s
+    }
+}
+
+/// Grouped vertical bars: one group of bars per category, one colour per series.
+#[derive(Debug, Clone)]
+pub struct BarChart {
+    pub title: String,
+    pub y_label: String,
+    pub categories: Vec<String>,
+    /// `(label, one value per category)`.
+    pub series: Vec<(String, Vec<f64>)>,
+}
+
+impl BarChart {
+    pub fn to_svg(&self) -> String {
+        let values = self
+            .series
+            .iter()
+            .flat_map(|s| s.1.iter().copied())
+            .filter(|v| v.is_finite());
+        let (lo, hi) = values.fold((0.0f64, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        let (lo, hi) = if hi > lo { (lo, hi * 1.05) } else { (0.0, 1.0) };
+        let pw = W - LEFT - RIGHT;
+        let ph = H - TOP - BOTTOM;
+        let py = |v: f64| TOP + ph * (1.0 - (v - lo) / (hi - lo));
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
+        );
+        let _ = writeln!(s, r#"<rect width="{W}" height="{H}" fill="white"/>"#);
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="22" text-anchor="middle" font-size="15">{}</text>"#,
+            LEFT + pw / 2.0,
+            escape(&self.title)
+        );
+        for t in ticks(lo, hi, false) {
+            let y = py(t);
+            let _ = writeln!(
+                s,
+                r##"<line x1="{LEFT}" y1="{y:.2}" x2="{}" y2="{y:.2}" stroke="#e0e0e0"/>"##,
+                LEFT + pw
+            );
+            let _ = writeln!(
+                s,
+                r#"<text x="{}" y="{:.2}" text-anchor="end">{}</text>"#,
+                LEFT - 6.0,
+                y + 4.0,
+                label(t)
+            );
+        }
+        let n = self.categories.len().max(1) as f64;
+        let groups = self.series.len().max(1) as f64;
+        let slot = pw / n;
+        let bar = slot * 0.8 / groups;
+        for (c, cat) in self.categories.iter().enumerate() {
+            let x0 = LEFT + slot * c as f64 + slot * 0.1;
+            for (g, (_, vals)) in self.series.iter().enumerate() {
+                let v = vals.get(c).copied().unwrap_or(f64::NAN);
+                if !v.is_finite() {
+                    continue;
+                }
+                let (y1, y2) = (py(v.max(0.0)), py(v.min(0.0)));
+                let _ = writeln!(
+                    s,
+                    r#"<rect x="{:.2}" y="{y1:.2}" width="{:.2}" height="{:.2}" fill="{}"/>"#,
+                    x0 + bar * g as f64,
+                    bar,
+                    (y2 - y1).max(0.5),
+                    COLOURS[g % COLOURS.len()]
+                );
+            }
+            let _ = writeln!(
+                s,
+                r#"<text x="{:.2}" y="{}" text-anchor="middle">{}</text>"#,
+                x0 + slot * 0.4,
+                TOP + ph + 18.0,
+                escape(cat)
+            );
+        }
+        let _ = writeln!(
+            s,
+            r#"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="18" y="{}" text-anchor="middle" transform="rotate(-90 18 {})">{}</text>"#,
+            TOP + ph / 2.0,
+            TOP + ph / 2.0,
+            escape(&self.y_label)
+        );
+        for (g, (name, _)) in self.series.iter().enumerate() {
+            let ly = TOP + 14.0 + 18.0 * g as f64;
+            let lx = LEFT + pw + 12.0;
+            let _ = writeln!(
+                s,
+                r#"<rect x="{lx}" y="{}" width="14" height="10" fill="{}"/>"#,
+                ly - 6.0,
+                COLOURS[g % COLOURS.len()]
+            );
+            let _ = writeln!(
+                s,
+                r#"<text x="{}" y="{}">{}</text>"#,
+                lx + 20.0,
+                ly + 4.0,
+                escape(name)
             );
         }
         s.push_str("</svg>\n");

@@ -4,6 +4,7 @@ pub mod crosscheck;
 pub mod frf;
 pub mod gradient;
 pub mod modes;
+pub mod paper;
 pub mod simulate;
 pub mod simulate_request;
 pub mod spectral;

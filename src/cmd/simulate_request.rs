@@ -1,6 +1,9 @@
 //! `ride simulate` as a study analysis: the validated flags, evaluated for any model.
 use ride_model::Model;
-use ride_time::{Excitation, Metrics, SimulationOptions, WeightedMetrics, WeightedSimulation};
+use ride_time::{
+    Excitation, Metrics, SimulationOptions, Summary, WeightedMetrics, WeightedSimulation,
+    WeightedSummary,
+};
 
 use crate::cmd::simulate::{
     build_excitation, non_negative, samples, weighting_choice, SimulateArgs, WeightingMethod,
@@ -73,8 +76,31 @@ impl SimulateRequest {
         v
     }
 
-    /// Simulates `model` and returns the metrics named by [`SimulateRequest::metric_names`].
-    pub fn metrics(&self, model: &Model) -> Result<Vec<f64>, String> {
+    /// The output sampling rate, Hz.
+    pub fn fs_hz(&self) -> f64 {
+        self.options.fs_hz
+    }
+
+    /// The recorded series of `model`: road displacement (m) and every DOF's acceleration (m/s²,
+    /// DOF-major), at the output rate.
+    pub fn series(&self, model: &Model) -> Result<(Vec<f64>, Vec<Vec<f64>>), String> {
+        let sim = WeightedSimulation::new(model, &self.options).map_err(|e| e.to_string())?;
+        let mut road = Vec::with_capacity(self.samples);
+        let mut acc = vec![Vec::with_capacity(self.samples); model.len()];
+        let input = self
+            .excitation
+            .samples(sim.simulation_fs_hz(), sim.simulation_samples(self.samples));
+        sim.simulate(input, |s, _| {
+            road.push(s.road_m);
+            for (d, a) in s.acceleration_m_s2.iter().enumerate() {
+                acc[d].push(*a);
+            }
+        });
+        Ok((road, acc))
+    }
+
+    /// The unweighted and (with a weighting) weighted summaries of `model`'s response.
+    pub fn summaries(&self, model: &Model) -> Result<(Summary, Option<WeightedSummary>), String> {
         let sim = WeightedSimulation::new(model, &self.options).map_err(|e| e.to_string())?;
         let dofs = model.len();
         let fs = self.options.fs_hz;
@@ -95,6 +121,17 @@ impl SimulateRequest {
         });
         let roles = model.roles();
         let s = metrics.summary(fs, roles).ok_or("empty metrics window")?;
+        let w = match &weighted {
+            Some(m) => Some(m.summary(roles).ok_or("empty metrics window")?),
+            None => None,
+        };
+        Ok((s, w))
+    }
+
+    /// Simulates `model` and returns the metrics named by [`SimulateRequest::metric_names`].
+    pub fn metrics(&self, model: &Model) -> Result<Vec<f64>, String> {
+        let (s, w) = self.summaries(model)?;
+        let roles = model.roles();
         let mut v = s.max_m_s2.clone();
         v.extend(&s.rms_m_s2);
         let has_seat = roles.seat_surface.is_some() && roles.seat_base.is_some();
@@ -111,8 +148,7 @@ impl SimulateRequest {
                     .ok_or("STHT undefined: the seat surface does not move")?,
             );
         }
-        if let Some(m) = &weighted {
-            let w = m.summary(roles).ok_or("empty metrics window")?;
+        if let Some(w) = &w {
             v.extend(&w.rms_m_s2);
             if has_seat {
                 v.push(

@@ -15,10 +15,10 @@ pub fn linspace(from: f64, to: f64, steps: usize) -> Vec<f64> {
 }
 
 /// Evaluates `f` at every value (in parallel, results in value order).
-pub fn sweep<E: Send>(
+pub fn sweep<T: Send, E: Send>(
     values: &[f64],
-    f: impl Fn(f64) -> Result<Vec<f64>, E> + Sync,
-) -> Result<Vec<Vec<f64>>, E> {
+    f: impl Fn(f64) -> Result<T, E> + Sync,
+) -> Result<Vec<T>, E> {
     values.par_iter().map(|&v| f(v)).collect()
 }
 
