@@ -69,10 +69,10 @@ const COLOURS: [&str; 10] = [
     "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
     "#bcbd22", "#17becf",
 ];
-const W: f64 = 860.0;
+const W: f64 = 940.0;
 const H: f64 = 520.0;
 const LEFT: f64 = 80.0;
-const RIGHT: f64 = 190.0;
+const RIGHT: f64 = 270.0;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 60.0;
 
@@ -278,11 +278,19 @@ impl Plot {
             }
             let ly = TOP + 14.0 + 18.0 * i as f64;
             let lx = LEFT + pw + 12.0;
-            let _ = writeln!(
-                s,
-                r#"<line x1="{lx}" y1="{ly}" x2="{}" y2="{ly}" stroke="{colour}" stroke-width="2"{dash}/>"#,
-                lx + 24.0
-            );
+            if ser.points {
+                let _ = writeln!(
+                    s,
+                    r#"<circle cx="{}" cy="{ly}" r="4" fill="{colour}"/>"#,
+                    lx + 12.0
+                );
+            } else {
+                let _ = writeln!(
+                    s,
+                    r#"<line x1="{lx}" y1="{ly}" x2="{}" y2="{ly}" stroke="{colour}" stroke-width="2"{dash}/>"#,
+                    lx + 24.0
+                );
+            }
             let _ = writeln!(
                 s,
                 r#"<text x="{}" y="{}">{}</text>"#,
