@@ -248,6 +248,27 @@ pub fn run(args: &BenchArgs) -> CliResult {
             t.best_s * 1e3
         );
     }
+    for (label, k) in [
+        ("time domain FOH + 8 Wk filters, K = 1", 1),
+        ("time domain FOH + 8 Wk filters, K = 4", 4),
+    ] {
+        let t = ride_time::bench::time_weighted_steps(
+            &model,
+            ride_time::bench::FS_HZ,
+            duration,
+            k,
+            Some(ride_iso::WeightingCurve::Wk),
+            repeats.min(3),
+        )
+        .map_err(|e| CliError::failure(e.to_string()))?;
+        println!(
+            "{:<44} {:>10.2} {:>10.2} ns/simulation step ({:.1} ms best)",
+            label,
+            t.best_ns_per_step,
+            t.median_ns_per_step,
+            t.best_s * 1e3
+        );
+    }
     let (b, m) = time(repeats.max(50), || {
         let mut p = SpectralPlan::new(black_box(&model)).expect("valid model");
         black_box(
