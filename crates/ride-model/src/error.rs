@@ -65,6 +65,26 @@ pub enum ModelError {
         /// The DOF name given for it.
         dof: String,
     },
+    /// A DOF or parameter name that is empty, too long or has characters other than ASCII letters,
+    /// digits, `_`, `-` and `.` (names become CSV columns and JSON keys).
+    InvalidName {
+        /// What the name is for (`DOF`, `parameter`).
+        what: &'static str,
+        /// The refused name.
+        name: String,
+    },
+    /// An element with both ends on the road.
+    RoadToRoad {
+        /// The element (parameter) name.
+        element: String,
+    },
+    /// More DOFs than ride handles (dense matrices are `2n × 2n`).
+    TooManyDofs {
+        /// DOFs in the model.
+        found: usize,
+        /// The limit, [`crate::MAX_DOFS`].
+        max: usize,
+    },
 }
 
 impl fmt::Display for ModelError {
@@ -109,6 +129,19 @@ impl fmt::Display for ModelError {
             ModelError::UnknownRole { role, dof } => write!(
                 f,
                 "role {role} names DOF {dof:?}, which does not exist"
+            ),
+            ModelError::InvalidName { what, name } => write!(
+                f,
+                "{what} name {name:?}: must be 1 to {} characters, start with an ASCII letter and contain only ASCII letters, digits, '_', '-' and '.'",
+                crate::model::MAX_NAME_LEN
+            ),
+            ModelError::RoadToRoad { element } => write!(
+                f,
+                "element {element} joins the road to itself; an element joins two different DOFs or a DOF and the road"
+            ),
+            ModelError::TooManyDofs { found, max } => write!(
+                f,
+                "the model has {found} DOFs; at most {max} are supported"
             ),
         }
     }

@@ -32,3 +32,4 @@ pub use matrix::Matrix;
 pub use model::{
     Dof, Element, ElementKind, Matrices, Model, Node, Parameter, ParameterKind, Roles, StateSpace,
 };
+pub use model::{MAX_DOFS, MAX_NAME_LEN, ROAD};

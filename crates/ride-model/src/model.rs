@@ -205,6 +205,30 @@ pub struct ModelBuilder {
 /// The name that stands for the road in element definitions.
 pub const ROAD: &str = "road";
 
+/// Most DOFs a model may have: every matrix is dense (`2n × 2n` states), and no lumped ride model
+/// comes near this.
+pub const MAX_DOFS: usize = 256;
+
+/// Longest DOF or parameter name.
+pub const MAX_NAME_LEN: usize = 64;
+
+/// Checks a DOF or parameter name: 1 to [`MAX_NAME_LEN`] characters, an ASCII letter first, then ASCII
+/// letters, digits, `_`, `-` or `.` (names become CSV column names and JSON keys).
+fn check_name(what: &'static str, name: &str) -> Result<(), ModelError> {
+    let mut chars = name.chars();
+    let ok = name.len() <= MAX_NAME_LEN
+        && chars.next().is_some_and(|c| c.is_ascii_alphabetic())
+        && chars.all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
+    if ok {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidName {
+            what,
+            name: name.to_string(),
+        })
+    }
+}
+
 impl ModelBuilder {
     /// Sets the description.
     pub fn description(mut self, text: &str) -> Self {
@@ -260,10 +284,18 @@ impl ModelBuilder {
         if self.dofs.is_empty() {
             return Err(ModelError::Empty);
         }
+        if self.dofs.len() > MAX_DOFS {
+            return Err(ModelError::TooManyDofs {
+                found: self.dofs.len(),
+                max: MAX_DOFS,
+            });
+        }
         let mut names: Vec<&str> = Vec::new();
         let mut dofs = Vec::new();
         let mut parameters = Vec::new();
         for (name, description, mass_name, mass) in &self.dofs {
+            check_name("DOF", name)?;
+            check_name("parameter", mass_name)?;
             for n in [name.as_str(), mass_name.as_str()] {
                 if names.contains(&n) || n == ROAD {
                     return Err(ModelError::DuplicateName {
@@ -296,6 +328,12 @@ impl ModelBuilder {
         };
         let mut elements = Vec::new();
         for (kind, name, a, b, value) in &self.elements {
+            check_name("parameter", name)?;
+            if a == ROAD && b == ROAD {
+                return Err(ModelError::RoadToRoad {
+                    element: name.clone(),
+                });
+            }
             if names.contains(&name.as_str()) || name == ROAD {
                 return Err(ModelError::DuplicateName { name: name.clone() });
             }

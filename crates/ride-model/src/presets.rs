@@ -4,18 +4,89 @@
 //! |---|---|---|
 //! | `paper-8dof` | h, ut, lt, tp, st, cf, s, u | the seed paper, Section 2.1 (Boileau–Rakheja driver, 2-DOF seat, quarter car) |
 //! | `quarter-car` | s, u | the paper's quarter car alone |
+//! | `seat-quarter-car` | st, cf, s, u | the paper's 2-DOF seat on its quarter car, without occupant |
+//! | `driver-rigid-seat` | h, ut, lt, tp | the Boileau–Rakheja driver on a rigid seat (the seat is the base) |
+//!
+//! Every preset is also a file in `data/` (`data/<name>.toml`); tests hold them equal. All values
+//! are the seed paper's (Section 2.1).
+//!
+//! Roles: `paper-8dof` has all three (head `h`, seat surface `st`, seat base `cf`), so SEAT and STHT
+//! are defined. `seat-quarter-car` has the seat surface and base (SEAT, no STHT). In
+//! `driver-rigid-seat` the seat is rigid and *is* the base: the "road" input is the seat-surface
+//! motion, so the head's transmissibility `H_h` is itself the seat-to-head transmissibility; the
+//! model names only the head role, and SEAT and STHT (which need seat DOFs) are omitted.
 use crate::Model;
 
 /// Names of the built-in presets.
-pub const NAMES: &[&str] = &["paper-8dof", "quarter-car"];
+pub const NAMES: &[&str] = &[
+    "paper-8dof",
+    "quarter-car",
+    "seat-quarter-car",
+    "driver-rigid-seat",
+];
 
 /// The preset called `name`, if there is one.
 pub fn by_name(name: &str) -> Option<Model> {
     match name {
         "paper-8dof" => Some(paper_8dof()),
         "quarter-car" => Some(quarter_car()),
+        "seat-quarter-car" => Some(seat_quarter_car()),
+        "driver-rigid-seat" => Some(driver_rigid_seat()),
         _ => None,
     }
+}
+
+/// A chain `dofs[0] – dofs[1] – … – road`: link i joins DOF i and DOF i+1 (the last joins the road)
+/// with `k_<upper>` and `c_<upper>`; springs first, then dampers (the file order of `data/`).
+fn chain(name: &str, description: &str, dofs: &[(&str, &str, f64)], k: &[f64], c: &[f64]) -> Model {
+    let mut b = Model::builder(name).description(description);
+    for (n, d, m) in dofs {
+        b = b.dof(n, d, &format!("m_{n}"), *m);
+    }
+    let lower = |i: usize| dofs.get(i + 1).map_or("road", |d| d.0);
+    for (i, k) in k.iter().enumerate() {
+        b = b.spring(&format!("k_{}", dofs[i].0), dofs[i].0, lower(i), *k);
+    }
+    for (i, c) in c.iter().enumerate() {
+        b = b.damper(&format!("c_{}", dofs[i].0), dofs[i].0, lower(i), *c);
+    }
+    b.build()
+        .unwrap_or_else(|e| panic!("the {name} preset is valid: {e}"))
+}
+
+/// The seed paper's 2-DOF seat (cushion `st`, frame `cf`) on its quarter car (`s`, `u`), without the
+/// occupant: SEAT = `|H_st/H_cf|` is defined, STHT is not (no head).
+pub fn seat_quarter_car() -> Model {
+    chain(
+        "seat-quarter-car",
+        "Seed paper's 2-DOF seat on its 2-DOF quarter car, without occupant",
+        &[
+            ("st", "seat cushion", 1.0),
+            ("cf", "cabin floor and seat frame", 15.0),
+            ("s", "sprung mass", 270.0),
+            ("u", "unsprung mass", 27.0),
+        ],
+        &[18000.0, 31000.0, 20000.0, 160000.0],
+        &[200.0, 830.0, 2000.0, 0.0],
+    )
+}
+
+/// The Boileau–Rakheja 4-DOF driver (head–neck `h`, upper torso `ut`, lower torso `lt`,
+/// thighs–pelvis `tp`) on a rigid seat: `k_tp`, `c_tp` join `tp` to the base, which is the seat
+/// surface. The input `y` is therefore the seat motion and `H_h` the seat-to-head transmissibility.
+pub fn driver_rigid_seat() -> Model {
+    chain(
+        "driver-rigid-seat",
+        "Boileau-Rakheja 4-DOF driver on a rigid seat: the base (input) is the seat surface",
+        &[
+            ("h", "head and neck", 5.31),
+            ("ut", "chest and upper torso", 28.49),
+            ("lt", "lower torso", 8.62),
+            ("tp", "thighs and pelvis", 12.78),
+        ],
+        &[310000.0, 183000.0, 162800.0, 90000.0],
+        &[400.0, 4750.0, 4585.0, 2064.0],
+    )
 }
 
 /// The seed paper's 8-DOF vehicle–seat–driver chain with its default values.

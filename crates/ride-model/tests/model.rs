@@ -8,15 +8,51 @@ fn data(name: &str) -> String {
 }
 
 #[test]
-fn paper_preset_equals_paper_file() {
-    let file = from_toml_str(&data("paper-8dof.toml")).unwrap();
-    assert_eq!(file, presets::paper_8dof());
+fn every_preset_equals_its_file_in_data() {
+    assert_eq!(presets::NAMES.len(), 4);
+    for name in presets::NAMES {
+        let file = from_toml_str(&data(&format!("{name}.toml")))
+            .unwrap_or_else(|e| panic!("data/{name}.toml: {e}"));
+        let preset = presets::by_name(name).unwrap();
+        assert_eq!(file, preset, "data/{name}.toml differs from the preset");
+        assert_eq!(preset.name(), *name);
+    }
+    assert!(presets::by_name("nope").is_none());
 }
 
 #[test]
-fn quarter_car_preset_equals_file() {
-    let file = from_toml_str(&data("quarter-car.toml")).unwrap();
-    assert_eq!(file, presets::quarter_car());
+fn the_new_presets_have_the_papers_values_and_roles() {
+    let paper = presets::paper_8dof();
+    let sq = presets::seat_quarter_car();
+    assert_eq!(sq.dof_names(), ["st", "cf", "s", "u"]);
+    let d = presets::driver_rigid_seat();
+    assert_eq!(d.dof_names(), ["h", "ut", "lt", "tp"]);
+    for m in [&sq, &d] {
+        for p in m.parameters() {
+            // Every value is the paper's, under the paper's name; c_u is the (zero) tire damper.
+            assert_eq!(
+                paper.get(&p.name).unwrap(),
+                p.value,
+                "{} {}",
+                m.name(),
+                p.name
+            );
+        }
+    }
+    let r = sq.roles();
+    assert_eq!(
+        (r.head, r.seat_surface, r.seat_base),
+        (None, Some(0), Some(1))
+    );
+    let r = d.roles();
+    assert_eq!((r.head, r.seat_surface, r.seat_base), (Some(0), None, None));
+    // The driver sits on the base: k_tp and c_tp join tp to the road.
+    let mats = d.assemble();
+    assert_eq!(mats.road_stiffness, [0.0, 0.0, 0.0, 90000.0]);
+    assert_eq!(mats.road_damping, [0.0, 0.0, 0.0, 2064.0]);
+    let mats = sq.assemble();
+    assert_eq!(mats.road_stiffness, [0.0, 0.0, 0.0, 160000.0]);
+    assert_eq!(mats.stiffness[(0, 1)], -18000.0);
 }
 
 #[test]
@@ -193,7 +229,16 @@ stiffness_n_m = 1.0
     ));
     let typo = dup.replace("mass_kg", "mas_kg");
     match from_toml_str(&typo) {
-        Err(FileError::Syntax(msg)) => assert!(msg.contains("mas_kg"), "{msg}"),
+        Err(e @ FileError::UnknownKey { .. }) => {
+            let msg = e.to_string();
+            assert!(
+                msg.starts_with(
+                    "line 5, column 1: unknown key `mas_kg` in [[dof]]; did you mean `mass_kg`?"
+                ),
+                "{msg}"
+            );
+            assert!(msg.contains("allowed keys: name, description, mass_kg, mass_name"));
+        }
         other => panic!("{other:?}"),
     }
     let floating = "name = \"x\"\n[[dof]]\nname = \"a\"\nmass_kg = 1.0\n";
@@ -206,4 +251,197 @@ stiffness_n_m = 1.0
         from_toml_str(empty),
         Err(FileError::Model(ModelError::Empty))
     );
+}
+
+/// One misspelt key per table: refused with the table, the key, its place and the closest key.
+#[test]
+fn unknown_keys_get_a_did_you_mean() {
+    let good = data("quarter-car.toml");
+    let cases = [
+        (
+            "name = \"quarter-car\"",
+            "nmae = \"quarter-car\"",
+            "the top level",
+            "nmae",
+            Some("name"),
+        ),
+        (
+            "mass_kg = 270.0",
+            "mass = 270.0",
+            "[[dof]]",
+            "mass",
+            Some("mass_kg"),
+        ),
+        (
+            "stiffness_n_m = 20000.0",
+            "stifness_n_m = 20000.0",
+            "[[spring]]",
+            "stifness_n_m",
+            Some("stiffness_n_m"),
+        ),
+        (
+            "damping_n_s_m = 2000.0",
+            "Damping_N_s_m = 2000.0",
+            "[[damper]]",
+            "Damping_N_s_m",
+            Some("damping_n_s_m"),
+        ),
+        (
+            "between = [\"s\", \"u\"]\nstiffness_n_m = 20000.0",
+            "betwen = [\"s\", \"u\"]\nstiffness_n_m = 20000.0",
+            "[[spring]]",
+            "betwen",
+            Some("between"),
+        ),
+        (
+            "mass_kg = 27.0",
+            "mass_kg = 27.0\ncolour = \"red\"",
+            "[[dof]]",
+            "colour",
+            None,
+        ),
+    ];
+    for (from, to, table_want, key_want, suggestion_want) in cases {
+        assert!(good.contains(from), "{from}");
+        let text = good.replacen(from, to, 1);
+        let bad_line = text.lines().position(|l| l.starts_with(key_want)).unwrap() + 1;
+        match from_toml_str(&text) {
+            Err(FileError::UnknownKey {
+                line,
+                column,
+                table,
+                key,
+                suggestion,
+                allowed,
+            }) => {
+                assert_eq!((line, column), (bad_line, 1), "{key_want}");
+                assert_eq!(table, table_want);
+                assert_eq!(key, key_want);
+                assert_eq!(suggestion, suggestion_want, "{key_want}");
+                assert!(!allowed.contains(&key.as_str()));
+            }
+            other => panic!("{key_want}: {other:?}"),
+        }
+    }
+    let roles = "name = \"x\"\n[roles]\nhed = \"a\"\n[[dof]]\nname = \"a\"\nmass_kg = 1.0\n";
+    assert!(matches!(
+        from_toml_str(roles),
+        Err(FileError::UnknownKey {
+            table: "[roles]",
+            suggestion: Some("head"),
+            line: 3,
+            ..
+        })
+    ));
+}
+
+#[test]
+fn syntax_and_type_errors_carry_line_and_column() {
+    let text = "name = \"x\"\n[[dof]]\nname = \"a\"\nmass_kg = \"heavy\"\n";
+    match from_toml_str(text) {
+        Err(
+            e @ FileError::Syntax {
+                line: 4,
+                column: 11,
+                ..
+            },
+        ) => {
+            let msg = e.to_string();
+            assert!(msg.starts_with("line 4, column 11: invalid type"), "{msg}");
+            assert!(msg.contains("mass_kg = \"heavy\""), "{msg}");
+            assert!(!msg.contains('\n'), "one line: {msg}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let missing = "name = \"x\"\n[[dof]]\nname = \"a\"\n";
+    match from_toml_str(missing) {
+        Err(e @ FileError::Syntax { line: 2, .. }) => {
+            assert!(e.to_string().contains("missing field `mass_kg`"), "{e}")
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        from_toml_str("name = \"x\"\nname = \"y\"\n"),
+        Err(FileError::Syntax { line: 2, .. })
+    ));
+    assert!(matches!(
+        from_toml_str("name = \"x\n"),
+        Err(FileError::Syntax { line: 1, .. })
+    ));
+    // Integers are numbers; nan and inf are TOML floats and refused by validation.
+    let int = "name = \"x\"\n[[dof]]\nname = \"a\"\nmass_kg = 2\n[[spring]]\nname = \"k\"\nbetween = [\"a\", \"road\"]\nstiffness_n_m = 100\n";
+    assert_eq!(from_toml_str(int).unwrap().get("m_a").unwrap(), 2.0);
+    for bad in ["nan", "inf", "-inf", "-1.0", "0.0"] {
+        let t = int.replace("mass_kg = 2", &format!("mass_kg = {bad}"));
+        assert!(
+            matches!(
+                from_toml_str(&t),
+                Err(FileError::Model(ModelError::NonPositiveMass { .. }))
+            ),
+            "{bad}"
+        );
+    }
+    let t = int.replace("stiffness_n_m = 100", "stiffness_n_m = nan");
+    assert!(matches!(
+        from_toml_str(&t),
+        Err(FileError::Model(ModelError::NegativeCoefficient { .. }))
+    ));
+}
+
+#[test]
+fn names_are_checked_and_the_size_is_bounded() {
+    let base = "name = \"x\"\n[[dof]]\nname = \"a\"\nmass_kg = 1.0\n[[spring]]\nname = \"k\"\nbetween = [\"a\", \"road\"]\nstiffness_n_m = 1.0\n";
+    for (from, to) in [
+        ("name = \"a\"", "name = \"\""),
+        ("name = \"a\"", "name = \"a,b\""),
+        ("name = \"a\"", "name = \"1a\""),
+        ("name = \"k\"", "name = \"k k\""),
+    ] {
+        let t = base.replace(from, to).replace("[\"a\"", "[\"a,b\"");
+        assert!(
+            matches!(
+                from_toml_str(&t),
+                Err(FileError::Model(ModelError::InvalidName { .. }))
+            ),
+            "{to}: {:?}",
+            from_toml_str(&t)
+        );
+    }
+    let road = base.replace("[\"a\", \"road\"]", "[\"road\", \"road\"]");
+    assert_eq!(
+        from_toml_str(&road),
+        Err(FileError::Model(ModelError::RoadToRoad {
+            element: "k".into()
+        }))
+    );
+    let mut big = String::from("name = \"big\"\n");
+    for i in 0..=ride_model::MAX_DOFS {
+        big += &format!("[[dof]]\nname = \"d{i}\"\nmass_kg = 1.0\n");
+    }
+    assert!(matches!(
+        from_toml_str(&big),
+        Err(FileError::Model(ModelError::TooManyDofs {
+            found: 257,
+            max: 256
+        }))
+    ));
+    let huge = " ".repeat(ride_model::file::MAX_FILE_BYTES + 1);
+    assert!(matches!(
+        from_toml_str(&huge),
+        Err(FileError::TooLarge { .. })
+    ));
+}
+
+#[test]
+fn suggestions_are_close_or_absent() {
+    use ride_model::file::{edit_distance, suggest, DOF_KEYS, SPRING_KEYS};
+    assert_eq!(edit_distance("mass_kg", "mass_kg"), 0);
+    assert_eq!(edit_distance("mas_kg", "mass_kg"), 1);
+    assert_eq!(edit_distance("masskg", "mass_kg"), 1);
+    assert_eq!(edit_distance("amss_kg", "mass_kg"), 1, "transposition");
+    assert_eq!(edit_distance("", "abc"), 3);
+    assert_eq!(suggest("MASS_KG", DOF_KEYS), Some("mass_kg"));
+    assert_eq!(suggest("stiffness", SPRING_KEYS), Some("stiffness_n_m"));
+    assert_eq!(suggest("k", SPRING_KEYS), None);
+    assert_eq!(suggest("temperature", SPRING_KEYS), None);
 }
