@@ -172,10 +172,19 @@ pub fn run(args: &BenchArgs) -> CliResult {
         });
         println!(
             "{:<44} {:>10.2} {:>10.2} µs/gradient ({} parameters)",
-            "exact full-band gradient, forward mode",
+            "exact full-band gradient, reverse mode",
             b * 1e6,
             m * 1e6,
             p.len()
+        );
+        let (b, m) = time(repeats.max(10), || {
+            black_box(ev.gradient_forward(black_box(&p), &road).ok());
+        });
+        println!(
+            "{:<44} {:>10.2} {:>10.2} µs/gradient (the oracle)",
+            "exact full-band gradient, forward mode",
+            b * 1e6,
+            m * 1e6
         );
         // Throughput over many parameter sets (±20 % around nominal, fixed pattern), all threads.
         let sets_n = if args.quick { 10_000 } else { 100_000 };

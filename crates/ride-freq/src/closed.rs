@@ -291,8 +291,229 @@ impl ChainEvaluator {
             .collect()
     }
 
-    /// Metrics and their derivatives with respect to every parameter at `p`.
+    /// Metrics and their derivatives with respect to every parameter at `p`, by reverse-mode
+    /// (adjoint) differentiation of the closed form: one evaluation, one Hurwitz factorisation,
+    /// then for each DOF a transposed solve and one backward sweep through the polynomial
+    /// recursions. A DOF whose RMS diverges has NaN derivatives; the unweighted RMS of the road DOF
+    /// has an infinite derivative with respect to a zero road damper.
     pub fn gradient(&self, p: &[f64], road: &TemporalRoadPsd) -> Result<ExactGradient, FreqError> {
+        let level = white_level(road)?;
+        self.check(p)?;
+        let n = self.n;
+        let mut s = self.scratch::<f64>();
+        self.mean_squares_into(p, level, &mut s)?;
+        let ms = s.out.clone();
+        let metrics = self.metrics(&ms);
+        let c = level / (4.0 * PI);
+        // Forward intermediates the scratch does not keep: Q_i and the unweighted numerators.
+        let mut qs: Vec<Vec<f64>> = vec![vec![1.0]; n];
+        for i in (0..n.saturating_sub(1)).rev() {
+            qs[i] = poly_mul(&[s.lk[i], s.lc[i]], &qs[i + 1]);
+        }
+        let (rk, rc) = self.road_coefficients(p);
+        let fpoly = [rk, rc];
+        let (wn, wd) = match &self.weighting {
+            Some((a, b)) => (a.clone(), b.clone()),
+            None => (vec![1.0], vec![1.0]),
+        };
+        let d = s.d.clone();
+        let deg = d.len() - 1;
+        let lu = Lu::hurwitz(&d)?;
+        let u = lu.solve(&{
+            let mut e0 = vec![0.0; deg];
+            e0[0] = 1.0;
+            e0
+        });
+        let np = p.len();
+        let mut d_ms = vec![vec![0.0; n]; np];
+        for i in 0..n {
+            if !ms[i].is_finite() {
+                for g in d_ms.iter_mut() {
+                    g[i] = f64::NAN;
+                }
+                continue;
+            }
+            let nw = &s.nums[i];
+            // v_j = e_{deg−1−j}, e_m = Σ_a (−1)^a N_a N_{2m−a}.
+            let at = |a: isize| {
+                if a >= 0 && (a as usize) < nw.len() {
+                    nw[a as usize]
+                } else {
+                    0.0
+                }
+            };
+            let e = |m: usize| -> f64 {
+                (0..=2 * m).map(|a| if a % 2 == 0 { 1.0 } else { -1.0 } * at(a as isize) * at((2 * m - a) as isize)).sum()
+            };
+            let v: Vec<f64> = (0..deg).map(|j| e(deg - 1 - j)).collect();
+            let sum: f64 = v.iter().zip(&u).map(|(a, b)| a * b).sum();
+            let w = lu.solve_transposed(&v);
+            let pref = -(PI / d[0]) * c;
+            // ∂J/∂Nw_a = pref · Σ_j u_j · 2(−1)^a Nw_{2(deg−1−j)−a}
+            let mut nw_bar = vec![0.0; nw.len()];
+            for (a, nb) in nw_bar.iter_mut().enumerate() {
+                let sign = if a % 2 == 0 { 2.0 } else { -2.0 };
+                let mut acc = 0.0;
+                for (j, uj) in u.iter().enumerate() {
+                    let idx = 2 * (deg - 1 - j) as isize - a as isize;
+                    acc += uj * at(idx);
+                }
+                *nb = pref * sign * acc;
+            }
+            // ∂J/∂d_k = pref·(−Σ_{2c+1−r=k} w_r u_c) + [k = 0]·(π/d0²)·S·c
+            let mut d_bar = vec![0.0; deg + 1];
+            for r in 0..deg {
+                for (cc, uc) in u.iter().enumerate() {
+                    let k = 2 * cc + 1;
+                    if k >= r && k - r <= deg {
+                        d_bar[k - r] -= pref * w[r] * uc;
+                    }
+                }
+            }
+            d_bar[0] += PI / (d[0] * d[0]) * sum * c;
+            // Descending to ascending, then through the weighting's polynomials.
+            let dw_bar: Vec<f64> = (0..=deg).map(|a| d_bar[deg - a]).collect();
+            let den_bar = corr(&dw_bar, &wd);
+            let num_bar = corr(&nw_bar, &wn);
+            // N_i = s · (f · Q_i · P_{i−1}): B̄_a = N̄_{a+1}.
+            let b_bar: Vec<f64> = num_bar.iter().skip(1).copied().collect();
+            let a_poly = poly_mul(&fpoly, &qs[i]);
+            let mut minors_bar: Vec<Vec<f64>> =
+                s.minors.iter().map(|m| vec![0.0; m.len()]).collect();
+            let a_bar = corr_to(&b_bar, &s.minors[i], a_poly.len());
+            add(
+                &mut minors_bar[i],
+                &corr_to(&b_bar, &a_poly, s.minors[i].len()),
+            );
+            let f_bar = corr_to(&a_bar, &qs[i], 2);
+            let mut q_bar: Vec<Vec<f64>> = qs.iter().map(|q| vec![0.0; q.len()]).collect();
+            q_bar[i] = corr_to(&a_bar, &fpoly, qs[i].len());
+            let mut lk_bar = vec![0.0; n.saturating_sub(1)];
+            let mut lc_bar = vec![0.0; n.saturating_sub(1)];
+            for j in i..n.saturating_sub(1) {
+                // Q_j = l_j · Q_{j+1}
+                let l = [s.lk[j], s.lc[j]];
+                let lb = corr_to(&q_bar[j], &qs[j + 1], 2);
+                lk_bar[j] += lb[0];
+                lc_bar[j] += lb[1];
+                let qb = corr_to(&q_bar[j], &l, qs[j + 1].len());
+                add(&mut q_bar[j + 1], &qb);
+            }
+            add(&mut minors_bar[n], &den_bar);
+            let mut z_bar = vec![[0.0; 3]; n];
+            for k in (0..n).rev() {
+                let pk_bar = std::mem::take(&mut minors_bar[k + 1]);
+                if pk_bar.iter().all(|x| *x == 0.0) {
+                    minors_bar[k + 1] = pk_bar;
+                    continue;
+                }
+                let z = [s.kd[k], s.cd[k], s.m[k]];
+                let zb = corr_to(&pk_bar, &s.minors[k], 3);
+                for t in 0..3 {
+                    z_bar[k][t] += zb[t];
+                }
+                add(&mut minors_bar[k], &corr_to(&pk_bar, &z, s.minors[k].len()));
+                if k > 0 {
+                    let l = [s.lk[k - 1], s.lc[k - 1]];
+                    let l2 = poly_mul(&l, &l);
+                    let l2_bar: Vec<f64> = corr_to(&pk_bar, &s.minors[k - 1], 3)
+                        .iter()
+                        .map(|x| -x)
+                        .collect();
+                    let mb: Vec<f64> = corr_to(&pk_bar, &l2, s.minors[k - 1].len())
+                        .iter()
+                        .map(|x| -x)
+                        .collect();
+                    add(&mut minors_bar[k - 1], &mb);
+                    let lb = corr_to(&l2_bar, &l, 2);
+                    lk_bar[k - 1] += 2.0 * lb[0];
+                    lc_bar[k - 1] += 2.0 * lb[1];
+                }
+                minors_bar[k + 1] = pk_bar;
+            }
+            for (j, slots) in self.slots.iter().enumerate() {
+                let mut g = 0.0;
+                for slot in slots {
+                    g += match *slot {
+                        Slot::K(k) => z_bar[k][0],
+                        Slot::C(k) => z_bar[k][1],
+                        Slot::M(k) => z_bar[k][2],
+                        Slot::LinkK(k) => lk_bar[k],
+                        Slot::LinkC(k) => lc_bar[k],
+                        Slot::RoadK => f_bar[0],
+                        Slot::RoadC => f_bar[1],
+                    };
+                }
+                // A zero road damper at the road DOF, unweighted: the slope diverges.
+                if self.weighting.is_none()
+                    && i == n - 1
+                    && rc == 0.0
+                    && slots.contains(&Slot::RoadC)
+                {
+                    g = f64::INFINITY;
+                }
+                d_ms[j][i] = g;
+            }
+        }
+        let d_rms: Vec<Vec<f64>> = d_ms
+            .iter()
+            .map(|g| {
+                g.iter()
+                    .zip(&metrics.rms_m_s2)
+                    .map(|(dm, r)| {
+                        if r.is_finite() {
+                            dm / (2.0 * r)
+                        } else {
+                            f64::NAN
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let ratio_grad = |a: Option<usize>, b: Option<usize>| match (a, b) {
+            (Some(a), Some(b)) => {
+                let (ra, rb) = (metrics.rms_m_s2[a], metrics.rms_m_s2[b]);
+                Some(
+                    d_rms
+                        .iter()
+                        .map(|g| (g[a] * rb - ra * g[b]) / (rb * rb))
+                        .collect(),
+                )
+            }
+            _ => None,
+        };
+        let d_seat = ratio_grad(self.roles.seat_surface, self.roles.seat_base);
+        let d_stht = ratio_grad(self.roles.head, self.roles.seat_surface);
+        Ok(ExactGradient {
+            metrics,
+            d_rms,
+            d_seat,
+            d_stht,
+        })
+    }
+
+    /// The road coupling `(k, c)` at the last DOF for parameter vector `p`.
+    fn road_coefficients(&self, p: &[f64]) -> (f64, f64) {
+        let (mut rk, mut rc) = (0.0, 0.0);
+        for (slots, &v) in self.slots.iter().zip(p) {
+            for slot in slots {
+                match slot {
+                    Slot::RoadK => rk += v,
+                    Slot::RoadC => rc += v,
+                    _ => {}
+                }
+            }
+        }
+        (rk, rc)
+    }
+
+    /// [`ChainEvaluator::gradient`] by forward-mode differentiation: one dual-number pass of the
+    /// whole evaluation per parameter. Slower than the reverse-mode `gradient`; kept as its oracle.
+    pub fn gradient_forward(
+        &self,
+        p: &[f64],
+        road: &TemporalRoadPsd,
+    ) -> Result<ExactGradient, FreqError> {
         let level = white_level(road)?;
         self.check(p)?;
         let ms = self.mean_squares::<f64>(p, level)?;
@@ -309,11 +530,17 @@ impl ChainEvaluator {
                 })
                 .collect();
             let dms = self.mean_squares::<Dual>(&x, level)?;
-            // ∂RMS = ∂(ms)/(2 RMS)
+            // ∂RMS = ∂(ms)/(2 RMS); NaN for a DOF whose RMS diverges.
             d_rms.push(
                 dms.iter()
                     .zip(&metrics.rms_m_s2)
-                    .map(|(m, r)| m.d / (2.0 * r))
+                    .map(|(m, r)| {
+                        if r.is_finite() {
+                            m.d / (2.0 * r)
+                        } else {
+                            f64::NAN
+                        }
+                    })
                     .collect::<Vec<f64>>(),
             );
         }
@@ -509,12 +736,15 @@ impl ChainEvaluator {
         s.out.clear();
         for i in 0..n {
             let num = &s.nums[i];
-            // Drop exactly-zero leading coefficients. One whose value is zero but whose derivative is
-            // not (the tire damper c_u at 0 for the unsprung mass) makes the derivative diverge.
+            // Drop exactly-zero leading coefficients of degree ≥ deg. One whose value is zero but
+            // whose derivative is not (the tire damper c_u at 0 for the unsprung mass) makes the
+            // derivative diverge.
             let mut top = num.len();
             let mut derivative_diverges = false;
-            while top > 0 && num[top - 1].value() == 0.0 {
-                derivative_diverges |= top > deg && num[top - 1].derivative() != 0.0;
+            // Only coefficients of degree ≥ deg are dropped: lower zero coefficients still carry
+            // derivatives (a zero road damper at s¹ of every numerator).
+            while top > deg && num[top - 1].value() == 0.0 {
+                derivative_diverges |= num[top - 1].derivative() != 0.0;
                 top -= 1;
             }
             if top > deg {
@@ -645,4 +875,123 @@ fn hurwitz_first_column<T: Scalar>(
         rhs[k] = s / h[k * n + k];
     }
     Ok(())
+}
+
+/// `c = a * b` (convolution).
+fn poly_mul(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; a.len() + b.len() - 1];
+    for (i, x) in a.iter().enumerate() {
+        for (j, y) in b.iter().enumerate() {
+            out[i + j] += x * y;
+        }
+    }
+    out
+}
+
+/// The adjoint of `a` in `c = a * b`: `ā_i = Σ_j c̄_{i+j} b_j`, for `a` of length `len`.
+fn corr_to(c_bar: &[f64], b: &[f64], len: usize) -> Vec<f64> {
+    (0..len)
+        .map(|i| {
+            b.iter()
+                .enumerate()
+                .map(|(j, bj)| c_bar.get(i + j).copied().unwrap_or(0.0) * bj)
+                .sum()
+        })
+        .collect()
+}
+
+/// [`corr_to`] with the natural length `len(c̄) − len(b) + 1`.
+fn corr(c_bar: &[f64], b: &[f64]) -> Vec<f64> {
+    corr_to(c_bar, b, (c_bar.len() + 1).saturating_sub(b.len()))
+}
+
+fn add(a: &mut [f64], b: &[f64]) {
+    for (x, y) in a.iter_mut().zip(b) {
+        *x += y;
+    }
+}
+
+/// LU factors with partial pivoting of the Hurwitz matrix, for solves with `H` and `Hᵀ`.
+struct Lu {
+    n: usize,
+    lu: Vec<f64>,
+    perm: Vec<usize>,
+}
+
+impl Lu {
+    fn hurwitz(d: &[f64]) -> Result<Self, FreqError> {
+        let n = d.len() - 1;
+        let mut lu = vec![0.0; n * n];
+        for r in 0..n {
+            for c in 0..n {
+                let k = 2 * c + 1;
+                if k >= r && k - r <= n {
+                    lu[r * n + c] = d[k - r];
+                }
+            }
+        }
+        let mut perm: Vec<usize> = (0..n).collect();
+        for k in 0..n {
+            let p = (k..n)
+                .max_by(|&a, &b| lu[a * n + k].abs().total_cmp(&lu[b * n + k].abs()))
+                .unwrap_or(k);
+            if lu[p * n + k] == 0.0 {
+                return Err(FreqError::Defective);
+            }
+            if p != k {
+                for j in 0..n {
+                    lu.swap(k * n + j, p * n + j);
+                }
+                perm.swap(k, p);
+            }
+            for i in k + 1..n {
+                let f = lu[i * n + k] / lu[k * n + k];
+                lu[i * n + k] = f;
+                for j in k + 1..n {
+                    lu[i * n + j] -= f * lu[k * n + j];
+                }
+            }
+        }
+        Ok(Lu { n, lu, perm })
+    }
+
+    /// `H x = b` (P H = L U).
+    fn solve(&self, b: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let mut x: Vec<f64> = self.perm.iter().map(|&i| b[i]).collect();
+        for i in 0..n {
+            for j in 0..i {
+                x[i] -= self.lu[i * n + j] * x[j];
+            }
+        }
+        for i in (0..n).rev() {
+            for j in i + 1..n {
+                x[i] -= self.lu[i * n + j] * x[j];
+            }
+            x[i] /= self.lu[i * n + i];
+        }
+        x
+    }
+
+    /// `Hᵀ x = b`: `Uᵀ Lᵀ P x = b`.
+    fn solve_transposed(&self, b: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let mut y = b.to_vec();
+        for i in 0..n {
+            for j in 0..i {
+                y[i] -= self.lu[j * n + i] * y[j];
+            }
+            y[i] /= self.lu[i * n + i];
+        }
+        for i in (0..n).rev() {
+            for j in i + 1..n {
+                y[i] -= self.lu[j * n + i] * y[j];
+            }
+        }
+        let mut x = vec![0.0; n];
+        for (k, &pk) in self.perm.iter().enumerate() {
+            x[pk] = y[k];
+        }
+        x
+    }
 }

@@ -326,3 +326,43 @@ fn parallel_batch_equals_one_at_a_time_whatever_the_thread_count() {
         }
     }
 }
+
+#[test]
+fn reverse_mode_gradient_equals_forward_mode() {
+    // The adjoint sweep against the dual-number passes (the oracle kept in the tree).
+    let model = presets::paper_8dof();
+    let mut damped = model.clone();
+    damped.set("c_u", 50.0).unwrap();
+    let mut perturbed = model.clone();
+    perturbed.set("k_tp", 40000.0).unwrap();
+    perturbed.set("m_ut", 31.0).unwrap();
+    let road = RoadPsd::from_class(ride_iso::RoadClass::E, 2.0)
+        .unwrap()
+        .at_speed(22.0)
+        .unwrap();
+    for m in [&model, &damped, &perturbed] {
+        for weighting in [None, Some(WeightingCurve::Wk), Some(WeightingCurve::Wd)] {
+            let ev = ChainEvaluator::new(m, weighting).unwrap();
+            let r = ev.gradient(ev.nominal(), &road).unwrap();
+            let f = ev.gradient_forward(ev.nominal(), &road).unwrap();
+            assert_eq!(r.metrics, f.metrics);
+            for (j, name) in ev.parameter_names().iter().enumerate() {
+                for d in 0..8 {
+                    let (a, b) = (r.d_rms[j][d], f.d_rms[j][d]);
+                    if !b.is_finite() || !a.is_finite() {
+                        assert!(
+                            !a.is_finite() && !b.is_finite(),
+                            "{name} dof {d}: {a} vs {b}"
+                        );
+                        continue;
+                    }
+                    let scale = r.metrics.rms_m_s2[d] / ev.nominal()[j].max(1.0);
+                    assert!(
+                        (a - b).abs() <= 1e-9 * scale.max(b.abs()),
+                        "{name} dof {d} {weighting:?}: {a:e} vs {b:e}"
+                    );
+                }
+            }
+        }
+    }
+}
