@@ -326,6 +326,21 @@ impl ChainEvaluator {
         });
         let np = p.len();
         let mut d_ms = vec![vec![0.0; n]; np];
+        // Buffers reused across DOFs (the backward sweep allocates nothing per DOF).
+        let mut v = vec![0.0; deg];
+        let mut w = vec![0.0; deg];
+        let mut work: Vec<f64> = Vec::with_capacity(deg);
+        let mut nw_bar: Vec<f64> = Vec::with_capacity(deg + 1);
+        let mut dw_bar = vec![0.0; deg + 1];
+        let mut den_bar: Vec<f64> = Vec::with_capacity(deg + 1);
+        let mut num_bar: Vec<f64> = Vec::with_capacity(deg + 1);
+        let mut a_bar: Vec<f64> = Vec::with_capacity(deg + 1);
+        let mut a_poly: Vec<f64> = Vec::with_capacity(deg + 1);
+        let mut minors_bar: Vec<Vec<f64>> = s.minors.iter().map(|m| vec![0.0; m.len()]).collect();
+        let mut q_bar: Vec<Vec<f64>> = qs.iter().map(|q| vec![0.0; q.len()]).collect();
+        let mut lk_bar = vec![0.0; n.saturating_sub(1)];
+        let mut lc_bar = vec![0.0; n.saturating_sub(1)];
+        let mut z_bar = vec![[0.0; 3]; n];
         for i in 0..n {
             if !ms[i].is_finite() {
                 for g in d_ms.iter_mut() {
@@ -334,7 +349,6 @@ impl ChainEvaluator {
                 continue;
             }
             let nw = &s.nums[i];
-            // v_j = e_{deg−1−j}, e_m = Σ_a (−1)^a N_a N_{2m−a}.
             let at = |a: isize| {
                 if a >= 0 && (a as usize) < nw.len() {
                     nw[a as usize]
@@ -342,94 +356,88 @@ impl ChainEvaluator {
                     0.0
                 }
             };
-            let e = |m: usize| -> f64 {
-                (0..=2 * m).map(|a| if a % 2 == 0 { 1.0 } else { -1.0 } * at(a as isize) * at((2 * m - a) as isize)).sum()
-            };
-            let v: Vec<f64> = (0..deg).map(|j| e(deg - 1 - j)).collect();
+            // v_j = e_{deg−1−j}, e_m = Σ_a (−1)^a N_a N_{2m−a}.
+            for (j, vj) in v.iter_mut().enumerate() {
+                let m = deg - 1 - j;
+                *vj = (0..=2 * m)
+                    .map(|a| if a % 2 == 0 { 1.0 } else { -1.0 } * at(a as isize) * at((2 * m - a) as isize))
+                    .sum();
+            }
             let sum: f64 = v.iter().zip(&u).map(|(a, b)| a * b).sum();
-            let w = lu.solve_transposed(&v);
+            lu.solve_transposed_into(&v, &mut w, &mut work);
             let pref = -(PI / d[0]) * c;
             // ∂J/∂Nw_a = pref · Σ_j u_j · 2(−1)^a Nw_{2(deg−1−j)−a}
-            let mut nw_bar = vec![0.0; nw.len()];
-            for (a, nb) in nw_bar.iter_mut().enumerate() {
+            nw_bar.clear();
+            for a in 0..nw.len() {
                 let sign = if a % 2 == 0 { 2.0 } else { -2.0 };
-                let mut acc = 0.0;
-                for (j, uj) in u.iter().enumerate() {
-                    let idx = 2 * (deg - 1 - j) as isize - a as isize;
-                    acc += uj * at(idx);
-                }
-                *nb = pref * sign * acc;
+                let acc: f64 = u
+                    .iter()
+                    .enumerate()
+                    .map(|(j, uj)| uj * at(2 * (deg - 1 - j) as isize - a as isize))
+                    .sum();
+                nw_bar.push(pref * sign * acc);
             }
-            // ∂J/∂d_k = pref·(−Σ_{2c+1−r=k} w_r u_c) + [k = 0]·(π/d0²)·S·c
-            let mut d_bar = vec![0.0; deg + 1];
+            // ∂J/∂d_k = pref·(−Σ_{2c+1−r=k} w_r u_c) + [k = 0]·(π/d0²)·S·c, stored ascending.
+            dw_bar.iter_mut().for_each(|x| *x = 0.0);
             for r in 0..deg {
                 for (cc, uc) in u.iter().enumerate() {
                     let k = 2 * cc + 1;
                     if k >= r && k - r <= deg {
-                        d_bar[k - r] -= pref * w[r] * uc;
+                        dw_bar[deg - (k - r)] -= pref * w[r] * uc;
                     }
                 }
             }
-            d_bar[0] += PI / (d[0] * d[0]) * sum * c;
-            // Descending to ascending, then through the weighting's polynomials.
-            let dw_bar: Vec<f64> = (0..=deg).map(|a| d_bar[deg - a]).collect();
-            let den_bar = corr(&dw_bar, &wd);
-            let num_bar = corr(&nw_bar, &wn);
+            dw_bar[deg] += PI / (d[0] * d[0]) * sum * c;
+            corr_into(&dw_bar, &wd, s.minors[n].len(), &mut den_bar);
+            corr_into(&nw_bar, &wn, nw.len() + 1 - wn.len(), &mut num_bar);
             // N_i = s · (f · Q_i · P_{i−1}): B̄_a = N̄_{a+1}.
-            let b_bar: Vec<f64> = num_bar.iter().skip(1).copied().collect();
-            let a_poly = poly_mul(&fpoly, &qs[i]);
-            let mut minors_bar: Vec<Vec<f64>> =
-                s.minors.iter().map(|m| vec![0.0; m.len()]).collect();
-            let a_bar = corr_to(&b_bar, &s.minors[i], a_poly.len());
-            add(
-                &mut minors_bar[i],
-                &corr_to(&b_bar, &a_poly, s.minors[i].len()),
-            );
-            let f_bar = corr_to(&a_bar, &qs[i], 2);
-            let mut q_bar: Vec<Vec<f64>> = qs.iter().map(|q| vec![0.0; q.len()]).collect();
-            q_bar[i] = corr_to(&a_bar, &fpoly, qs[i].len());
-            let mut lk_bar = vec![0.0; n.saturating_sub(1)];
-            let mut lc_bar = vec![0.0; n.saturating_sub(1)];
+            let b_bar = &num_bar[1..];
+            poly_mul_into(&fpoly, &qs[i], &mut a_poly);
+            for mb in minors_bar.iter_mut() {
+                mb.iter_mut().for_each(|x| *x = 0.0);
+            }
+            for qb in q_bar.iter_mut() {
+                qb.iter_mut().for_each(|x| *x = 0.0);
+            }
+            lk_bar.iter_mut().for_each(|x| *x = 0.0);
+            lc_bar.iter_mut().for_each(|x| *x = 0.0);
+            z_bar.iter_mut().for_each(|x| *x = [0.0; 3]);
+            corr_into(b_bar, &s.minors[i], a_poly.len(), &mut a_bar);
+            corr_add(b_bar, &a_poly, &mut minors_bar[i], 1.0);
+            let mut f_bar = [0.0; 2];
+            corr_add(&a_bar, &qs[i], &mut f_bar, 1.0);
+            corr_add(&a_bar, &fpoly, &mut q_bar[i], 1.0);
             for j in i..n.saturating_sub(1) {
                 // Q_j = l_j · Q_{j+1}
                 let l = [s.lk[j], s.lc[j]];
-                let lb = corr_to(&q_bar[j], &qs[j + 1], 2);
+                let mut lb = [0.0; 2];
+                corr_add(&q_bar[j], &qs[j + 1], &mut lb, 1.0);
                 lk_bar[j] += lb[0];
                 lc_bar[j] += lb[1];
-                let qb = corr_to(&q_bar[j], &l, qs[j + 1].len());
-                add(&mut q_bar[j + 1], &qb);
+                let (lo, hi) = q_bar.split_at_mut(j + 1);
+                corr_add(&lo[j], &l, &mut hi[0], 1.0);
             }
             add(&mut minors_bar[n], &den_bar);
-            let mut z_bar = vec![[0.0; 3]; n];
             for k in (0..n).rev() {
-                let pk_bar = std::mem::take(&mut minors_bar[k + 1]);
+                let (lo, hi) = minors_bar.split_at_mut(k + 1);
+                let pk_bar = &hi[0];
                 if pk_bar.iter().all(|x| *x == 0.0) {
-                    minors_bar[k + 1] = pk_bar;
                     continue;
                 }
                 let z = [s.kd[k], s.cd[k], s.m[k]];
-                let zb = corr_to(&pk_bar, &s.minors[k], 3);
-                for t in 0..3 {
-                    z_bar[k][t] += zb[t];
-                }
-                add(&mut minors_bar[k], &corr_to(&pk_bar, &z, s.minors[k].len()));
+                corr_add(pk_bar, &s.minors[k], &mut z_bar[k], 1.0);
+                corr_add(pk_bar, &z, &mut lo[k], 1.0);
                 if k > 0 {
                     let l = [s.lk[k - 1], s.lc[k - 1]];
-                    let l2 = poly_mul(&l, &l);
-                    let l2_bar: Vec<f64> = corr_to(&pk_bar, &s.minors[k - 1], 3)
-                        .iter()
-                        .map(|x| -x)
-                        .collect();
-                    let mb: Vec<f64> = corr_to(&pk_bar, &l2, s.minors[k - 1].len())
-                        .iter()
-                        .map(|x| -x)
-                        .collect();
-                    add(&mut minors_bar[k - 1], &mb);
-                    let lb = corr_to(&l2_bar, &l, 2);
-                    lk_bar[k - 1] += 2.0 * lb[0];
-                    lc_bar[k - 1] += 2.0 * lb[1];
+                    let l2 = [l[0] * l[0], 2.0 * l[0] * l[1], l[1] * l[1]];
+                    let mut l2_bar = [0.0; 3];
+                    corr_add(pk_bar, &s.minors[k - 1], &mut l2_bar, -1.0);
+                    corr_add(pk_bar, &l2, &mut lo[k - 1], -1.0);
+                    let mut lb = [0.0; 2];
+                    corr_add(&l2_bar, &l, &mut lb, 2.0);
+                    lk_bar[k - 1] += lb[0];
+                    lc_bar[k - 1] += lb[1];
                 }
-                minors_bar[k + 1] = pk_bar;
             }
             for (j, slots) in self.slots.iter().enumerate() {
                 let mut g = 0.0;
@@ -888,21 +896,25 @@ fn poly_mul(a: &[f64], b: &[f64]) -> Vec<f64> {
     out
 }
 
-/// The adjoint of `a` in `c = a * b`: `ā_i = Σ_j c̄_{i+j} b_j`, for `a` of length `len`.
-fn corr_to(c_bar: &[f64], b: &[f64], len: usize) -> Vec<f64> {
-    (0..len)
-        .map(|i| {
-            b.iter()
-                .enumerate()
-                .map(|(j, bj)| c_bar.get(i + j).copied().unwrap_or(0.0) * bj)
-                .sum()
-        })
-        .collect()
+/// The adjoint of `a` in `c = a * b` (`ā_i = Σ_j c̄_{i+j} b_j`, `a` of length `len`), into a
+/// reused buffer.
+fn corr_into(c_bar: &[f64], b: &[f64], len: usize, out: &mut Vec<f64>) {
+    out.clear();
+    out.resize(len, 0.0);
+    corr_add(c_bar, b, out, 1.0);
 }
 
-/// [`corr_to`] with the natural length `len(c̄) − len(b) + 1`.
-fn corr(c_bar: &[f64], b: &[f64]) -> Vec<f64> {
-    corr_to(c_bar, b, (c_bar.len() + 1).saturating_sub(b.len()))
+/// `a_bar += scale · (adjoint of a in c = a * b)`, for `a` of length `a_bar.len()`.
+fn corr_add(c_bar: &[f64], b: &[f64], a_bar: &mut [f64], scale: f64) {
+    for (i, ab) in a_bar.iter_mut().enumerate() {
+        let mut acc = 0.0;
+        for (j, bj) in b.iter().enumerate() {
+            if let Some(cb) = c_bar.get(i + j) {
+                acc += cb * bj;
+            }
+        }
+        *ab += scale * acc;
+    }
 }
 
 fn add(a: &mut [f64], b: &[f64]) {
@@ -973,10 +985,11 @@ impl Lu {
         x
     }
 
-    /// `Hᵀ x = b`: `Uᵀ Lᵀ P x = b`.
-    fn solve_transposed(&self, b: &[f64]) -> Vec<f64> {
+    /// `Hᵀ x = b`: `Uᵀ Lᵀ P x = b`, into `x`.
+    fn solve_transposed_into(&self, b: &[f64], x: &mut [f64], y: &mut Vec<f64>) {
         let n = self.n;
-        let mut y = b.to_vec();
+        y.clear();
+        y.extend_from_slice(b);
         for i in 0..n {
             for j in 0..i {
                 y[i] -= self.lu[j * n + i] * y[j];
@@ -988,10 +1001,8 @@ impl Lu {
                 y[i] -= self.lu[j * n + i] * y[j];
             }
         }
-        let mut x = vec![0.0; n];
         for (k, &pk) in self.perm.iter().enumerate() {
             x[pk] = y[k];
         }
-        x
     }
 }
