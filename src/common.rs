@@ -1,6 +1,6 @@
 //! What every command shares: model flags, errors with exit codes, output formats, safe file writes.
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use ride_model::{file, presets, Model};
@@ -29,6 +29,14 @@ impl CliError {
             code: 1,
         }
     }
+
+    /// Standard output was closed by its reader (`ride frf | head`): stop quietly, status 0.
+    pub fn broken_pipe() -> Self {
+        CliError {
+            message: String::new(),
+            code: 0,
+        }
+    }
 }
 
 pub type CliResult<T = ()> = Result<T, CliError>;
@@ -39,7 +47,7 @@ pub struct ModelArgs {
     /// Model file (TOML, see docs/model-file.md); replaces --preset
     #[arg(long, value_name = "FILE")]
     pub model: Option<PathBuf>,
-    /// Built-in model: paper-8dof, quarter-car
+    /// Built-in model: paper-8dof, quarter-car, seat-quarter-car, driver-rigid-seat
     #[arg(long, value_name = "NAME", default_value = "paper-8dof")]
     pub preset: String,
     /// Override a named parameter, e.g. --set m_h=6.0 (repeatable)
@@ -52,6 +60,16 @@ impl ModelArgs {
     pub fn load(&self) -> CliResult<Model> {
         let mut model = match &self.model {
             Some(path) => {
+                let limit = file::MAX_FILE_BYTES as u64;
+                if let Ok(meta) = std::fs::metadata(path) {
+                    if meta.is_file() && meta.len() > limit {
+                        return Err(CliError::input(format!(
+                            "--model {}: the file has {} bytes; a model file may have at most {limit}",
+                            path.display(),
+                            meta.len()
+                        )));
+                    }
+                }
                 let text = std::fs::read_to_string(path).map_err(|e| {
                     CliError::input(format!(
                         "--model {}: cannot read the file: {e}",
@@ -98,6 +116,14 @@ pub enum Format {
     Json,
 }
 
+/// The `--force` flag of every command that writes files.
+#[derive(Args, Debug, Clone, Copy, Default)]
+pub struct ForceArg {
+    /// Replace output files that exist already
+    #[arg(long)]
+    pub force: bool,
+}
+
 /// Parses a positive finite number given to `flag`.
 pub fn positive(flag: &str, value: f64, unit: &str) -> CliResult<f64> {
     if value.is_finite() && value > 0.0 {
@@ -128,33 +154,6 @@ pub fn number_list(flag: &str, text: &str) -> CliResult<Vec<f64>> {
         .collect()
 }
 
-/// Writes `contents` to `path` through a temporary file in the same directory and a rename, so that
-/// a reader never sees a half-written file.
-pub fn write_atomic(path: &Path, contents: &[u8]) -> CliResult {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path.file_name().ok_or_else(|| {
-        CliError::input(format!("output path {}: not a file name", path.display()))
-    })?;
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        CliError::failure(format!("cannot write {}: {e}", path.display()))
-    })
-}
-
 /// Checks that every number about to be written is finite (no NaN or infinity ever reaches a file).
 pub fn ensure_finite(what: &str, values: impl IntoIterator<Item = f64>) -> CliResult {
     if values.into_iter().all(f64::is_finite) {
@@ -173,9 +172,65 @@ pub fn json_opt(v: Option<f64>) -> serde_json::Value {
 }
 
 /// Prints JSON to stdout.
-pub fn print_json(v: &serde_json::Value) {
-    println!(
-        "{}",
-        serde_json::to_string_pretty(v).expect("JSON of plain values")
-    );
+pub fn print_json(v: &serde_json::Value) -> CliResult {
+    print_text(&(serde_json::to_string_pretty(v).expect("JSON of plain values") + "\n"))
+}
+
+/// Prints `text` to stdout (a closed pipe stops quietly, see [`CliError::broken_pipe`]).
+pub fn print_text(text: &str) -> CliResult {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(crate::output::stdout_error)
+}
+
+/// Highest frequency any flag may give, Hz: far above every mode of a ride model, and low enough
+/// that `(2πf)⁴` stays finite in every PSD.
+pub const MAX_FREQUENCY_HZ: f64 = 1e6;
+
+/// Highest vehicle speed, km/h.
+pub const MAX_SPEED_KMH: f64 = 1000.0;
+
+/// Lowest and highest sampling rate, Hz.
+pub const FS_RANGE_HZ: (f64, f64) = (1.0, 1e6);
+
+/// Checks a finite number in `[lo, hi]` given to `flag`.
+pub fn in_range(flag: &str, value: f64, lo: f64, hi: f64, unit: &str) -> CliResult<f64> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(CliError::input(format!(
+            "{flag} {value}: must be a finite number from {lo} to {hi} {unit}"
+        )))
+    }
+}
+
+/// Checks `--fs`: finite, in [`FS_RANGE_HZ`].
+pub fn sampling_rate(value: f64) -> CliResult<f64> {
+    if !(value.is_finite() && value > 0.0) {
+        return Err(CliError::input(format!(
+            "--fs {value}: must be a finite number > 0 Hz (from {} to {} Hz)",
+            FS_RANGE_HZ.0, FS_RANGE_HZ.1
+        )));
+    }
+    in_range("--fs", value, FS_RANGE_HZ.0, FS_RANGE_HZ.1, "Hz")
+}
+
+/// Refuses a model whose response to a stationary road is unbounded (a pole on or right of the
+/// imaginary axis: an undamped mode), before a spectral computation would produce infinities.
+pub fn require_damped(model: &Model) -> CliResult {
+    let modal = ride_freq::ModalForm::new(model)
+        .map_err(|e| CliError::input(format!("model {}: {e}", model.name())))?;
+    if modal.is_stable() {
+        return Ok(());
+    }
+    let p = modal.least_damped_pole();
+    Err(CliError::input(format!(
+        "model {} (--model/--preset/--set): {}",
+        model.name(),
+        ride_freq::FreqError::Unstable {
+            pole_re: p.re,
+            pole_im: p.im
+        }
+    )))
 }

@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 
 mod cmd;
 mod common;
+mod output;
 mod plot;
 
 /// ride: ride comfort of lumped-parameter vehicle-seat-occupant models
@@ -20,6 +21,8 @@ enum Command {
     /// The seed paper's study redone: tables, sweeps, plots and an honest report (the main job)
     #[command(allow_negative_numbers = true)]
     Paper(cmd::paper::PaperArgs),
+    /// Validate a model file (or preset) and print its DOFs, parameters, roles and modes
+    CheckModel(cmd::check_model::CheckModelArgs),
     /// Modes: natural frequencies, damping ratios and shapes
     #[command(allow_negative_numbers = true)]
     Modes(cmd::modes::ModesArgs),
@@ -57,9 +60,31 @@ enum Command {
     Bench(cmd::bench::BenchArgs),
 }
 
+/// A panic is a bug in ride; but a closed standard output (`ride … | head`) is not, and stops
+/// quietly like any Unix filter.
+fn install_panic_hook() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let text = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if text.contains("Broken pipe") {
+            std::process::exit(0);
+        }
+        eprintln!("error: internal error in ride (a bug; please report it with the command line):");
+        default(info);
+    }));
+}
+
 fn main() -> ExitCode {
+    install_panic_hook();
+    output::install_interrupt_handler();
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::CheckModel(a) => cmd::check_model::run(&a),
         Command::Paper(a) => cmd::paper::run(&a),
         Command::Modes(a) => cmd::modes::run(&a),
         Command::Frf(a) => cmd::frf::run(&a),
@@ -76,6 +101,7 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.code == 0 => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {}", e.message);
             ExitCode::from(e.code)

@@ -25,13 +25,15 @@ use ride_time::{
 use serde_json::{json, Map, Value};
 
 use super::simulate::{
-    comfort_json, samples, weighting_choice, AmplitudesArg, HoldArg, WeightingMethod,
+    check_stored, comfort_json, samples, weighting_choice, AmplitudesArg, HoldArg, WeightingMethod,
+    MAX_STEPS,
 };
 use super::spectral::{parse_band, road_json, speed_m_s, RoadArgs};
 use crate::common::{
-    ensure_finite, json_opt, positive, print_json, write_atomic, CliError, CliResult, Format,
-    ModelArgs,
+    ensure_finite, json_opt, positive, print_json, require_damped, sampling_rate, CliError,
+    CliResult, ForceArg, Format, ModelArgs,
 };
+use crate::output::OutputPath;
 
 #[derive(Args, Debug)]
 pub struct CrosscheckArgs {
@@ -82,6 +84,8 @@ pub struct CrosscheckArgs {
     /// Welch segment length in samples (even), for --psd-out
     #[arg(long, value_name = "N", default_value_t = 4096)]
     pub welch_segment: usize,
+    #[command(flatten)]
+    pub force: ForceArg,
 }
 
 fn matmul(a: &Matrix, b: &Matrix) -> Matrix {
@@ -132,13 +136,14 @@ fn ratio(rms: &[f64], a: Option<usize>, b: Option<usize>) -> Option<f64> {
 }
 
 pub fn run(args: &CrosscheckArgs) -> CliResult {
+    let psd_out = OutputPath::optional("--psd-out", args.psd_out.as_ref(), args.force.force)?;
     let model = args.model.load()?;
     let psd = args.road.require()?;
     let v = speed_m_s(args.speed_kmh)?;
     let temporal = psd
         .at_speed(v)
         .map_err(|e| CliError::input(format!("--speed-kmh {}: {e}", args.speed_kmh)))?;
-    let fs = positive("--fs", args.fs, "Hz")?;
+    let fs = sampling_rate(args.fs)?;
     let duration = positive("--duration", args.duration, "s")?;
     let choice = weighting_choice(&args.weighting, args.weighting_method, &args.oversample, fs)?;
     let k = choice.oversample;
@@ -159,6 +164,25 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
         )));
     }
     let n = samples(duration, fs)?;
+    check_stored(
+        "--duration",
+        duration,
+        fs,
+        n * k,
+        1,
+        "the synthesised road (one period)",
+    )?;
+    if choice.curve.is_some() && choice.method == WeightingMethod::Fft {
+        check_stored(
+            "--duration",
+            duration,
+            fs,
+            n,
+            model.len(),
+            "the FFT weighting's record",
+        )?;
+    }
+    require_damped(&model)?;
     let spec = RoadSpec {
         psd,
         speed_m_s: v,
@@ -213,7 +237,15 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
                     "--settle {s}: must be a finite number >= 0 s"
                 )));
             }
-            (s * fs).round() as usize
+            let w = (s * fs).round();
+            if (w + n as f64) * k as f64 > MAX_STEPS as f64 {
+                return Err(CliError::input(format!(
+                    "--settle {s}: with --duration {duration} s at {} Hz the run needs {:.3e} steps; at most {MAX_STEPS:.1e}",
+                    fs * k as f64,
+                    (w + n as f64) * k as f64
+                )));
+            }
+            w as usize
         }
         None => {
             let cap = 16 * n * k;
@@ -366,7 +398,7 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
             ),
     )?;
 
-    if let (Some(path), Some(welch)) = (&args.psd_out, &welch) {
+    if let (Some(path), Some(welch)) = (&psd_out, &welch) {
         let estimates: Vec<_> = welch.iter().map(Welch::finish).collect();
         let mut csv = String::from("frequency_hz,in_band,welch_road_m2_hz,analytic_road_m2_hz");
         for d in &names {
@@ -396,7 +428,7 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
             }
             csv.push('\n');
         }
-        write_atomic(path, csv.as_bytes())?;
+        path.write(csv.as_bytes())?;
     }
 
     let weighting_text = match (choice.curve, choice.method) {
@@ -483,7 +515,7 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
                     }),
                 );
             }
-            print_json(&out);
+            print_json(&out)?;
         }
         Format::Table => {
             println!("model {}; {matching}", model.name());

@@ -12,7 +12,8 @@ use serde_json::{json, Map, Value};
 
 use crate::cmd::frf::parse_weighting;
 use crate::cmd::spectral::{parse_band, road_json, speed_m_s, RoadArgs};
-use crate::common::{write_atomic, CliError, CliResult, ModelArgs};
+use crate::common::{print_text, require_damped, CliError, CliResult, ForceArg, ModelArgs};
+use crate::output::OutputPath;
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GradientFormat {
@@ -41,6 +42,8 @@ pub struct GradientArgs {
     /// Write the output here instead of stdout
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub force: ForceArg,
 }
 
 struct Gradients {
@@ -62,6 +65,7 @@ fn finite_or_null(v: f64) -> Value {
 }
 
 pub fn run(args: &GradientArgs) -> CliResult {
+    let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
     let model = args.model.load()?;
     let road = args
         .road
@@ -72,6 +76,7 @@ pub fn run(args: &GradientArgs) -> CliResult {
         .map_err(|e| CliError::input(format!("--speed-kmh {}: {e}", args.speed_kmh)))?;
     let band = parse_band(&args.band)?;
     let weighting = parse_weighting(&args.weighting)?;
+    require_damped(&model)?;
     let g = match band {
         Band::Full => {
             if road.white_velocity_level().is_none() {
@@ -210,11 +215,8 @@ pub fn run(args: &GradientArgs) -> CliResult {
             csv
         }
     };
-    match &args.out {
-        Some(path) => write_atomic(path, text.as_bytes()),
-        None => {
-            print!("{text}");
-            Ok(())
-        }
+    match &out {
+        Some(path) => path.write(text.as_bytes()),
+        None => print_text(&text),
     }
 }

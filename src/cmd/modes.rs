@@ -52,7 +52,7 @@ pub fn run(args: &ModesArgs) -> CliResult {
                 "real_poles_per_s": modes.real_poles_per_s,
                 "undamped_natural_frequencies_hz": modes.undamped_hz,
                 "stable": modal.is_stable(),
-            }));
+            }))?;
         }
         Format::Table => {
             println!("model {} ({} DOFs)", model.name(), model.len());

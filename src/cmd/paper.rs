@@ -24,14 +24,17 @@ use serde_json::json;
 use crate::cmd::simulate::SimulateArgs;
 use crate::cmd::simulate_request::SimulateRequest;
 use crate::cmd::spectral::{SpectralArgs, SpectralRequest};
-use crate::common::{CliError, CliResult, ModelArgs};
+use crate::common::{CliError, CliResult, ForceArg, ModelArgs};
 use crate::plot::{Axis, BarChart, Plot, Series};
 
 #[derive(Args, Debug)]
 pub struct PaperArgs {
-    /// Output directory (replaced as a whole when the run succeeds)
+    /// Output directory (replaced as a whole when the run succeeds; a directory that is not a ride
+    /// paper report, i.e. has no report.md, needs --force)
     #[arg(long, default_value = "out/paper")]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub force: ForceArg,
     /// No progress messages on stderr
     #[arg(long)]
     pub quiet: bool,
@@ -132,49 +135,10 @@ impl Output {
         self.files.push((name.to_string(), text));
     }
 
-    /// Writes everything into `dir.tmp-<pid>`, then swaps it in for `dir`.
+    /// Writes everything into a temporary directory beside `dir`, then swaps it in for `dir`
+    /// (`crate::output::write_dir`: an interrupt leaves the old report or the new one, whole).
     fn commit(&self, dir: &Path) -> CliResult {
-        let tmp = dir.with_file_name(format!(
-            ".{}.tmp-{}",
-            dir.file_name()
-                .map(|f| f.to_string_lossy().to_string())
-                .unwrap_or_else(|| "paper".into()),
-            std::process::id()
-        ));
-        let fail = |e: std::io::Error, what: &Path| {
-            CliError::failure(format!(
-                "--out {}: cannot write {}: {e}",
-                dir.display(),
-                what.display()
-            ))
-        };
-        let _ = std::fs::remove_dir_all(&tmp);
-        let result = (|| {
-            for (name, text) in &self.files {
-                let path = tmp.join(name);
-                if let Some(parent) = path.parent() {
-                    std::fs::create_dir_all(parent).map_err(|e| fail(e, parent))?;
-                }
-                std::fs::write(&path, text).map_err(|e| fail(e, &path))?;
-            }
-            let old = dir.with_file_name(format!(
-                ".{}.old-{}",
-                dir.file_name()
-                    .map(|f| f.to_string_lossy().to_string())
-                    .unwrap_or_default(),
-                std::process::id()
-            ));
-            if dir.exists() {
-                std::fs::rename(dir, &old).map_err(|e| fail(e, dir))?;
-            }
-            std::fs::rename(&tmp, dir).map_err(|e| fail(e, dir))?;
-            let _ = std::fs::remove_dir_all(&old);
-            Ok(())
-        })();
-        if result.is_err() {
-            let _ = std::fs::remove_dir_all(&tmp);
-        }
-        result
+        crate::output::write_dir("--out", dir, &self.files)
     }
 }
 
@@ -227,6 +191,7 @@ fn fit_json(x: &[f64], y: &[f64]) -> serde_json::Value {
 }
 
 pub fn run(args: &PaperArgs) -> CliResult {
+    crate::output::check_report_dir("--out", &args.out, "report.md", args.force.force)?;
     let say = |m: &str| {
         if !args.quiet {
             eprintln!("ride paper: {m}");

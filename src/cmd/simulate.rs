@@ -1,6 +1,7 @@
 //! `ride simulate`: the time response to a bump, pothole, half-sine, sine, ISO 8608 road or measured
 //! profile, by exact ZOH/FOH discretisation (ride-time).
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
@@ -15,9 +16,10 @@ use serde_json::{json, Map, Value};
 
 use super::spectral::{parse_band, speed_m_s, RoadArgs};
 use crate::common::{
-    ensure_finite, json_opt, positive, print_json, write_atomic, CliError, CliResult, Format,
-    ModelArgs,
+    ensure_finite, json_opt, positive, print_json, sampling_rate, CliError, CliResult, ForceArg,
+    Format, ModelArgs,
 };
+use crate::output::{OutputPath, TempFile};
 use ride_freq::Band;
 
 /// Paper defaults (seed paper, Section 2.2) and ride's documented choices where it is silent.
@@ -251,6 +253,44 @@ pub struct SimulateArgs {
     /// Output format
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
+    #[command(flatten)]
+    pub force: ForceArg,
+}
+
+/// Most simulation steps of one run (a bound on time; the stepping itself streams in constant
+/// memory).
+pub const MAX_STEPS: usize = 2_000_000_000;
+
+/// Most values a run may hold in memory at once: a synthesised road (one period, made by an
+/// inverse FFT) or the record of `--weighting-method fft`. 5·10⁷ values are 0.4 GB, about 1.2 GB
+/// with the FFT's buffers; 10 h at 1 kHz is 3.6·10⁷ samples.
+pub const MAX_STORED_VALUES: usize = 50_000_000;
+
+/// Largest obstacle height or depth, sine amplitude, m: far beyond any road, small enough that
+/// nothing overflows.
+pub const MAX_HEIGHT_M: f64 = 10.0;
+
+/// Longest obstacle, m.
+pub const MAX_LENGTH_M: f64 = 10_000.0;
+
+/// Refuses a run that would hold more than [`MAX_STORED_VALUES`] values: `samples × channels`
+/// values of `what`, for `--duration duration` at `fs`.
+pub fn check_stored(
+    flag: &str,
+    duration: f64,
+    fs: f64,
+    samples: usize,
+    channels: usize,
+    what: &str,
+) -> CliResult {
+    let values = samples as f64 * channels as f64;
+    if values > MAX_STORED_VALUES as f64 {
+        return Err(CliError::input(format!(
+            "{flag} {duration}: {what} would hold {values:.3e} values in memory ({samples} samples x {channels}) at {fs} Hz; \
+             at most {MAX_STORED_VALUES:.1e}: shorten the record or lower --fs"
+        )));
+    }
+    Ok(())
 }
 
 /// Refuses a flag that the excitation does not use.
@@ -322,6 +362,20 @@ pub(crate) fn build_excitation(
     let passage =
         Passage::new(v, delay).map_err(|e| CliError::input(format!("--speed-kmh/--delay: {e}")))?;
     let length = positive("--length", args.length.unwrap_or(BUMP_LENGTH_M), "m")?;
+    let height = |flag: &str, value: f64| -> CliResult<f64> {
+        let h = positive(flag, value, "m")?;
+        if h > MAX_HEIGHT_M {
+            return Err(CliError::input(format!(
+                "{flag} {value}: must be at most {MAX_HEIGHT_M} m"
+            )));
+        }
+        Ok(h)
+    };
+    if length > MAX_LENGTH_M {
+        return Err(CliError::input(format!(
+            "--length {length}: must be at most {MAX_LENGTH_M} m"
+        )));
+    }
     let ramp = || -> CliResult<f64> {
         let ramp = non_negative("--ramp", args.ramp.unwrap_or(RAMP_M), "m")?;
         if ramp > 0.5 * length {
@@ -345,10 +399,10 @@ pub(crate) fn build_excitation(
         K::Bump | K::Pothole => {
             let ramp = ramp()?;
             let (shape, field, value) = if kind == K::Bump {
-                let h = positive("--height", args.height.unwrap_or(BUMP_HEIGHT_M), "m")?;
+                let h = height("--height", args.height.unwrap_or(BUMP_HEIGHT_M))?;
                 (Trapezoid::bump(length, h, ramp), "height_m", h)
             } else {
-                let d = positive("--depth", args.depth.unwrap_or(POTHOLE_DEPTH_M), "m")?;
+                let d = height("--depth", args.depth.unwrap_or(POTHOLE_DEPTH_M))?;
                 (Trapezoid::pothole(length, d, ramp), "depth_m", d)
             };
             let shape =
@@ -358,29 +412,27 @@ pub(crate) fn build_excitation(
                 Excitation::Trapezoid(shape, passage),
                 describe(
                     json!({"kind": name, "shape": "trapezoid", "length_m": length, field: value,
-                    "ramp_m": ramp, "flat_top_m": length - 2.0 * ramp, "delay_s": delay}),
+                    "ramp_m": ramp, "flat_top_m": length - 2.0 * ramp, "delay_s": delay,
+                    "input_end_s": delay + length / v}),
                 ),
                 obstacle_duration,
             )
         }
         K::Halfsine => {
-            let h = positive("--height", args.height.unwrap_or(BUMP_HEIGHT_M), "m")?;
+            let h = height("--height", args.height.unwrap_or(BUMP_HEIGHT_M))?;
             let shape =
                 HalfSine::new(length, h).map_err(|e| CliError::input(format!("--height: {e}")))?;
             (
                 Excitation::HalfSine(shape, passage),
                 describe(
-                    json!({"kind": "halfsine", "length_m": length, "height_m": h, "delay_s": delay}),
+                    json!({"kind": "halfsine", "length_m": length, "height_m": h, "delay_s": delay,
+                    "input_end_s": delay + length / v}),
                 ),
                 obstacle_duration,
             )
         }
         K::Sine => {
-            let a = positive(
-                "--amplitude",
-                args.amplitude.unwrap_or(SINE_AMPLITUDE_M),
-                "m",
-            )?;
+            let a = height("--amplitude", args.amplitude.unwrap_or(SINE_AMPLITUDE_M))?;
             let sine = match args.wavelength {
                 Some(w) => {
                     let w = positive("--wavelength", w, "m")?;
@@ -397,11 +449,18 @@ pub(crate) fn build_excitation(
             }
             .map_err(|e| CliError::input(format!("--excitation sine: {e}")))?;
             if sine.frequency_hz() >= 0.5 * fs {
-                return Err(CliError::input(format!(
-                    "--frequency-hz {}: must be below fs/2 = {} Hz (--fs {fs})",
-                    sine.frequency_hz(),
-                    0.5 * fs
-                )));
+                return Err(CliError::input(match args.wavelength {
+                    Some(w) => format!(
+                        "--wavelength {w}: gives f = v/wavelength = {:.6e} Hz at {speed_kmh} km/h; must be below fs/2 = {} Hz (--fs {fs})",
+                        sine.frequency_hz(),
+                        0.5 * fs
+                    ),
+                    None => format!(
+                        "--frequency-hz {}: must be below fs/2 = {} Hz (--fs {fs})",
+                        sine.frequency_hz(),
+                        0.5 * fs
+                    ),
+                }));
             }
             (
                 Excitation::Sine(sine),
@@ -439,6 +498,14 @@ pub(crate) fn build_excitation(
             };
             let duration = args.duration.unwrap_or(600.0);
             let n = samples(duration, fs)?;
+            check_stored(
+                "--duration",
+                duration,
+                fs * oversample as f64,
+                n * oversample,
+                1,
+                "the synthesised road (one period)",
+            )?;
             let road = RandomRoad::synthesise(&spec, fs * oversample as f64, n * oversample)
                 .map_err(|e| {
                     CliError::input(format!(
@@ -460,6 +527,16 @@ pub(crate) fn build_excitation(
             let path = args.profile.as_ref().ok_or_else(|| {
                 CliError::input("--profile FILE.csv: required with --excitation profile")
             })?;
+            let limit = ride_time::profile::MAX_PROFILE_BYTES;
+            if let Ok(meta) = std::fs::metadata(path) {
+                if meta.is_file() && meta.len() > limit as u64 {
+                    return Err(CliError::input(format!(
+                        "--profile {}: the file has {} bytes; a profile may have at most {limit}",
+                        path.display(),
+                        meta.len()
+                    )));
+                }
+            }
             let text = std::fs::read_to_string(path).map_err(|e| {
                 CliError::input(format!(
                     "--profile {}: cannot read the file: {e}",
@@ -468,15 +545,57 @@ pub(crate) fn build_excitation(
             })?;
             let profile = Profile::from_csv_str(&text, &path.display().to_string())
                 .map_err(|e| CliError::input(format!("--profile {e}")))?;
-            let duration = delay + profile.length_m() / v + 3.0;
+            let end = delay + profile.length_m() / v;
+            let duration = end + PROFILE_TAIL_S;
             let desc = describe(
                 json!({"kind": "profile", "file": path.display().to_string(),
                 "points": profile.distance_m().len(), "length_m": profile.length_m(), "delay_s": delay,
-                "interpolation": "linear; first/last height held outside"}),
+                "first_height_m": profile.height_m()[0],
+                "reference": "heights relative to the first point: the vehicle starts at rest, in static equilibrium there",
+                "interpolation": "linear between points",
+                "input_end_s": end,
+                "extension": format!("before the first point and after the last the road is flat at that point's height; the default --duration adds {PROFILE_TAIL_S} s after the end for the response to decay")}),
             );
             (Excitation::Profile(profile, passage), desc, duration)
         }
     })
+}
+
+/// Seconds of flat road after a profile's end in the default `--duration`; a longer record is
+/// allowed but warned about (the flat extension dilutes every RMS).
+pub const PROFILE_TAIL_S: f64 = 3.0;
+
+/// Checks the record against the passage described by `description` (obstacles and profiles
+/// carry `delay_s` and `input_end_s`): the tire must meet the input before the record ends; a
+/// profile record that runs more than [`PROFILE_TAIL_S`] past the profile's end gets a warning
+/// saying how it is extended.
+pub fn check_passage(description: &Value, duration: f64) -> CliResult<Vec<String>> {
+    let (Some(delay), Some(end)) = (
+        description["delay_s"].as_f64(),
+        description["input_end_s"].as_f64(),
+    ) else {
+        return Ok(Vec::new());
+    };
+    if delay >= duration {
+        return Err(CliError::input(format!(
+            "--delay {delay}: the tire meets the {} at {delay} s, after the record ends (--duration {duration} s); \
+             the delay must be less than the duration",
+            description["kind"].as_str().unwrap_or("input")
+        )));
+    }
+    let mut warnings = Vec::new();
+    if description["kind"] == "profile" && duration > end + PROFILE_TAIL_S {
+        warnings.push(format!(
+            "--duration {duration}: the profile {} ends at {end:.6} s ({} m at {} km/h after --delay {delay} s); \
+             the last {:.6} s of the record are flat road at the last height, which dilutes the RMS metrics \
+             (the default duration adds {PROFILE_TAIL_S} s)",
+            description["file"].as_str().unwrap_or("?"),
+            description["length_m"],
+            description["speed_kmh"],
+            duration - end
+        ));
+    }
+    Ok(warnings)
 }
 
 /// `N = round(duration·fs)`, at least 1.
@@ -529,13 +648,23 @@ fn check_weighted(s: &WeightedSummary) -> CliResult {
     )
 }
 
-/// What the sink does with every output sample: metrics, weighted metrics and the CSV row.
+/// Why the streamed CSV stopped.
+enum RecordFailure {
+    /// A non-finite value at this sample.
+    NonFinite(usize),
+    /// Writing failed.
+    Io(std::io::Error),
+}
+
+/// What the sink does with every output sample: metrics, weighted metrics and the CSV row,
+/// streamed to the temporary output file (constant memory whatever the duration).
 struct Recorder {
     fs: f64,
     metrics: Metrics,
     weighted: Option<WeightedMetrics>,
-    csv: Option<String>,
-    finite: bool,
+    csv: Option<TempFile>,
+    row: String,
+    failed: Option<RecordFailure>,
 }
 
 impl Recorder {
@@ -544,37 +673,62 @@ impl Recorder {
         if let (Some(m), Some(w)) = (self.weighted.as_mut(), weighted) {
             m.observe(sample.index, w);
         }
-        if let Some(csv) = self.csv.as_mut() {
+        if let (Some(csv), None) = (self.csv.as_mut(), &self.failed) {
             let acc = sample.acceleration_m_s2;
-            self.finite &= sample.road_m.is_finite()
+            let finite = sample.road_m.is_finite()
                 && acc
                     .iter()
                     .chain(weighted.unwrap_or(&[]))
                     .all(|a| a.is_finite());
-            let _ = write!(csv, "{},{}", sample.index as f64 / self.fs, sample.road_m);
-            for a in acc.iter().chain(weighted.unwrap_or(&[])) {
-                let _ = write!(csv, ",{a}");
+            if !finite {
+                self.failed = Some(RecordFailure::NonFinite(sample.index));
+                return;
             }
-            csv.push('\n');
+            self.row.clear();
+            let _ = write!(
+                self.row,
+                "{},{}",
+                sample.index as f64 / self.fs,
+                sample.road_m
+            );
+            for a in acc.iter().chain(weighted.unwrap_or(&[])) {
+                let _ = write!(self.row, ",{a}");
+            }
+            self.row.push('\n');
+            if let Err(e) = csv.write_all(self.row.as_bytes()) {
+                self.failed = Some(RecordFailure::Io(e));
+            }
         }
     }
 }
 
 pub fn run(args: &SimulateArgs) -> CliResult {
+    let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
     let model: Model = args.model.load()?;
-    let fs = positive("--fs", args.fs, "Hz")?;
+    let fs = sampling_rate(args.fs)?;
     let choice = weighting_choice(&args.weighting, args.weighting_method, &args.oversample, fs)?;
     let k = choice.oversample;
     let (excitation, description, default_duration) = build_excitation(args, fs, k)?;
     let duration = positive("--duration", args.duration.unwrap_or(default_duration), "s")?;
     let n = samples(duration, fs)?;
-    if (n as f64) * (k as f64) > 2e9 {
+    if (n as f64) * (k as f64) > MAX_STEPS as f64 {
         return Err(CliError::input(format!(
-            "--oversample {k}: --duration {duration} s at {} Hz needs {} samples; at most 2e9",
+            "--oversample {k}: --duration {duration} s at {} Hz needs {} samples; at most {MAX_STEPS:.1e}",
             k as f64 * fs,
             n * k
         )));
     }
+    if choice.curve.is_some() && choice.method == WeightingMethod::Fft {
+        check_stored(
+            "--duration",
+            duration,
+            fs,
+            n,
+            2 * model.len(),
+            "the record of --weighting-method fft (every DOF, unweighted and weighted)",
+        )?;
+    }
+    let mut warnings = check_passage(&description, duration)?;
     let settle = non_negative("--settle", args.settle, "s")?;
     let start = (settle * fs).ceil() as usize;
     if start >= n {
@@ -596,38 +750,41 @@ pub fn run(args: &SimulateArgs) -> CliResult {
         },
     )
     .map_err(|e| CliError::failure(format!("discretisation of model {}: {e}", model.name())))?;
-    let warnings: Vec<String> = sim
-        .warnings()
-        .iter()
-        .map(|w| {
-            format!("{w} (ride: --oversample K with K fs > 400 Hz, or --weighting-method fft)")
-        })
-        .collect();
+    warnings.extend(sim.warnings().iter().map(|w| {
+        format!("{w} (ride: --oversample K with K fs > 400 Hz, or --weighting-method fft)")
+    }));
     for w in &warnings {
         eprintln!("warning: {w}");
     }
     let names = model.dof_names();
     let dofs = model.len();
+    let csv = match &out {
+        Some(path) => {
+            let mut f = path.create()?;
+            let mut header = String::from("time_s,road_m");
+            for d in &names {
+                let _ = write!(header, ",acc_{d}");
+            }
+            if choice.curve.is_some() {
+                for d in &names {
+                    let _ = write!(header, ",acc_w_{d}");
+                }
+            }
+            header.push('\n');
+            f.write_all(header.as_bytes()).map_err(|e| f.error(e))?;
+            Some(f)
+        }
+        None => None,
+    };
     let mut rec = Recorder {
         fs,
         metrics: Metrics::new(dofs, start),
         weighted: choice
             .curve
             .map(|_| WeightedMetrics::new(dofs, start, fs).expect("fs checked > 0")),
-        csv: args.out.as_ref().map(|_| {
-            let mut s = String::from("time_s,road_m");
-            for d in &names {
-                let _ = write!(s, ",acc_{d}");
-            }
-            if choice.curve.is_some() {
-                for d in &names {
-                    let _ = write!(s, ",acc_w_{d}");
-                }
-            }
-            s.push('\n');
-            s
-        }),
-        finite: true,
+        csv,
+        row: String::new(),
+        failed: None,
     };
     let fine_fs = sim.simulation_fs_hz();
     let road = excitation.samples(fine_fs, sim.simulation_samples(n));
@@ -683,13 +840,17 @@ pub fn run(args: &SimulateArgs) -> CliResult {
         }
         None => None,
     };
-    if let (Some(path), Some(csv)) = (&args.out, &rec.csv) {
-        if !rec.finite {
-            return Err(CliError::failure(
-                "--out: the time series has a non-finite value; nothing was written",
-            ));
+    if let Some(csv) = rec.csv.take() {
+        // A failure drops (and so removes) the temporary file: nothing is written.
+        match rec.failed.take() {
+            Some(RecordFailure::NonFinite(i)) => {
+                return Err(CliError::failure(format!(
+                "--out: the time series has a non-finite value at sample {i}; nothing was written"
+            )))
+            }
+            Some(RecordFailure::Io(e)) => return Err(csv.error(e)),
+            None => csv.commit()?,
         }
-        write_atomic(path, csv.as_bytes())?;
     }
     let comfort = match (choice.curve, &weighted) {
         (Some(c), Some(w)) => comfort_json(&model, &w.rms_m_s2, c),
@@ -743,7 +904,7 @@ pub fn run(args: &SimulateArgs) -> CliResult {
                 // ISO 2631-1 defines the crest factor on the weighted signal.
                 o.insert("crest_factor".into(), per_dof(&names, &w.crest_factor));
             }
-            print_json(&out);
+            print_json(&out)?;
         }
         Format::Table => {
             println!(

@@ -6,9 +6,10 @@ use ride_time::{
 };
 
 use crate::cmd::simulate::{
-    build_excitation, non_negative, samples, weighting_choice, SimulateArgs, WeightingMethod,
+    build_excitation, check_passage, non_negative, samples, weighting_choice, SimulateArgs,
+    WeightingMethod, MAX_STEPS,
 };
-use crate::common::{positive, CliError, CliResult};
+use crate::common::{positive, sampling_rate, CliError, CliResult};
 
 /// The excitation and sampling of a `ride simulate` request, built once for a whole study.
 #[derive(Debug)]
@@ -22,7 +23,13 @@ pub struct SimulateRequest {
 impl SimulateRequest {
     /// Validates the flags exactly as `ride simulate` does.
     pub fn new(args: &SimulateArgs) -> CliResult<Self> {
-        let fs = positive("--fs", args.fs, "Hz")?;
+        if let Some(out) = &args.out {
+            return Err(CliError::input(format!(
+                "--out {}: a study's simulate analysis writes no time series; give --out to the study",
+                out.display()
+            )));
+        }
+        let fs = sampling_rate(args.fs)?;
         let choice =
             weighting_choice(&args.weighting, args.weighting_method, &args.oversample, fs)?;
         if choice.curve.is_some() && choice.method == WeightingMethod::Fft {
@@ -31,9 +38,17 @@ impl SimulateRequest {
             ));
         }
         let k = choice.oversample;
-        let (excitation, _, default_duration) = build_excitation(args, fs, k)?;
+        let (excitation, description, default_duration) = build_excitation(args, fs, k)?;
         let duration = positive("--duration", args.duration.unwrap_or(default_duration), "s")?;
         let n = samples(duration, fs)?;
+        if (n as f64) * (k as f64) > MAX_STEPS as f64 {
+            return Err(CliError::input(format!(
+                "--oversample {k}: --duration {duration} s at {} Hz needs {} samples; at most {MAX_STEPS:.1e}",
+                k as f64 * fs,
+                n * k
+            )));
+        }
+        check_passage(&description, duration)?;
         let settle = non_negative("--settle", args.settle, "s")?;
         let start = (settle * fs).ceil() as usize;
         if start >= n {

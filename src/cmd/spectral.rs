@@ -11,9 +11,10 @@ use ride_model::Model;
 use serde_json::{json, Map, Value};
 
 use crate::common::{
-    ensure_finite, json_opt, number_list, positive, print_json, write_atomic, CliError, CliResult,
-    Format, ModelArgs,
+    ensure_finite, json_opt, number_list, positive, print_json, require_damped, CliError,
+    CliResult, ForceArg, Format, ModelArgs, MAX_FREQUENCY_HZ, MAX_SPEED_KMH,
 };
+use crate::output::OutputPath;
 
 /// The ISO 8608 road flags: a level (class, Gd(n0) or Φ(Ω0)), a waviness and a speed.
 #[derive(Args, Debug, Clone)]
@@ -78,9 +79,15 @@ impl RoadArgs {
     }
 }
 
-/// `--speed-kmh` to m/s.
+/// `--speed-kmh` to m/s: finite, > 0 and at most [`MAX_SPEED_KMH`].
 pub fn speed_m_s(speed_kmh: f64) -> CliResult<f64> {
-    Ok(positive("--speed-kmh", speed_kmh, "km/h")? / 3.6)
+    let v = positive("--speed-kmh", speed_kmh, "km/h")?;
+    if v > MAX_SPEED_KMH {
+        return Err(CliError::input(format!(
+            "--speed-kmh {speed_kmh}: must be at most {MAX_SPEED_KMH} km/h"
+        )));
+    }
+    Ok(v / 3.6)
 }
 
 /// Parses `--band F1,F2` or `--band full`.
@@ -90,12 +97,12 @@ pub fn parse_band(text: &str) -> CliResult<Band> {
     }
     let v = number_list("--band", text)?;
     match v[..] {
-        [f1, f2] if f1 > 0.0 && f1 < f2 => Ok(Band::Hz {
+        [f1, f2] if f1 > 0.0 && f1 < f2 && f2 <= MAX_FREQUENCY_HZ => Ok(Band::Hz {
             f1_hz: f1,
             f2_hz: f2,
         }),
         _ => Err(CliError::input(format!(
-            "--band {text}: expected F1,F2 with 0 < F1 < F2 (Hz), or full"
+            "--band {text}: expected F1,F2 with 0 < F1 < F2 <= {MAX_FREQUENCY_HZ} (Hz), or full"
         ))),
     }
 }
@@ -142,6 +149,8 @@ pub struct SpectralArgs {
     /// Number of log-spaced frequencies in --psd-out
     #[arg(long, default_value_t = 400)]
     pub psd_points: usize,
+    #[command(flatten)]
+    pub force: ForceArg,
 }
 
 /// The validated request of `ride spectral`: what a study evaluates for each parameter set.
@@ -240,8 +249,10 @@ impl SpectralRequest {
 }
 
 pub fn run(args: &SpectralArgs) -> CliResult {
+    let psd_out = OutputPath::optional("--psd-out", args.psd_out.as_ref(), args.force.force)?;
     let model = args.model.load()?;
     let SpectralRequest { road, options } = SpectralRequest::new(args)?;
+    require_damped(&model)?;
     let band = options.band;
     let weighting = options.weighting;
     if args.psd_out.is_some() && !(2..=1_000_000).contains(&args.psd_points) {
@@ -274,7 +285,7 @@ pub fn run(args: &SpectralArgs) -> CliResult {
     let roles = model.roles();
     let names = model.dof_names();
 
-    if let Some(path) = &args.psd_out {
+    if let Some(path) = &psd_out {
         let (f1, f2) = match band {
             Band::Hz { f1_hz, f2_hz } => (f1_hz, f2_hz),
             Band::Full => (0.01, 1000.0),
@@ -300,7 +311,7 @@ pub fn run(args: &SpectralArgs) -> CliResult {
             }
             csv.push('\n');
         }
-        write_atomic(path, csv.as_bytes())?;
+        path.write(csv.as_bytes())?;
     }
 
     let band_json = match band {
@@ -349,7 +360,7 @@ pub fn run(args: &SpectralArgs) -> CliResult {
                 "integration": integration,
                 "frequency_evaluations": result.evaluations,
                 "converged": result.converged,
-            }));
+            }))?;
         }
         Format::Table => {
             let r = road.road();

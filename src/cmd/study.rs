@@ -21,7 +21,8 @@ use serde_json::{json, Map, Value};
 use crate::cmd::simulate::SimulateArgs;
 use crate::cmd::simulate_request::SimulateRequest;
 use crate::cmd::spectral::{SpectralArgs, SpectralRequest};
-use crate::common::{write_atomic, CliError, CliResult};
+use crate::common::{print_text, require_damped, CliError, CliResult, ForceArg};
+use crate::output::OutputPath;
 
 /// The analysis a study runs.
 #[derive(Subcommand, Debug)]
@@ -50,7 +51,15 @@ impl Analysis {
 
     fn prepare(&self) -> CliResult<Prepared> {
         Ok(match self {
-            Analysis::Spectral(a) => Prepared::Spectral(SpectralRequest::new(a)?),
+            Analysis::Spectral(a) => {
+                if let Some(p) = &a.psd_out {
+                    return Err(CliError::input(format!(
+                        "--psd-out {}: a study's spectral analysis writes no PSD; give --out to the study",
+                        p.display()
+                    )));
+                }
+                Prepared::Spectral(SpectralRequest::new(a)?)
+            }
             Analysis::Simulate(a) => Prepared::Simulate(Box::new(SimulateRequest::new(a)?)),
         })
     }
@@ -87,6 +96,9 @@ struct Evaluator {
 impl Evaluator {
     fn new(analysis: &Analysis, params: &[String]) -> CliResult<Self> {
         let base = analysis.base_model()?;
+        if matches!(analysis, Analysis::Spectral(_)) {
+            require_damped(&base)?;
+        }
         let params = params
             .iter()
             .map(|p| {
@@ -110,7 +122,15 @@ impl Evaluator {
         for (&i, &v) in self.params.iter().zip(x) {
             m.set_index(i, v).map_err(|e| e.to_string())?;
         }
-        self.analysis.metrics(&m)
+        self.analysis.metrics(&m).map_err(|e| {
+            let at: Vec<String> = self
+                .params
+                .iter()
+                .zip(x)
+                .map(|(&i, v)| format!("{} = {v}", self.base.parameters()[i].name))
+                .collect();
+            format!("at {}: {e}", at.join(", "))
+        })
     }
 }
 
@@ -160,13 +180,10 @@ pub enum StudyFormat {
     Json,
 }
 
-fn emit(out: &Option<PathBuf>, text: &str) -> CliResult {
+fn emit(out: &Option<OutputPath>, text: &str) -> CliResult {
     match out {
-        Some(path) => write_atomic(path, text.as_bytes()),
-        None => {
-            print!("{text}");
-            Ok(())
-        }
+        Some(path) => path.write(text.as_bytes()),
+        None => print_text(text),
     }
 }
 
@@ -200,6 +217,8 @@ pub struct SweepArgs {
     /// Write here instead of stdout
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub force: ForceArg,
     /// No progress bar
     #[arg(long)]
     pub quiet: bool,
@@ -208,6 +227,7 @@ pub struct SweepArgs {
 }
 
 pub fn run_sweep(args: &SweepArgs) -> CliResult {
+    let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
     let plan: Vec<(String, f64, f64, usize)> = if args.paper_table5 {
         PAPER_TABLE5
             .iter()
@@ -329,7 +349,7 @@ pub fn run_sweep(args: &SweepArgs) -> CliResult {
             eprintln!("note: {n}");
         }
     }
-    emit(&args.out, &text)
+    emit(&out, &text)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -448,6 +468,8 @@ pub struct SobolArgs {
     /// Write here instead of stdout (the partial file with --shard)
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub force: ForceArg,
     /// No progress bar
     #[arg(long)]
     pub quiet: bool,
@@ -536,6 +558,7 @@ fn sobol_output(part: &Partial, bootstrap: usize, format: StudyFormat) -> CliRes
 }
 
 pub fn run_sobol(args: &SobolArgs) -> CliResult {
+    let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
     let base = args.analysis.base_model()?;
     let (names, dists) = args.space.resolve(&base)?;
     let design = SobolDesign::new(names.clone(), dists, args.samples, args.seed)
@@ -578,12 +601,9 @@ pub fn run_sobol(args: &SobolArgs) -> CliResult {
             partial: part,
         };
         let text = serde_json::to_string(&file).expect("plain JSON");
-        return emit(&args.out, &text);
+        return emit(&out, &text);
     }
-    emit(
-        &args.out,
-        &sobol_output(&part, args.bootstrap, args.format)?,
-    )
+    emit(&out, &sobol_output(&part, args.bootstrap, args.format)?)
 }
 
 #[derive(Args, Debug)]
@@ -597,9 +617,12 @@ pub struct MergeArgs {
     /// Write here instead of stdout
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub force: ForceArg,
 }
 
 pub fn run_merge(args: &MergeArgs) -> CliResult {
+    let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
     let mut parts = Vec::new();
     let mut bootstrap = None;
     for path in &args.files {
@@ -629,7 +652,7 @@ pub fn run_merge(args: &MergeArgs) -> CliResult {
     }
     let whole = merge(parts).map_err(|e| CliError::input(format!("ride merge: {e}")))?;
     emit(
-        &args.out,
+        &out,
         &sobol_output(&whole, bootstrap.unwrap_or(0), args.format)?,
     )
 }
@@ -656,6 +679,8 @@ pub struct MorrisArgs {
     /// Write here instead of stdout
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub force: ForceArg,
     /// No progress bar
     #[arg(long)]
     pub quiet: bool,
@@ -664,6 +689,7 @@ pub struct MorrisArgs {
 }
 
 pub fn run_morris(args: &MorrisArgs) -> CliResult {
+    let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
     let base = args.analysis.base_model()?;
     let (names, dists) = args.space.resolve(&base)?;
     if args.trajectories > 100_000 {
@@ -717,5 +743,5 @@ pub fn run_morris(args: &MorrisArgs) -> CliResult {
             csv
         }
     };
-    emit(&args.out, &text)
+    emit(&out, &text)
 }

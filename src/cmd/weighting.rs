@@ -1,12 +1,13 @@
 //! `ride weighting`: an ISO 2631-1 weighting curve as CSV.
-use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
 use ride_iso::{Weighting, WeightingCurve};
 
 use crate::cmd::frf::{grid, GridArgs};
-use crate::common::{ensure_finite, write_atomic, CliError, CliResult};
+use crate::common::{ensure_finite, CliError, CliResult, ForceArg};
+use crate::output::{OutputPath, Sink};
 
 #[derive(Args, Debug)]
 pub struct WeightingArgs {
@@ -18,9 +19,12 @@ pub struct WeightingArgs {
     /// Write the CSV here instead of stdout
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub force: ForceArg,
 }
 
 pub fn run(args: &WeightingArgs) -> CliResult {
+    let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
     let curve: WeightingCurve = args.curve.parse().map_err(|_| {
         CliError::input(format!(
             "--curve {}: unknown weighting; allowed: wb, wc, wd, we, wf, wj, wk",
@@ -29,17 +33,14 @@ pub fn run(args: &WeightingArgs) -> CliResult {
     })?;
     let w = Weighting::new(curve);
     let grid = grid(&args.grid)?;
-    let mut csv = String::from("frequency_hz,magnitude,phase_deg\n");
-    for &f in &grid.0 {
+    let mut sink = Sink::open(out.as_ref())?;
+    sink.write_all(b"frequency_hz,magnitude,phase_deg\n")
+        .map_err(|e| sink.error(e))?;
+    for i in 0..grid.len() {
+        let f = grid.at(i);
         let (m, p) = (w.magnitude(f), w.phase_deg(f));
         ensure_finite("ride weighting", [m, p])?;
-        let _ = writeln!(csv, "{f},{m},{p}");
+        writeln!(sink, "{f},{m},{p}").map_err(|e| sink.error(e))?;
     }
-    match &args.out {
-        Some(path) => write_atomic(path, csv.as_bytes()),
-        None => {
-            print!("{csv}");
-            Ok(())
-        }
-    }
+    sink.finish()
 }

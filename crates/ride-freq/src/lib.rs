@@ -38,7 +38,7 @@ pub mod spectral;
 
 pub use direct::{DirectScratch, DirectSolver};
 pub use modal::{ModalForm, ModalScratch, Mode, Modes};
-pub use response::{FrequencyGrid, FrequencyResponse, Method};
+pub use response::{FrequencyGrid, FrequencyResponse, Method, ResponsePlan};
 pub use spectral::{spectral, Band, Integration, SpectralOptions, SpectralPlan, SpectralResult};
 
 use std::fmt;
@@ -100,8 +100,8 @@ impl fmt::Display for FreqError {
             FreqError::Defective => write!(f, "the state matrix is defective: no modal form exists"),
             FreqError::Unstable { pole_re, pole_im } => write!(
                 f,
-                "the model has a pole at {pole_re} {pole_im:+}i 1/s with real part >= 0 (undamped or unstable): \
-                 the response is unbounded at {:.6} Hz and spectral RMS values are infinite; add damping",
+                "the model is undamped or unstable: it has a pole at {pole_re:.3e} {pole_im:+.6e}i 1/s (real part >= 0), \
+                 so the response is unbounded at {:.6} Hz and spectral RMS values are infinite; add damping (c > 0) to the modes",
                 pole_im.abs() / (2.0 * std::f64::consts::PI)
             ),
             FreqError::Singular { frequency_hz } => write!(

@@ -2,7 +2,7 @@
 use num_complex::Complex64 as C64;
 use ride_model::Model;
 
-use crate::{DirectSolver, FreqError, ModalForm};
+use crate::{DirectScratch, DirectSolver, FreqError, ModalForm, ModalScratch};
 
 /// Which computation produces `H(jω)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -18,19 +18,36 @@ pub enum Method {
 pub struct FrequencyGrid(pub Vec<f64>);
 
 impl FrequencyGrid {
+    /// Frequency `i` of the log grid [`FrequencyGrid::log`] (so that a caller can stream a grid
+    /// without storing it): `fmin·(fmax/fmin)^(i/(points−1))`, exactly `fmax` at the last point.
+    pub fn log_point(fmin_hz: f64, fmax_hz: f64, points: usize, i: usize) -> f64 {
+        if i + 1 == points {
+            fmax_hz
+        } else {
+            fmin_hz * (fmax_hz / fmin_hz).powf(i as f64 / (points - 1) as f64)
+        }
+    }
+
+    /// Frequency `i` of the linear grid [`FrequencyGrid::linear`], exactly `fmax` at the last point.
+    pub fn linear_point(fmin_hz: f64, fmax_hz: f64, points: usize, i: usize) -> f64 {
+        if i + 1 == points {
+            fmax_hz
+        } else {
+            fmin_hz + (fmax_hz - fmin_hz) / (points - 1) as f64 * i as f64
+        }
+    }
+
     /// `points` frequencies `f_i = fmin·(fmax/fmin)^(i/(points−1))`, both ends included.
     ///
     /// # Panics
     /// If `points < 2` or the range is not `0 < fmin < fmax` (callers validate user input first).
     pub fn log(fmin_hz: f64, fmax_hz: f64, points: usize) -> Self {
         assert!(points >= 2 && fmin_hz > 0.0 && fmin_hz < fmax_hz);
-        let ratio = fmax_hz / fmin_hz;
-        let last = (points - 1) as f64;
-        let mut f: Vec<f64> = (0..points)
-            .map(|i| fmin_hz * ratio.powf(i as f64 / last))
-            .collect();
-        f[points - 1] = fmax_hz;
-        FrequencyGrid(f)
+        FrequencyGrid(
+            (0..points)
+                .map(|i| Self::log_point(fmin_hz, fmax_hz, points, i))
+                .collect(),
+        )
     }
 
     /// `points` evenly spaced frequencies from `fmin` to `fmax` inclusive.
@@ -39,10 +56,11 @@ impl FrequencyGrid {
     /// If `points < 2` or `fmin >= fmax`.
     pub fn linear(fmin_hz: f64, fmax_hz: f64, points: usize) -> Self {
         assert!(points >= 2 && fmin_hz < fmax_hz);
-        let step = (fmax_hz - fmin_hz) / (points - 1) as f64;
-        let mut f: Vec<f64> = (0..points).map(|i| fmin_hz + step * i as f64).collect();
-        f[points - 1] = fmax_hz;
-        FrequencyGrid(f)
+        FrequencyGrid(
+            (0..points)
+                .map(|i| Self::linear_point(fmin_hz, fmax_hz, points, i))
+                .collect(),
+        )
     }
 }
 
@@ -57,37 +75,28 @@ pub struct FrequencyResponse {
     pub values: Vec<C64>,
 }
 
-impl FrequencyResponse {
-    /// Computes the response of `model` on `grid` with `method`.
-    pub fn compute(model: &Model, grid: &FrequencyGrid, method: Method) -> Result<Self, FreqError> {
-        let n = model.len();
-        let mut values = vec![C64::new(0.0, 0.0); grid.0.len() * n];
-        match method {
+enum Kernel {
+    Direct(DirectSolver, DirectScratch),
+    Modal(Box<ModalForm>, ModalScratch),
+}
+
+/// A model's `H(jω)` planned once (the solver set up or the modal form factored), then evaluated
+/// on any number of frequency blocks: what a caller streaming a very long grid uses.
+pub struct ResponsePlan {
+    dofs: usize,
+    kernel: Kernel,
+}
+
+impl ResponsePlan {
+    /// Plans `model` with `method`. The modal method refuses a model with a pole on or right of the
+    /// imaginary axis ([`FreqError::Unstable`]); the direct method evaluates it wherever `Z(ω)` is
+    /// regular.
+    pub fn new(model: &Model, method: Method) -> Result<Self, FreqError> {
+        let kernel = match method {
             Method::Direct => {
                 let solver = DirectSolver::new(&model.assemble());
-                let mut scratch = solver.scratch();
-                let omegas: Vec<f64> = grid
-                    .0
-                    .iter()
-                    .map(|f| 2.0 * std::f64::consts::PI * f)
-                    .collect();
-                if !solver.solve_batch(&omegas, &mut values, &mut scratch) {
-                    // Find the offending frequency for the message.
-                    let mut one = vec![C64::new(0.0, 0.0); n];
-                    let f = grid
-                        .0
-                        .iter()
-                        .copied()
-                        .find(|f| {
-                            !solver.solve_with(
-                                2.0 * std::f64::consts::PI * f,
-                                &mut one,
-                                &mut scratch,
-                            )
-                        })
-                        .unwrap_or(f64::NAN);
-                    return Err(FreqError::Singular { frequency_hz: f });
-                }
+                let scratch = solver.scratch();
+                Kernel::Direct(solver, scratch)
             }
             Method::Modal => {
                 let modal = ModalForm::new(model)?;
@@ -98,31 +107,66 @@ impl FrequencyResponse {
                         pole_im: p.im,
                     });
                 }
-                let mut scratch = modal.scratch();
-                let omegas: Vec<f64> = grid
-                    .0
-                    .iter()
-                    .map(|f| 2.0 * std::f64::consts::PI * f)
-                    .collect();
-                modal.evaluate_batch(&omegas, &mut values, &mut scratch);
+                let scratch = modal.scratch();
+                Kernel::Modal(Box::new(modal), scratch)
             }
-        }
-        if values
+        };
+        Ok(ResponsePlan {
+            dofs: model.len(),
+            kernel,
+        })
+    }
+
+    /// `H` at `frequencies_hz` into `out` (frequency-major, `frequencies × dofs`); a frequency where
+    /// `Z(ω)` is singular or the result is not finite is refused with [`FreqError::Singular`].
+    ///
+    /// # Panics
+    /// If `out.len() != frequencies_hz.len() * dofs`.
+    pub fn evaluate(&mut self, frequencies_hz: &[f64], out: &mut [C64]) -> Result<(), FreqError> {
+        let n = self.dofs;
+        assert_eq!(out.len(), frequencies_hz.len() * n);
+        let omegas: Vec<f64> = frequencies_hz
             .iter()
-            .any(|v| !(v.re.is_finite() && v.im.is_finite()))
+            .map(|f| 2.0 * std::f64::consts::PI * f)
+            .collect();
+        match &mut self.kernel {
+            Kernel::Direct(solver, scratch) => {
+                if !solver.solve_batch(&omegas, out, scratch) {
+                    // Find the offending frequency for the message.
+                    let mut one = vec![C64::new(0.0, 0.0); n];
+                    let f = frequencies_hz
+                        .iter()
+                        .copied()
+                        .find(|f| {
+                            !solver.solve_with(2.0 * std::f64::consts::PI * f, &mut one, scratch)
+                        })
+                        .unwrap_or(f64::NAN);
+                    return Err(FreqError::Singular { frequency_hz: f });
+                }
+            }
+            Kernel::Modal(modal, scratch) => modal.evaluate_batch(&omegas, out, scratch),
+        }
+        if let Some(i) = out
+            .iter()
+            .position(|v| !(v.re.is_finite() && v.im.is_finite()))
         {
-            let i = values
-                .iter()
-                .position(|v| !v.re.is_finite() || !v.im.is_finite())
-                .unwrap()
-                / n;
             return Err(FreqError::Singular {
-                frequency_hz: grid.0[i],
+                frequency_hz: frequencies_hz[i / n],
             });
         }
+        Ok(())
+    }
+}
+
+impl FrequencyResponse {
+    /// Computes the response of `model` on `grid` with `method` (a [`ResponsePlan`] evaluated once).
+    pub fn compute(model: &Model, grid: &FrequencyGrid, method: Method) -> Result<Self, FreqError> {
+        let mut plan = ResponsePlan::new(model, method)?;
+        let mut values = vec![C64::new(0.0, 0.0); grid.0.len() * model.len()];
+        plan.evaluate(&grid.0, &mut values)?;
         Ok(FrequencyResponse {
             frequencies_hz: grid.0.clone(),
-            dofs: n,
+            dofs: model.len(),
             values,
         })
     }

@@ -249,7 +249,9 @@ pub enum Excitation {
     Sine(Sine),
     /// A synthesised ISO 8608 road (periodic with its record length).
     Random(RandomRoad),
-    /// A measured profile.
+    /// A measured profile, taken relative to its first point's height: the vehicle starts at
+    /// rest in static equilibrium on the first point (a survey datum such as 120.35 m would
+    /// otherwise be a 120 m step at `t = 0`). Accelerations do not depend on the offset.
     Profile(Profile, Passage),
 }
 
@@ -265,7 +267,7 @@ impl Excitation {
             Excitation::HalfSine(s, p) => s.at(p.distance_m(t)),
             Excitation::Sine(s) => s.at(t),
             Excitation::Random(r) => r.sample(k),
-            Excitation::Profile(s, p) => s.at(p.distance_m(t)),
+            Excitation::Profile(s, p) => s.at(p.distance_m(t)) - s.height_m()[0],
         }
     }
 

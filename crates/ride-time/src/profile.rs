@@ -1,19 +1,38 @@
 //! Measured road profiles from CSV, resampled at the speed by linear interpolation.
 //!
-//! Format: a header `distance_m,height_m` (or `distance_m,height_mm`, converted to metres), then one
-//! `distance,height` row per point, distances strictly increasing. Blank lines and lines starting
-//! with `#` are skipped. Between points the road is linear; before the first point it holds the
-//! first height, after the last point the last height. The tire meets the first point at the
-//! passage's delay.
+//! Format: a header naming the two columns with their units, `distance_m` or `distance_mm`, then
+//! `height_m` or `height_mm` (millimetres are converted to metres), then one `distance,height` row
+//! per point, comma-separated, distances strictly increasing, at least two points. Blank lines and
+//! lines starting with `#` are skipped; a UTF-8 byte-order mark, spaces around fields and
+//! double quotes around the header's names are accepted. Every value must be a finite number.
+//!
+//! Between points the road is linear; before the first point it holds the first height, after the
+//! last point the last height (a flat road). The tire meets the first point at the passage's delay.
+//! Every error ([`ProfileError`]) names the source, the 1-based line and the column (field).
 use std::fmt;
+
+/// Largest profile text accepted, bytes (about 10⁷ points).
+pub const MAX_PROFILE_BYTES: usize = 256 << 20;
 
 /// What is wrong with a profile file.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ProfileErrorKind {
-    /// The header is not `distance_m,height_m` or `distance_m,height_mm`.
+    /// The header is not `distance_m|distance_mm,height_m|height_mm`.
     Header {
         /// The header found.
         found: String,
+    },
+    /// The first line is data (numbers), not a header.
+    MissingHeader {
+        /// The line found.
+        found: String,
+    },
+    /// No header and no data at all.
+    Empty,
+    /// The text is larger than [`MAX_PROFILE_BYTES`].
+    TooLarge {
+        /// Its size, bytes.
+        bytes: usize,
     },
     /// A row without exactly two fields.
     FieldCount {
@@ -65,11 +84,24 @@ impl fmt::Display for ProfileError {
         match &self.kind {
             ProfileErrorKind::Header { found } => write!(
                 f,
-                ": header {found:?}; expected distance_m,height_m or distance_m,height_mm"
+                ": header {found:?}; expected distance_m,height_m (or distance_mm / height_mm for millimetres)"
             ),
-            ProfileErrorKind::FieldCount { found } => {
-                write!(f, ": {found} fields; expected 2 (distance,height)")
-            }
+            ProfileErrorKind::MissingHeader { found } => write!(
+                f,
+                ": missing header: the first line {found:?} is data; the first line must be distance_m,height_m (or distance_mm / height_mm)"
+            ),
+            ProfileErrorKind::Empty => write!(
+                f,
+                ": empty: no header and no points; expected distance_m,height_m then at least 2 rows"
+            ),
+            ProfileErrorKind::TooLarge { bytes } => write!(
+                f,
+                ": {bytes} bytes; a profile may have at most {MAX_PROFILE_BYTES}"
+            ),
+            ProfileErrorKind::FieldCount { found } => write!(
+                f,
+                ": {found} field(s); expected 2 comma-separated numbers (distance,height)"
+            ),
             ProfileErrorKind::NotANumber { text } => {
                 write!(f, ": {text:?} is not a finite number")
             }
@@ -81,9 +113,10 @@ impl fmt::Display for ProfileError {
                 ": distance {distance_m} m is not greater than the previous {previous_m} m; \
                  distances must increase strictly"
             ),
-            ProfileErrorKind::TooFewPoints { found } => {
-                write!(f, ": {found} points; a profile needs at least 2")
-            }
+            ProfileErrorKind::TooFewPoints { found } => write!(
+                f,
+                ": {found} point(s); a profile needs at least 2 (a single row has no length)"
+            ),
         }
     }
 }
@@ -156,30 +189,47 @@ impl Profile {
             column,
             kind,
         };
-        let mut scale = None;
+        if text.len() > MAX_PROFILE_BYTES {
+            return Err(err(0, 0, ProfileErrorKind::TooLarge { bytes: text.len() }));
+        }
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        // (distance, height) scales to metres, set by the header.
+        let mut scale: Option<(f64, f64)> = None;
         let mut distance = Vec::new();
         let mut height = Vec::new();
+        let mut last_line = 0;
         for (i, raw) in text.lines().enumerate() {
             let line = i + 1;
             let trimmed = raw.trim();
             if trimmed.is_empty() || trimmed.starts_with('#') {
                 continue;
             }
+            last_line = line;
             let fields: Vec<&str> = trimmed.split(',').map(str::trim).collect();
-            let Some(scale) = scale else {
-                scale = match fields[..] {
-                    ["distance_m", "height_m"] => Some(1.0),
-                    ["distance_m", "height_mm"] => Some(1e-3),
-                    _ => {
-                        return Err(err(
-                            line,
-                            0,
-                            ProfileErrorKind::Header {
-                                found: trimmed.to_string(),
-                            },
-                        ))
-                    }
+            let Some((ds, hs)) = scale else {
+                let unquoted: Vec<&str> = fields.iter().map(|f| f.trim_matches('"')).collect();
+                let unit = |name: &str, base: &str| match name.strip_prefix(base) {
+                    Some("_m") => Some(1.0),
+                    Some("_mm") => Some(1e-3),
+                    _ => None,
                 };
+                scale = match unquoted[..] {
+                    [d, h] => unit(d, "distance").zip(unit(h, "height")),
+                    _ => None,
+                };
+                if scale.is_none() {
+                    let numeric = fields.iter().all(|f| f.parse::<f64>().is_ok());
+                    let found = trimmed.chars().take(80).collect();
+                    return Err(err(
+                        line,
+                        0,
+                        if numeric {
+                            ProfileErrorKind::MissingHeader { found }
+                        } else {
+                            ProfileErrorKind::Header { found }
+                        },
+                    ));
+                }
                 continue;
             };
             if fields.len() != 2 {
@@ -196,13 +246,14 @@ impl Profile {
                 values[c] = text
                     .parse::<f64>()
                     .ok()
+                    .map(|v| v * if c == 0 { ds } else { hs })
                     .filter(|v| v.is_finite())
                     .ok_or_else(|| {
                         err(
                             line,
                             c + 1,
                             ProfileErrorKind::NotANumber {
-                                text: text.to_string(),
+                                text: text.chars().take(40).collect(),
                             },
                         )
                     })?;
@@ -220,20 +271,14 @@ impl Profile {
                 }
             }
             distance.push(values[0]);
-            height.push(values[1] * scale);
+            height.push(values[1]);
         }
         if scale.is_none() {
-            return Err(err(
-                0,
-                0,
-                ProfileErrorKind::Header {
-                    found: String::new(),
-                },
-            ));
+            return Err(err(0, 0, ProfileErrorKind::Empty));
         }
         if distance.len() < 2 {
             return Err(err(
-                0,
+                last_line,
                 0,
                 ProfileErrorKind::TooFewPoints {
                     found: distance.len(),
