@@ -1001,20 +1001,26 @@ pub fn run(args: &PaperArgs) -> CliResult {
     let g = ev
         .gradient(ev.nominal(), &road_e)
         .map_err(|e| CliError::failure(e.to_string()))?;
-    let mut el_csv = String::from(
-        "parameter,value,elasticity_rms_h,elasticity_rms_st,elasticity_seat,elasticity_stht\n",
-    );
+    // Every metric: the RMS of every DOF, SEAT and STHT.
+    let mut el_csv = String::from("parameter,value");
+    for n in &dofs {
+        let _ = write!(el_csv, ",elasticity_rms_{n}");
+    }
+    el_csv.push_str(",elasticity_seat,elasticity_stht\n");
     let mut el_rows = Vec::new();
     for p in &body {
         let j = model.parameter_index(p).expect("paper parameter");
         let v = ev.nominal()[j];
+        let _ = write!(el_csv, "{p},{v}");
+        for d in 0..dofs.len() {
+            let _ = write!(el_csv, ",{}", v / g.metrics.rms_m_s2[d] * g.d_rms[j][d]);
+        }
         let e_h = v / g.metrics.rms_m_s2[h] * g.d_rms[j][h];
-        let e_st = v / g.metrics.rms_m_s2[st] * g.d_rms[j][st];
         let e_seat =
             v / g.metrics.seat.unwrap_or(f64::NAN) * g.d_seat.as_ref().map_or(f64::NAN, |d| d[j]);
         let e_stht =
             v / g.metrics.stht.unwrap_or(f64::NAN) * g.d_stht.as_ref().map_or(f64::NAN, |d| d[j]);
-        let _ = writeln!(el_csv, "{p},{v},{e_h},{e_st},{e_seat},{e_stht}");
+        let _ = writeln!(el_csv, ",{e_seat},{e_stht}");
         el_rows.push((p.to_string(), e_h, e_seat, e_stht));
     }
     out.add("elasticities.csv", el_csv);
@@ -1033,7 +1039,10 @@ pub fn run(args: &PaperArgs) -> CliResult {
         .iter()
         .map(|p| model.parameter_index(p).expect("param"))
         .collect();
-    let sobol_metrics = vec!["rms_h".to_string(), "seat".to_string(), "stht".to_string()];
+    let mut sobol_metrics: Vec<String> = dofs.iter().map(|d| format!("rms_{d}")).collect();
+    sobol_metrics.push("seat".into());
+    sobol_metrics.push("stht".into());
+    let (m_seat, m_stht) = (sobol_metrics.len() - 2, sobol_metrics.len() - 1);
     let part = design
         .run(
             0..design.samples,
@@ -1045,11 +1054,10 @@ pub fn run(args: &PaperArgs) -> CliResult {
                     p[i] = v;
                 }
                 let m = ev.evaluate(&p, &road_e).map_err(|e| e.to_string())?;
-                Ok::<_, String>(vec![
-                    m.rms_m_s2[h],
-                    m.seat.unwrap_or(f64::NAN),
-                    m.stht.unwrap_or(f64::NAN),
-                ])
+                let mut out = m.rms_m_s2.clone();
+                out.push(m.seat.unwrap_or(f64::NAN));
+                out.push(m.stht.unwrap_or(f64::NAN));
+                Ok::<_, String>(out)
             },
             || {},
         )
@@ -1081,10 +1089,14 @@ pub fn run(args: &PaperArgs) -> CliResult {
             ),
             y_label: "total index S_T".into(),
             categories: body.iter().map(|s| s.to_string()).collect(),
-            series: sobol_metrics
+            series: [h, m_seat, m_stht]
                 .iter()
-                .enumerate()
-                .map(|(m, name)| (name.clone(), sidx[m].iter().map(|x| x.total).collect()))
+                .map(|&m| {
+                    (
+                        sobol_metrics[m].clone(),
+                        sidx[m].iter().map(|x| x.total).collect(),
+                    )
+                })
                 .collect(),
         }
         .to_svg(),
@@ -1420,14 +1432,14 @@ pub fn run(args: &PaperArgs) -> CliResult {
         md,
         "### Elasticities of the 12 body parameters (class E, full band, exact)\n"
     );
-    let _ = writeln!(md, "Elasticity `(p/J)·∂J/∂p`: the % change of the metric per % change of the parameter (`elasticities.csv`, `ride gradient --band full`).\n");
+    let _ = writeln!(md, "Elasticity `(p/J)·∂J/∂p`: the % change of the metric per % change of the parameter. `elasticities.csv` holds every metric (the RMS of every DOF, SEAT, STHT; `ride gradient --band full` for all 24 parameters); the head, SEAT and STHT:\n");
     let _ = writeln!(md, "| parameter | rms_h | SEAT | STHT |\n|---|---|---|---|");
     for (p, a, b, c) in &el_rows {
         let _ = writeln!(md, "| {p} | {a:+.4} | {b:+.4} | {c:+.4} |");
     }
     let _ = writeln!(
         md,
-        "\n### Sobol indices (±20 % uniform around the defaults, N = {}, {} evaluations)\n",
+        "\n### Sobol indices (±20 % uniform around the defaults, N = {}, {} evaluations)\n\n`sobol.csv` holds the first-order and total indices with 95 % bootstrap intervals for every metric (the RMS of every DOF, SEAT, STHT); the head, SEAT and STHT:\n",
         args.sobol_samples,
         design.evaluations()
     );
@@ -1439,7 +1451,7 @@ pub fn run(args: &PaperArgs) -> CliResult {
         let _ = writeln!(
             md,
             "| {p} | {:.3} | {:.3} | {:.3} | {:.3} |",
-            sidx[0][i].first_order, sidx[0][i].total, sidx[1][i].total, sidx[2][i].total
+            sidx[h][i].first_order, sidx[h][i].total, sidx[m_seat][i].total, sidx[m_stht][i].total
         );
     }
     let _ = writeln!(md, "\n![sobol](plots/sobol.svg)\n");
