@@ -124,13 +124,24 @@ pub struct ForceArg {
     pub force: bool,
 }
 
+/// A number as a message shows it: shortest round-trip digits, in exponent form when very large
+/// or very small (`1e300`, not three hundred digits).
+pub fn show(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-5..1e9).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// Parses a positive finite number given to `flag`.
 pub fn positive(flag: &str, value: f64, unit: &str) -> CliResult<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
         Err(CliError::input(format!(
-            "{flag} {value}: must be a finite number > 0 {unit}"
+            "{flag} {}: must be a finite number > 0 {unit}",
+            show(value)
         )))
     }
 }
@@ -200,7 +211,8 @@ pub fn in_range(flag: &str, value: f64, lo: f64, hi: f64, unit: &str) -> CliResu
         Ok(value)
     } else {
         Err(CliError::input(format!(
-            "{flag} {value}: must be a finite number from {lo} to {hi} {unit}"
+            "{flag} {}: must be a finite number from {lo} to {hi} {unit}",
+            show(value)
         )))
     }
 }
@@ -209,8 +221,10 @@ pub fn in_range(flag: &str, value: f64, lo: f64, hi: f64, unit: &str) -> CliResu
 pub fn sampling_rate(value: f64) -> CliResult<f64> {
     if !(value.is_finite() && value > 0.0) {
         return Err(CliError::input(format!(
-            "--fs {value}: must be a finite number > 0 Hz (from {} to {} Hz)",
-            FS_RANGE_HZ.0, FS_RANGE_HZ.1
+            "--fs {}: must be a finite number > 0 Hz (from {} to {} Hz)",
+            show(value),
+            FS_RANGE_HZ.0,
+            FS_RANGE_HZ.1
         )));
     }
     in_range("--fs", value, FS_RANGE_HZ.0, FS_RANGE_HZ.1, "Hz")

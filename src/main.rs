@@ -79,10 +79,58 @@ fn install_panic_hook() {
     }));
 }
 
+/// Prints a clap error with what is allowed on its first line (clap puts `[possible values: …]`
+/// and the list of missing arguments on the lines after it), then exits with clap's status (2 for
+/// a usage error, 0 for --help and --version).
+fn clap_error(e: clap::Error) -> ! {
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        e.exit();
+    }
+    let text = e.render().to_string();
+    let mut lines = text.lines();
+    let mut first = lines.next().unwrap_or("error: invalid arguments").to_string();
+    let rest: Vec<&str> = lines.collect();
+    let mut shown = vec![false; rest.len()];
+    if first.ends_with(':') {
+        // "the following required arguments were not provided:" and its indented list.
+        for (i, l) in rest.iter().enumerate() {
+            if l.trim().is_empty() || !l.starts_with(' ') {
+                break;
+            }
+            first.push(' ');
+            first.push_str(l.trim());
+            shown[i] = true;
+        }
+    }
+    for (i, l) in rest.iter().enumerate() {
+        if l.trim_start().starts_with("[possible values:") {
+            first.push(' ');
+            first.push_str(l.trim());
+            shown[i] = true;
+        }
+    }
+    eprintln!("{first}");
+    for (l, s) in rest.iter().zip(&shown) {
+        if !s {
+            eprintln!("{l}");
+        }
+    }
+    std::process::exit(e.exit_code());
+}
+
 fn main() -> ExitCode {
     install_panic_hook();
     output::install_interrupt_handler();
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => clap_error(e),
+    };
     let result = match cli.command {
         Command::CheckModel(a) => cmd::check_model::run(&a),
         Command::Paper(a) => cmd::paper::run(&a),

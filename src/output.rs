@@ -299,8 +299,9 @@ impl Write for Sink {
     }
 }
 
-/// Checks a report directory given to `flag` before any work: a missing directory, an empty one or
-/// one holding `marker` (a previous report of the same command, e.g. `report.md`) may be replaced;
+/// Checks a report directory given to `flag` before any work (nothing is created): a missing
+/// directory (its parents are created when the report is written), an empty one or one holding
+/// `marker` (a previous report of the same command, e.g. `report.md`) may be replaced;
 /// anything else (a file, or a directory of other things) needs `force`.
 pub fn check_report_dir(flag: &str, dir: &Path, marker: &str, force: bool) -> CliResult {
     let shown = dir.display();
@@ -308,15 +309,6 @@ pub fn check_report_dir(flag: &str, dir: &Path, marker: &str, force: bool) -> Cl
         return Err(CliError::input(format!(
             "{flag} {shown}: not a directory name; give a path like out/paper"
         )));
-    }
-    let parent = parent_dir(dir);
-    if !parent.is_dir() {
-        std::fs::create_dir_all(&parent).map_err(|e| {
-            CliError::input(format!(
-                "{flag} {shown}: cannot create the parent directory {}: {e}",
-                parent.display()
-            ))
-        })?;
     }
     if force || !dir.exists() {
         return Ok(());
@@ -357,6 +349,9 @@ pub fn write_dir(flag: &str, dir: &Path, files: &[(String, String)]) -> CliResul
             what.display()
         ))
     };
+    // The parent (e.g. out/ of out/paper) is created only now, when there is something to write.
+    let parent = parent_dir(dir);
+    std::fs::create_dir_all(&parent).map_err(|e| fail(e, &parent))?;
     remove_path(&tmp);
     register(&tmp);
     register(&old);

@@ -240,7 +240,8 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
             let w = (s * fs).round();
             if (w + n as f64) * k as f64 > MAX_STEPS as f64 {
                 return Err(CliError::input(format!(
-                    "--settle {s}: with --duration {duration} s at {} Hz the run needs {:.3e} steps; at most {MAX_STEPS:.1e}",
+                    "--settle {}: with --duration {duration} s at {} Hz the run needs {:.3e} steps; at most {MAX_STEPS:.1e}",
+                    crate::common::show(s),
                     fs * k as f64,
                     (w + n as f64) * k as f64
                 )));

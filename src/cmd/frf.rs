@@ -10,7 +10,7 @@ use ride_freq::{FreqError, FrequencyGrid, Method, ResponsePlan};
 use ride_iso::{Weighting, WeightingCurve};
 
 use crate::common::{
-    ensure_finite, number_list, CliError, CliResult, ForceArg, ModelArgs, MAX_FREQUENCY_HZ,
+    ensure_finite, number_list, show, CliError, CliResult, ForceArg, ModelArgs, MAX_FREQUENCY_HZ,
 };
 use crate::output::{self, OutputPath, Sink};
 use crate::plot::{Axis, Plot, Series};
@@ -134,7 +134,8 @@ pub fn grid(args: &GridArgs) -> CliResult<Grid> {
         let f = number_list("--frequencies", list)?;
         if let Some(bad) = f.iter().find(|v| !(**v >= 0.0 && **v <= max)) {
             return Err(CliError::input(format!(
-                "--frequencies {list}: {bad} is out of range; frequencies must be from 0 to {max} Hz"
+                "--frequencies {list}: {} is out of range; frequencies must be from 0 to {max} Hz",
+                show(*bad)
             )));
         }
         if f.len() > MAX_POINTS {
@@ -158,7 +159,7 @@ pub fn grid(args: &GridArgs) -> CliResult<Grid> {
     if !args.fmin.is_finite() || !lower_ok || args.fmin >= max {
         return Err(CliError::input(format!(
             "--fmin {}: must be finite, {} Hz and below {max} Hz",
-            args.fmin,
+            show(args.fmin),
             if args.spacing == Spacing::Log {
                 "> 0 for log spacing"
             } else {
@@ -169,7 +170,8 @@ pub fn grid(args: &GridArgs) -> CliResult<Grid> {
     if !args.fmax.is_finite() || args.fmax <= args.fmin || args.fmax > max {
         return Err(CliError::input(format!(
             "--fmax {}: must be finite, > --fmin ({}) and at most {max} Hz",
-            args.fmax, args.fmin
+            show(args.fmax),
+            show(args.fmin)
         )));
     }
     let (fmin, fmax, points) = (args.fmin, args.fmax, args.points);

@@ -16,8 +16,8 @@ use serde_json::{json, Map, Value};
 
 use super::spectral::{parse_band, speed_m_s, RoadArgs};
 use crate::common::{
-    ensure_finite, json_opt, positive, print_json, sampling_rate, CliError, CliResult, ForceArg,
-    Format, ModelArgs,
+    ensure_finite, json_opt, positive, print_json, sampling_rate, show, CliError, CliResult,
+    ForceArg, Format, ModelArgs,
 };
 use crate::output::{OutputPath, TempFile};
 use ride_freq::Band;
@@ -310,7 +310,8 @@ pub(crate) fn non_negative(flag: &str, value: f64, unit: &str) -> CliResult<f64>
         Ok(value)
     } else {
         Err(CliError::input(format!(
-            "{flag} {value}: must be a finite number >= 0 {unit}"
+            "{flag} {}: must be a finite number >= 0 {unit}",
+            show(value)
         )))
     }
 }
@@ -366,7 +367,8 @@ pub(crate) fn build_excitation(
         let h = positive(flag, value, "m")?;
         if h > MAX_HEIGHT_M {
             return Err(CliError::input(format!(
-                "{flag} {value}: must be at most {MAX_HEIGHT_M} m"
+                "{flag} {}: must be at most {MAX_HEIGHT_M} m",
+                show(value)
             )));
         }
         Ok(h)
@@ -451,7 +453,8 @@ pub(crate) fn build_excitation(
             if sine.frequency_hz() >= 0.5 * fs {
                 return Err(CliError::input(match args.wavelength {
                     Some(w) => format!(
-                        "--wavelength {w}: gives f = v/wavelength = {:.6e} Hz at {speed_kmh} km/h; must be below fs/2 = {} Hz (--fs {fs})",
+                        "--wavelength {}: gives f = v/wavelength = {:.6e} Hz at {speed_kmh} km/h; must be below fs/2 = {} Hz (--fs {fs})",
+                        show(w),
                         sine.frequency_hz(),
                         0.5 * fs
                     ),
@@ -545,6 +548,13 @@ pub(crate) fn build_excitation(
             })?;
             let profile = Profile::from_csv_str(&text, &path.display().to_string())
                 .map_err(|e| CliError::input(format!("--profile {e}")))?;
+            if !profile.length_m().is_finite() {
+                return Err(CliError::input(format!(
+                    "--profile {}: the points span {} m; the distances must span a finite length",
+                    path.display(),
+                    profile.length_m()
+                )));
+            }
             let end = delay + profile.length_m() / v;
             let duration = end + PROFILE_TAIL_S;
             let desc = describe(

@@ -11,7 +11,7 @@ use ride_model::Model;
 use serde_json::{json, Map, Value};
 
 use crate::common::{
-    ensure_finite, json_opt, number_list, positive, print_json, require_damped, CliError,
+    ensure_finite, json_opt, number_list, positive, print_json, require_damped, show, CliError,
     CliResult, ForceArg, Format, ModelArgs, MAX_FREQUENCY_HZ, MAX_SPEED_KMH,
 };
 use crate::output::OutputPath;
@@ -84,7 +84,8 @@ pub fn speed_m_s(speed_kmh: f64) -> CliResult<f64> {
     let v = positive("--speed-kmh", speed_kmh, "km/h")?;
     if v > MAX_SPEED_KMH {
         return Err(CliError::input(format!(
-            "--speed-kmh {speed_kmh}: must be at most {MAX_SPEED_KMH} km/h"
+            "--speed-kmh {}: must be at most {MAX_SPEED_KMH} km/h",
+            show(speed_kmh)
         )));
     }
     Ok(v / 3.6)

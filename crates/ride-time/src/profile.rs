@@ -82,10 +82,16 @@ impl fmt::Display for ProfileError {
             write!(f, ", column {} ({name})", self.column)?;
         }
         match &self.kind {
-            ProfileErrorKind::Header { found } => write!(
-                f,
-                ": header {found:?}; expected distance_m,height_m (or distance_mm / height_mm for millimetres)"
-            ),
+            ProfileErrorKind::Header { found } => {
+                write!(
+                    f,
+                    ": header {found:?}; expected distance_m,height_m (or distance_mm / height_mm for millimetres)"
+                )?;
+                if found.contains(';') || found.contains('\t') {
+                    write!(f, "; fields are separated by commas")?;
+                }
+                Ok(())
+            }
             ProfileErrorKind::MissingHeader { found } => write!(
                 f,
                 ": missing header: the first line {found:?} is data; the first line must be distance_m,height_m (or distance_mm / height_mm)"
