@@ -247,31 +247,43 @@ pub struct SobolIndex {
     pub total_ci: [f64; 2],
 }
 
-fn estimate(part: &Partial, metric: usize, rows: &[usize]) -> Vec<(f64, f64)> {
-    let k = part.design.k();
+/// The values of one metric, row-major `N × (k + 2)` (`A`, `B`, `AB_1 … AB_k` per row).
+fn metric_table(part: &Partial, metric: usize) -> Vec<f64> {
     let m = part.metrics.len();
-    let at = |row: usize, point: usize| part.outputs[row][point * m + metric];
+    let points = part.design.k() + 2;
+    part.outputs
+        .iter()
+        .flat_map(|row| (0..points).map(move |p| row[p * m + metric]))
+        .collect()
+}
+
+fn estimate(table: &[f64], k: usize, rows: &[usize]) -> Vec<(f64, f64)> {
+    let stride = k + 2;
     let n = rows.len() as f64;
     let (mut sum, mut sum2) = (0.0, 0.0);
     for &r in rows {
-        for p in [0, 1] {
-            let v = at(r, p);
+        for v in &table[r * stride..r * stride + 2] {
             sum += v;
             sum2 += v * v;
         }
     }
     let mean = sum / (2.0 * n);
     let var = sum2 / (2.0 * n) - mean * mean;
+    let mut s1 = vec![0.0; k];
+    let mut st = vec![0.0; k];
+    for &r in rows {
+        let row = &table[r * stride..(r + 1) * stride];
+        let (fa, fb) = (row[0], row[1]);
+        for i in 0..k {
+            let fab = row[2 + i];
+            s1[i] += fb * (fab - fa);
+            st[i] += (fa - fab) * (fa - fab);
+        }
+    }
     (0..k)
         .map(|i| {
-            let (mut s1, mut st) = (0.0, 0.0);
-            for &r in rows {
-                let (fa, fb, fab) = (at(r, 0), at(r, 1), at(r, 2 + i));
-                s1 += fb * (fab - fa);
-                st += (fa - fab) * (fa - fab);
-            }
             if var > 0.0 {
-                (s1 / n / var, st / (2.0 * n) / var)
+                (s1[i] / n / var, st[i] / (2.0 * n) / var)
             } else {
                 (0.0, 0.0)
             }
@@ -316,12 +328,16 @@ pub fn indices(
             v[i]
         }
     };
+    // Metrics and resamples in parallel; each estimate is a sequential sum, so the result does not
+    // depend on the thread count.
     Ok((0..part.metrics.len())
+        .into_par_iter()
         .map(|metric| {
-            let point = estimate(part, metric, &all);
+            let table = metric_table(part, metric);
+            let point = estimate(&table, k, &all);
             let boots: Vec<Vec<(f64, f64)>> = resamples
-                .iter()
-                .map(|rows| estimate(part, metric, rows))
+                .par_iter()
+                .map(|rows| estimate(&table, k, rows))
                 .collect();
             (0..k)
                 .map(|i| {
