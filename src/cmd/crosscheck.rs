@@ -31,7 +31,7 @@ use super::simulate::{
 use super::spectral::{parse_band, road_json, speed_m_s, RoadArgs};
 use crate::common::{
     ensure_finite, json_opt, positive, print_json, require_damped, sampling_rate, CliError,
-    CliResult, ForceArg, Format, ModelArgs,
+    CliResult, ForceArg, Format, ModelArgs, Num,
 };
 use crate::output::OutputPath;
 
@@ -423,9 +423,9 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
                 .chain((0..dofs).flat_map(|d| [estimates[d + 1].density[i], analytic[d]]))
                 .collect();
             ensure_finite("--psd-out", row.iter().copied())?;
-            let _ = write!(csv, "{f},{}", u8::from(in_band));
+            let _ = write!(csv, "{},{}", Num(f), u8::from(in_band));
             for v in row {
-                let _ = write!(csv, ",{v}");
+                let _ = write!(csv, ",{}", Num(v));
             }
             csv.push('\n');
         }

@@ -10,7 +10,8 @@ use ride_freq::{FreqError, FrequencyGrid, Method, ResponsePlan};
 use ride_iso::{Weighting, WeightingCurve};
 
 use crate::common::{
-    ensure_finite, number_list, show, CliError, CliResult, ForceArg, ModelArgs, MAX_FREQUENCY_HZ,
+    ensure_finite, number_list, show, CliError, CliResult, ForceArg, ModelArgs, Num,
+    MAX_FREQUENCY_HZ,
 };
 use crate::output::{self, OutputPath, Sink};
 use crate::plot::{Axis, Plot, Series};
@@ -311,13 +312,13 @@ pub fn run(args: &FrfArgs) -> CliResult {
                 hi.iter_mut().for_each(|v| *v *= g);
             }
             row.clear();
-            let _ = write!(row, "{f}");
+            let _ = write!(row, "{}", Num(f));
             let mut values_row = [0.0f64; 3];
             let mut k = 0;
             for (d, v) in hi.iter().enumerate() {
                 let (m, p) = (v.norm(), phase_deg(*v));
                 ensure_finite("ride frf", [m, p])?;
-                let _ = write!(row, ",{m},{p}");
+                let _ = write!(row, ",{},{}", Num(m), Num(p));
                 if let Some(pl) = plots.as_mut() {
                     pl[d].push(f, m);
                 }
@@ -328,7 +329,7 @@ pub fn run(args: &FrfArgs) -> CliResult {
             }
             ensure_finite("ride frf", values_row[..k].iter().copied())?;
             for (j, r) in values_row[..k].iter().enumerate() {
-                let _ = write!(row, ",{r}");
+                let _ = write!(row, ",{}", Num(*r));
                 if let Some(pl) = plots.as_mut() {
                     pl[dofs + j].push(f, *r);
                 }

@@ -12,7 +12,7 @@ use serde_json::{json, Map, Value};
 
 use crate::cmd::frf::parse_weighting;
 use crate::cmd::spectral::{parse_band, road_json, speed_m_s, RoadArgs};
-use crate::common::{print_text, require_damped, CliError, CliResult, ForceArg, ModelArgs};
+use crate::common::{print_text, require_damped, CliError, CliResult, ForceArg, ModelArgs, Num};
 use crate::output::OutputPath;
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -190,7 +190,7 @@ pub fn run(args: &GradientArgs) -> CliResult {
             }
             csv.push_str(",elasticity_seat,elasticity_stht\n");
             let cell = |v: Option<f64>| match v {
-                Some(x) if x.is_finite() => x.to_string(),
+                Some(x) if x.is_finite() => Num(x).to_string(),
                 _ => String::new(),
             };
             for (k, p) in params.iter().enumerate() {

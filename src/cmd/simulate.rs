@@ -17,7 +17,7 @@ use serde_json::{json, Map, Value};
 use super::spectral::{parse_band, speed_m_s, RoadArgs};
 use crate::common::{
     ensure_finite, json_opt, positive, print_json, sampling_rate, show, CliError, CliResult,
-    ForceArg, Format, ModelArgs,
+    ForceArg, Format, ModelArgs, Num,
 };
 use crate::output::{OutputPath, TempFile};
 use ride_freq::Band;
@@ -698,11 +698,11 @@ impl Recorder {
             let _ = write!(
                 self.row,
                 "{},{}",
-                sample.index as f64 / self.fs,
-                sample.road_m
+                Num(sample.index as f64 / self.fs),
+                Num(sample.road_m)
             );
             for a in acc.iter().chain(weighted.unwrap_or(&[])) {
-                let _ = write!(self.row, ",{a}");
+                let _ = write!(self.row, ",{}", Num(*a));
             }
             self.row.push('\n');
             if let Err(e) = csv.write_all(self.row.as_bytes()) {

@@ -12,7 +12,7 @@ use serde_json::{json, Map, Value};
 
 use crate::common::{
     ensure_finite, json_opt, number_list, positive, print_json, require_damped, show, CliError,
-    CliResult, ForceArg, Format, ModelArgs, MAX_FREQUENCY_HZ, MAX_SPEED_KMH,
+    CliResult, ForceArg, Format, ModelArgs, Num, MAX_FREQUENCY_HZ, MAX_SPEED_KMH,
 };
 use crate::output::OutputPath;
 
@@ -306,9 +306,9 @@ pub fn run(args: &SpectralArgs) -> CliResult {
                 psd.iter_mut().for_each(|v| *v *= g);
             }
             ensure_finite("--psd-out", psd.iter().copied())?;
-            let _ = write!(csv, "{f},{}", road.displacement_m2_hz(f));
+            let _ = write!(csv, "{},{}", Num(f), Num(road.displacement_m2_hz(f)));
             for v in &psd {
-                let _ = write!(csv, ",{v}");
+                let _ = write!(csv, ",{}", Num(*v));
             }
             csv.push('\n');
         }

@@ -6,7 +6,7 @@ use clap::Args;
 use ride_iso::{Weighting, WeightingCurve};
 
 use crate::cmd::frf::{grid, GridArgs};
-use crate::common::{ensure_finite, CliError, CliResult, ForceArg};
+use crate::common::{ensure_finite, CliError, CliResult, ForceArg, Num};
 use crate::output::{OutputPath, Sink};
 
 #[derive(Args, Debug)]
@@ -40,7 +40,7 @@ pub fn run(args: &WeightingArgs) -> CliResult {
         let f = grid.at(i);
         let (m, p) = (w.magnitude(f), w.phase_deg(f));
         ensure_finite("ride weighting", [m, p])?;
-        writeln!(sink, "{f},{m},{p}").map_err(|e| sink.error(e))?;
+        writeln!(sink, "{},{},{}", Num(f), Num(m), Num(p)).map_err(|e| sink.error(e))?;
     }
     sink.finish()
 }
