@@ -91,6 +91,9 @@ struct Evaluator {
     base: Model,
     params: Vec<usize>,
     analysis: Prepared,
+    /// For a full-band spectral analysis of a chain with waviness 2: the exact evaluator, used
+    /// directly on parameter vectors (no model rebuilt per evaluation).
+    fast: Option<(ride_freq::closed::ChainEvaluator, ride_iso::TemporalRoadPsd)>,
 }
 
 impl Evaluator {
@@ -106,10 +109,23 @@ impl Evaluator {
                     .map_err(|e| CliError::input(format!("--params {p}: {e}")))
             })
             .collect::<CliResult<Vec<usize>>>()?;
+        let analysis = analysis.prepare()?;
+        let fast = match &analysis {
+            Prepared::Spectral(r)
+                if r.options.band == ride_freq::Band::Full
+                    && r.road.white_velocity_level().is_some() =>
+            {
+                ride_freq::closed::ChainEvaluator::new(&base, r.options.weighting)
+                    .ok()
+                    .map(|ev| (ev, r.road))
+            }
+            _ => None,
+        };
         Ok(Evaluator {
-            analysis: analysis.prepare()?,
+            analysis,
             base,
             params,
+            fast,
         })
     }
 
@@ -118,6 +134,28 @@ impl Evaluator {
     }
 
     fn eval(&self, x: &[f64]) -> Result<Vec<f64>, String> {
+        if let Some((ev, road)) = &self.fast {
+            // The same numbers as the general path (SpectralRequest::metrics uses this evaluator
+            // too), without cloning the model: only the parameters' ranges are checked here, so the
+            // general path below also runs when a parameter would unground the model.
+            let mut p = ev.nominal().to_vec();
+            for (&i, &v) in self.params.iter().zip(x) {
+                p[i] = v;
+            }
+            let grounded = self.params.iter().zip(x).all(|(&i, &v)| {
+                self.base.parameters()[i].kind != ride_model::ParameterKind::Stiffness || v > 0.0
+            });
+            if grounded {
+                let m = ev.evaluate(&p, road).map_err(|e| e.to_string())?;
+                let mut out = m.rms_m_s2;
+                out.extend(m.seat);
+                out.extend(m.stht);
+                if let Some(bad) = out.iter().find(|v| !v.is_finite()) {
+                    return Err(format!("a metric is not finite ({bad})"));
+                }
+                return Ok(out);
+            }
+        }
         let mut m = self.base.clone();
         for (&i, &v) in self.params.iter().zip(x) {
             m.set_index(i, v).map_err(|e| e.to_string())?;
