@@ -17,9 +17,7 @@ pub struct DirectSolver {
     chain: bool,
     /// First DOF with a road coupling: above it the chain's right-hand side is zero.
     first_road: usize,
-    // Chain coefficients: diagonal and the (i, i+1) off-diagonal.
-    kd: Vec<f64>,
-    cd: Vec<f64>,
+    // Chain coefficients: the (i, i+1) off-diagonal, minus the link's stiffness and damping.
     ko: Vec<f64>,
     co: Vec<f64>,
 }
@@ -34,6 +32,26 @@ pub struct DirectScratch {
     lanes_cpi: Vec<[f64; LANES]>,
     lanes_x: Vec<[f64; LANES]>,
     lanes_xi: Vec<[f64; LANES]>,
+}
+
+/// What one step of the chain recursion needs of DOF `i`: its mass, road coupling and the link to
+/// the DOF below (zero for the last DOF).
+struct Link {
+    mass: f64,
+    b: f64,
+    bc: f64,
+    k: f64,
+    c: f64,
+}
+
+/// The outcome of one [`chain_step`]: `c'`, `r'`, the carries `s` and `t` to the next DOF
+/// (complex numbers as (re, im)), and `|d|²` of the pivot (0 when it vanished).
+struct Step {
+    ns: f64,
+    c: (f64, f64),
+    r: (f64, f64),
+    s: (f64, f64),
+    t: (f64, f64),
 }
 
 /// Frequencies processed together by [`DirectSolver::solve_batch`]: independent recursions side by
@@ -56,8 +74,6 @@ impl DirectSolver {
             first_road: (0..n)
                 .find(|&i| m.road_stiffness[i] != 0.0 || m.road_damping[i] != 0.0)
                 .unwrap_or(n),
-            kd: (0..n).map(|i| m.stiffness[(i, i)]).collect(),
-            cd: (0..n).map(|i| m.damping[(i, i)]).collect(),
             ko: (0..n.saturating_sub(1))
                 .map(|i| m.stiffness[(i, i + 1)])
                 .collect(),
@@ -141,74 +157,32 @@ impl DirectSolver {
     }
 
     /// The chain recursion for up to [`LANES`] frequencies in structure-of-arrays form (a short
-    /// batch is padded with its last frequency).
+    /// batch is padded with its last frequency): [`chain_step`] per lane, then the back
+    /// substitution, the same arithmetic as [`DirectSolver::solve_with`].
     #[inline]
     fn chain_lanes(&self, ws: &[f64], out: &mut [C64], s: &mut DirectScratch) -> bool {
         let n = self.n;
         let w: [f64; LANES] = std::array::from_fn(|l| ws[l.min(ws.len() - 1)]);
-        let w2: [f64; LANES] = std::array::from_fn(|l| w[l] * w[l]);
-        let (mut pc, mut pci) = ([0.0; LANES], [0.0; LANES]);
-        let (mut pr, mut pri) = ([0.0; LANES], [0.0; LANES]);
+        let (mut sr, mut si) = ([0.0; LANES], [0.0; LANES]);
+        let (mut tr, mut ti) = ([0.0; LANES], [0.0; LANES]);
         let mut singular = false;
-        let mut nsv = [0.0; LANES];
         for i in 0..n {
-            let (kd, m, cd, b, bc) = (self.kd[i], self.mass[i], self.cd[i], self.b[i], self.bc[i]);
-            let (ko_prev, co_prev) = if i > 0 {
-                (self.ko[i - 1], self.co[i - 1])
-            } else {
-                (0.0, 0.0)
-            };
-            let (ko, co) = if i + 1 < n {
-                (self.ko[i], self.co[i])
-            } else {
-                (0.0, 0.0)
-            };
             let (cp, cpi, x, xi) = (
                 &mut s.lanes_cp[i],
                 &mut s.lanes_cpi[i],
                 &mut s.lanes_x[i],
                 &mut s.lanes_xi[i],
             );
-            if i < self.first_road {
-                // No road coupling at or above this DOF: the right-hand side is still zero.
-                for l in 0..LANES {
-                    let (er, ei) = (ko_prev, w[l] * co_prev);
-                    let dr = kd - w2[l] * m - (er * pc[l] - ei * pci[l]);
-                    let di = w[l] * cd - (er * pci[l] + ei * pc[l]);
-                    let ns = dr * dr + di * di;
-                    nsv[l] = ns;
-                    let q = 1.0 / ns;
-                    let (ir, ii) = (dr * q, -di * q);
-                    let (enr, eni) = (ko, w[l] * co);
-                    pc[l] = enr * ir - eni * ii;
-                    pci[l] = enr * ii + eni * ir;
-                    cp[l] = pc[l];
-                    cpi[l] = pci[l];
-                    x[l] = 0.0;
-                    xi[l] = 0.0;
-                }
-                singular |= nsv.contains(&0.0);
-                continue;
-            }
+            let rhs = i >= self.first_road;
+            let k = self.coefficients(i);
+            let mut nsv = [1.0; LANES];
             for l in 0..LANES {
-                let (er, ei) = (ko_prev, w[l] * co_prev);
-                let dr = kd - w2[l] * m - (er * pc[l] - ei * pci[l]);
-                let di = w[l] * cd - (er * pci[l] + ei * pc[l]);
-                let rr = b - (er * pr[l] - ei * pri[l]);
-                let ri = w[l] * bc - (er * pri[l] + ei * pr[l]);
-                let ns = dr * dr + di * di;
-                nsv[l] = ns;
-                let q = 1.0 / ns;
-                let (ir, ii) = (dr * q, -di * q);
-                let (enr, eni) = (ko, w[l] * co);
-                pc[l] = enr * ir - eni * ii;
-                pci[l] = enr * ii + eni * ir;
-                pr[l] = rr * ir - ri * ii;
-                pri[l] = rr * ii + ri * ir;
-                cp[l] = pc[l];
-                cpi[l] = pci[l];
-                x[l] = pr[l];
-                xi[l] = pri[l];
+                let st = chain_step(&k, w[l], rhs, (sr[l], si[l]), (tr[l], ti[l]));
+                nsv[l] = st.ns;
+                (cp[l], cpi[l]) = st.c;
+                (x[l], xi[l]) = st.r;
+                (sr[l], si[l]) = st.s;
+                (tr[l], ti[l]) = st.t;
             }
             singular |= nsv.contains(&0.0);
         }
@@ -220,8 +194,8 @@ impl DirectSolver {
             let (cp, cpi) = (s.lanes_cp[i], s.lanes_cpi[i]);
             let (x, xi) = (&mut s.lanes_x[i], &mut s.lanes_xi[i]);
             for l in 0..LANES {
-                x[l] -= cp[l] * nx[l] - cpi[l] * nxi[l];
-                xi[l] -= cp[l] * nxi[l] + cpi[l] * nx[l];
+                x[l] += cp[l] * nx[l] - cpi[l] * nxi[l];
+                xi[l] += cp[l] * nxi[l] + cpi[l] * nx[l];
             }
         }
         for (l, o) in out.chunks_exact_mut(n).take(ws.len()).enumerate() {
@@ -232,6 +206,23 @@ impl DirectSolver {
         true
     }
 
+    /// The coefficients of DOF `i` that [`chain_step`] needs.
+    #[inline(always)]
+    fn coefficients(&self, i: usize) -> Link {
+        let (ko, co) = if i + 1 < self.n {
+            (self.ko[i], self.co[i])
+        } else {
+            (0.0, 0.0)
+        };
+        Link {
+            mass: self.mass[i],
+            b: self.b[i],
+            bc: self.bc[i],
+            k: -ko,
+            c: -co,
+        }
+    }
+
     /// Allocating convenience form of [`DirectSolver::solve_with`].
     pub fn solve(&self, omega: f64) -> Option<Vec<C64>> {
         let mut out = vec![C64::new(0.0, 0.0); self.n];
@@ -239,40 +230,25 @@ impl DirectSolver {
         self.solve_with(omega, &mut out, &mut s).then_some(out)
     }
 
-    /// Thomas algorithm from the top of the chain down; `x_i = r'_i − c'_i x_{i+1}` back up.
-    /// `c'_i` is minus the ratio `x_i/x_{i+1}` of the sub-chain above, so no cancellation occurs.
+    /// The chain recursion from the top of the chain down ([`DirectSolver::chain_step`]), then
+    /// `x_i = r'_i + c'_i x_{i+1}` back up.
     #[inline]
     fn chain_solve(&self, omega: f64, x: &mut [C64], cp: &mut [C64]) -> bool {
         let n = self.n;
-        let w2 = omega * omega;
-        let mut prev_c = C64::new(0.0, 0.0);
-        let mut prev_r = C64::new(0.0, 0.0);
+        let (mut s, mut t) = ((0.0, 0.0), (0.0, 0.0));
         for i in 0..n {
-            let mut d = C64::new(self.kd[i] - w2 * self.mass[i], omega * self.cd[i]);
-            let mut r = C64::new(self.b[i], omega * self.bc[i]);
-            if i > 0 {
-                let e = C64::new(self.ko[i - 1], omega * self.co[i - 1]);
-                d -= e * prev_c;
-                r -= e * prev_r;
-            }
-            let ns = d.re * d.re + d.im * d.im;
-            if ns == 0.0 {
+            let st = chain_step(&self.coefficients(i), omega, i >= self.first_road, s, t);
+            if st.ns == 0.0 {
                 return false;
             }
-            let q = 1.0 / ns;
-            let inv = C64::new(d.re * q, -d.im * q);
-            prev_c = if i + 1 < n {
-                C64::new(self.ko[i], omega * self.co[i]) * inv
-            } else {
-                C64::new(0.0, 0.0)
-            };
-            prev_r = r * inv;
-            cp[i] = prev_c;
-            x[i] = prev_r;
+            cp[i] = C64::new(st.c.0, st.c.1);
+            x[i] = C64::new(st.r.0, st.r.1);
+            (s, t) = (st.s, st.t);
         }
         for i in (0..n.saturating_sub(1)).rev() {
-            let next = x[i + 1];
-            x[i] -= cp[i] * next;
+            let (next, c) = (x[i + 1], cp[i]);
+            x[i].re += c.re * next.re - c.im * next.im;
+            x[i].im += c.re * next.im + c.im * next.re;
         }
         true
     }
@@ -288,5 +264,43 @@ impl DirectSolver {
             x[i] = C64::new(self.b[i], omega * self.bc[i]);
         }
         lu_solve_in_place(n, z, x)
+    }
+}
+
+/// One step of the chain recursion at a DOF (real arithmetic, shared by the scalar and the lane
+/// kernels so that they agree bit for bit).
+///
+/// With `z_i = k_{i,i+1} + jω c_{i,i+1}` the link to the DOF below and `R_i = b_i + jω b_c,i`
+/// the road coupling, the dynamic stiffness of everything at and above DOF `i` except the link
+/// below is `u_i = R_i − ω² m_i + s_i`, where `s_i = z_{i−1} u_{i−1}/(z_{i−1} + u_{i−1})` is the
+/// sub-chain above seen through its link, in series: no `z − z²/(z + u)` cancellation (the plain
+/// Thomas pivot lost 8 digits on a 1e9 N/m mount over a 10 N/m spring). The pivot is
+/// `d_i = u_i + z_i`, `c'_i = z_i/d_i` (so that `x_i = r'_i + c'_i x_{i+1}`), and
+/// `r'_i = (R_i + t_i)/d_i` with `t_i = z_{i−1} r'_{i−1}`.
+#[inline(always)]
+fn chain_step(k: &Link, w: f64, rhs: bool, s: (f64, f64), t: (f64, f64)) -> Step {
+    let (rr, ri) = (k.b, w * k.bc);
+    let (zr, zi) = (k.k, w * k.c);
+    let ur = rr - w * w * k.mass + s.0;
+    let ui = ri + s.1;
+    let (dr, di) = (ur + zr, ui + zi);
+    let ns = dr * dr + di * di;
+    let q = 1.0 / ns;
+    let (ir, ii) = (dr * q, -di * q);
+    let c = (zr * ir - zi * ii, zr * ii + zi * ir);
+    let s_next = (ur * c.0 - ui * c.1, ur * c.1 + ui * c.0);
+    let (r, t_next) = if rhs {
+        let (br, bi) = (rr + t.0, ri + t.1);
+        let r = (br * ir - bi * ii, br * ii + bi * ir);
+        (r, (zr * r.0 - zi * r.1, zr * r.1 + zi * r.0))
+    } else {
+        ((0.0, 0.0), (0.0, 0.0))
+    };
+    Step {
+        ns,
+        c,
+        r,
+        s: s_next,
+        t: t_next,
     }
 }

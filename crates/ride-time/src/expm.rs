@@ -69,8 +69,11 @@ fn pade_coefficients(m: usize) -> &'static [f64] {
 
 /// `e^A` of a square matrix.
 ///
-/// Accurate to a small multiple of the unit roundoff relative to `‖e^A‖` for the well-scaled,
-/// stable state matrices of ride (tests hold it to 1e-13 against closed forms).
+/// The matrix is first balanced by an exact diagonal similarity of powers of two (Parlett–Reinsch),
+/// so that stiff state matrices (a 1e9 N/m spring beside a 10 N/m one) are not overscaled: the
+/// number of squarings follows the balanced norm, about the spectral radius, not `k/m`. Accurate
+/// to a small multiple of the unit roundoff relative to `‖e^A‖` in the balanced coordinates (tests
+/// hold it to 1e-13 against closed forms, 1e-12 entrywise on a stiffness ratio of 1e8).
 ///
 /// # Errors
 /// [`TimeError::NonFiniteMatrix`] when an entry is NaN or infinite; [`TimeError::SingularPade`]
@@ -91,13 +94,70 @@ pub fn expm(a: &Matrix) -> Result<Matrix, TimeError> {
     if n == 0 {
         return Ok(Matrix::zeros(0, 0));
     }
-    let norm = norm1(n, a.as_slice());
+    // Balance first: B = D⁻¹ A D with D a diagonal of powers of two (exact), so that a stiff
+    // state matrix [[0, I], [−K/m, −C/m]] (‖A‖ ~ k/m, spectral radius ~ √(k/m)) is not overscaled;
+    // e^A = D e^B D⁻¹.
+    let (balanced, d) = balance(n, a.as_slice());
+    let e = expm_unbalanced(n, &balanced)?;
+    Ok(Matrix::from_fn(n, n, |i, j| e[i * n + j] * d[i] / d[j]))
+}
+
+/// Parlett–Reinsch balancing by powers of two (LAPACK's `gebal`, scaling only): returns
+/// `D⁻¹ A D` and the diagonal of `D`. Off-diagonal row and column norms end within a factor 2 of
+/// each other; the similarity is exact in floating point.
+fn balance(n: usize, a: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut b = a.to_vec();
+    let mut d = vec![1.0f64; n];
+    for _ in 0..64 {
+        let mut converged = true;
+        for i in 0..n {
+            let mut c = 0.0;
+            let mut r = 0.0;
+            for j in 0..n {
+                if j != i {
+                    c += b[j * n + i].abs();
+                    r += b[i * n + j].abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let total = c + r;
+            let mut f = 1.0f64;
+            let mut g = r / 2.0;
+            while c < g && f < 1e150 {
+                f *= 2.0;
+                c *= 4.0;
+            }
+            g = r * 2.0;
+            while c >= g && f > 1e-150 {
+                f /= 2.0;
+                c /= 4.0;
+            }
+            if (c + r) / f < 0.95 * total {
+                converged = false;
+                d[i] *= f;
+                for j in 0..n {
+                    b[i * n + j] /= f;
+                    b[j * n + i] *= f;
+                }
+            }
+        }
+        if converged {
+            break;
+        }
+    }
+    (b, d)
+}
+
+/// Scaling and squaring with Padé 13 (Higham 2005) of a row-major `n × n` matrix.
+fn expm_unbalanced(n: usize, a: &[f64]) -> Result<Vec<f64>, TimeError> {
+    let norm = norm1(n, a);
     let identity = Matrix::identity(n);
     let eye = identity.as_slice();
     for &(m, theta) in &THETA[..4] {
         if norm <= theta {
-            let r = pade_low(n, a.as_slice(), eye, m)?;
-            return Ok(to_matrix(n, r));
+            return pade_low(n, a, eye, m);
         }
     }
     let theta13 = THETA[4].1;
@@ -107,16 +167,12 @@ pub fn expm(a: &Matrix) -> Result<Matrix, TimeError> {
         0
     };
     let scale = 0.5f64.powi(s);
-    let scaled: Vec<f64> = a.as_slice().iter().map(|v| v * scale).collect();
+    let scaled: Vec<f64> = a.iter().map(|v| v * scale).collect();
     let mut r = pade13(n, &scaled, eye)?;
     for _ in 0..s {
         r = matmul(n, &r, &r);
     }
-    Ok(to_matrix(n, r))
-}
-
-fn to_matrix(n: usize, data: Vec<f64>) -> Matrix {
-    Matrix::from_fn(n, n, |i, j| data[i * n + j])
+    Ok(r)
 }
 
 /// `r_m(A) = (V − U)⁻¹ (V + U)` for `m ≤ 9`, with `U` the odd and `V` the even part.
