@@ -22,6 +22,19 @@ pub enum ModelError {
         /// Unit of the parameter (`N/m` or `N·s/m`).
         unit: &'static str,
     },
+    /// A finite value outside the range of its kind ([`crate::ParameterKind::range`]).
+    OutOfRange {
+        /// Parameter name.
+        name: String,
+        /// The refused value.
+        value: f64,
+        /// Smallest allowed value.
+        min: f64,
+        /// Largest allowed value.
+        max: f64,
+        /// Unit of the parameter.
+        unit: &'static str,
+    },
     /// Two DOFs or two parameters share a name.
     DuplicateName {
         /// The repeated name.
@@ -87,6 +100,15 @@ pub enum ModelError {
     },
 }
 
+/// A number in a message: exponent form when very large or small.
+fn short(v: f64) -> String {
+    if v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -97,6 +119,19 @@ impl fmt::Display for ModelError {
             ModelError::NegativeCoefficient { name, value, unit } => write!(
                 f,
                 "parameter {name} = {value}: must be finite and >= 0 {unit}"
+            ),
+            ModelError::OutOfRange {
+                name,
+                value,
+                min,
+                max,
+                unit,
+            } => write!(
+                f,
+                "parameter {name} = {}: must be from {} to {} {unit}",
+                short(*value),
+                short(*min),
+                short(*max)
             ),
             ModelError::DuplicateName { name } => write!(
                 f,

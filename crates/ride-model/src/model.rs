@@ -1,5 +1,14 @@
 use crate::{Matrix, ModelError};
 
+/// Smallest mass, kg.
+pub const MIN_MASS_KG: f64 = 1e-6;
+/// Largest mass, kg.
+pub const MAX_MASS_KG: f64 = 1e7;
+/// Largest stiffness, N/m.
+pub const MAX_STIFFNESS_N_M: f64 = 1e12;
+/// Largest damping coefficient, N·s/m.
+pub const MAX_DAMPING_N_S_M: f64 = 1e10;
+
 /// What a parameter is: it decides the unit and the allowed range.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ParameterKind {
@@ -21,8 +30,32 @@ impl ParameterKind {
         }
     }
 
+    /// The largest (and for a mass the smallest) value allowed: wide enough for any vehicle, seat
+    /// or body part (1 mg to 10 000 t; springs to 1e12 N/m, dampers to 1e10 N·s/m), narrow enough
+    /// that `K/m`, `C/m`, `ω²M` and their products stay far from overflow at every frequency ride
+    /// accepts (≤ 1 MHz).
+    pub fn range(self) -> (f64, f64) {
+        match self {
+            ParameterKind::Mass => (MIN_MASS_KG, MAX_MASS_KG),
+            ParameterKind::Stiffness => (0.0, MAX_STIFFNESS_N_M),
+            ParameterKind::Damping => (0.0, MAX_DAMPING_N_S_M),
+        }
+    }
+
     /// Checks a value against the allowed range of this kind.
     pub fn check(self, name: &str, value: f64) -> Result<(), ModelError> {
+        let (min, max) = self.range();
+        if value.is_finite()
+            && (value > max || (self == ParameterKind::Mass && value < min && value > 0.0))
+        {
+            return Err(ModelError::OutOfRange {
+                name: name.to_string(),
+                value,
+                min,
+                max,
+                unit: self.unit(),
+            });
+        }
         match self {
             ParameterKind::Mass if !(value.is_finite() && value > 0.0) => {
                 Err(ModelError::NonPositiveMass {

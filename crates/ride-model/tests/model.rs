@@ -445,3 +445,32 @@ fn suggestions_are_close_or_absent() {
     assert_eq!(suggest("k", SPRING_KEYS), None);
     assert_eq!(suggest("temperature", SPRING_KEYS), None);
 }
+
+#[test]
+fn values_beyond_the_physical_range_are_refused_and_the_model_kept() {
+    let mut m = presets::quarter_car();
+    let before = m.clone();
+    for (name, value) in [
+        ("m_s", 1e-7),
+        ("m_s", 1e8),
+        ("k_s", 1e13),
+        ("c_s", 1e11),
+        ("m_s", 1e-308),
+    ] {
+        match m.set(name, value) {
+            Err(e @ ModelError::OutOfRange { .. }) => {
+                assert!(
+                    e.to_string().starts_with(&format!("parameter {name} = ")),
+                    "{e}"
+                )
+            }
+            other => panic!("{name} = {value}: {other:?}"),
+        }
+        assert_eq!(m, before);
+    }
+    // The ends of the ranges are allowed.
+    for (name, value) in [("m_s", 1e-6), ("m_u", 1e7), ("k_s", 1e12), ("c_s", 1e10)] {
+        m.set(name, value).unwrap();
+    }
+    assert_eq!(ride_model::ParameterKind::Mass.range(), (1e-6, 1e7));
+}
