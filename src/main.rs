@@ -94,7 +94,10 @@ fn clap_error(e: clap::Error) -> ! {
     }
     let text = e.render().to_string();
     let mut lines = text.lines();
-    let mut first = lines.next().unwrap_or("error: invalid arguments").to_string();
+    let mut first = lines
+        .next()
+        .unwrap_or("error: invalid arguments")
+        .to_string();
     let rest: Vec<&str> = lines.collect();
     let mut shown = vec![false; rest.len()];
     if first.ends_with(':') {

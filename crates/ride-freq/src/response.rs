@@ -76,8 +76,8 @@ pub struct FrequencyResponse {
 }
 
 enum Kernel {
-    Direct(DirectSolver, DirectScratch),
-    Modal(Box<ModalForm>, ModalScratch),
+    Direct(Box<(DirectSolver, DirectScratch)>),
+    Modal(Box<(ModalForm, ModalScratch)>),
 }
 
 /// A model's `H(jω)` planned once (the solver set up or the modal form factored), then evaluated
@@ -96,7 +96,7 @@ impl ResponsePlan {
             Method::Direct => {
                 let solver = DirectSolver::new(&model.assemble());
                 let scratch = solver.scratch();
-                Kernel::Direct(solver, scratch)
+                Kernel::Direct(Box::new((solver, scratch)))
             }
             Method::Modal => {
                 let modal = ModalForm::new(model)?;
@@ -108,7 +108,7 @@ impl ResponsePlan {
                     });
                 }
                 let scratch = modal.scratch();
-                Kernel::Modal(Box::new(modal), scratch)
+                Kernel::Modal(Box::new((modal, scratch)))
             }
         };
         Ok(ResponsePlan {
@@ -130,7 +130,8 @@ impl ResponsePlan {
             .map(|f| 2.0 * std::f64::consts::PI * f)
             .collect();
         match &mut self.kernel {
-            Kernel::Direct(solver, scratch) => {
+            Kernel::Direct(k) => {
+                let (solver, scratch) = &mut **k;
                 if !solver.solve_batch(&omegas, out, scratch) {
                     // Find the offending frequency for the message.
                     let mut one = vec![C64::new(0.0, 0.0); n];
@@ -144,7 +145,10 @@ impl ResponsePlan {
                     return Err(FreqError::Singular { frequency_hz: f });
                 }
             }
-            Kernel::Modal(modal, scratch) => modal.evaluate_batch(&omegas, out, scratch),
+            Kernel::Modal(k) => {
+                let (modal, scratch) = &mut **k;
+                modal.evaluate_batch(&omegas, out, scratch)
+            }
         }
         if let Some(i) = out
             .iter()
