@@ -759,9 +759,27 @@ fn cases() -> Vec<(Vec<&'static str>, Vec<&'static str>)> {
                 "10",
                 "--psd-out",
                 "p.csv",
+                "--welch-segment",
+                "256",
             ],
             UNDAMPED_QC,
             &["--set", "undamped"],
+        ),
+        v(
+            &[
+                "crosscheck",
+                "--road-class",
+                "E",
+                "--speed-kmh",
+                "80",
+                "--duration",
+                "30000",
+                "--psd-out",
+                "p.csv",
+                "--welch-segment",
+                "4194304",
+            ],
+            &["--welch-segment 4194304", "1048576"],
         ),
         // sweep
         v(

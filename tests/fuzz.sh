@@ -21,7 +21,7 @@ if [ ${#missing[@]} -gt 0 ]; then
     echo "tests/fuzz.sh: cargo-fuzz cannot run here; missing: ${missing[*]}."
     echo "tests/fuzz.sh: running the same checks on stable instead (tests/parsers.rs, proptest)."
     cases=$(( secs * 2000 ))
-    PROPTEST_CASES="$cases" cargo test --release --test parsers
+    PROPTEST_CASES="$cases" PROPTEST_SEED="$(date +%s)" cargo test --release --test parsers
     exit $?
 fi
 

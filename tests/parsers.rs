@@ -7,6 +7,7 @@
 mod checks;
 
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 const MODELS: [&str; 4] = [
     include_str!("../data/paper-8dof.toml"),
@@ -16,6 +17,16 @@ const MODELS: [&str; 4] = [
 ];
 
 const PROFILE: &str = "# a bump\ndistance_m,height_mm\n0,0\n0.1,10\n0.4,10\n0.5,0\n";
+
+/// Fixed unless `PROPTEST_SEED` is given (tests/fuzz.sh gives a fresh one).
+fn seed() -> RngSeed {
+    RngSeed::Fixed(
+        std::env::var("PROPTEST_SEED")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(8),
+    )
+}
 
 fn cases() -> u32 {
     std::env::var("PROPTEST_CASES")
@@ -175,7 +186,7 @@ const CSV_TOKENS: &[&str] = &[
 ];
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, rng_seed: seed(), ..ProptestConfig::default() })]
 
     #[test]
     fn mutated_model_files(which in 0usize..4, edits in prop::collection::vec(edit(TOML_TOKENS), 1..6)) {

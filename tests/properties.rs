@@ -8,14 +8,18 @@
 //! - Passivity: the road drives the chain through its road elements; the force per unit road
 //!   velocity is `Z_in(jω) = Σ_road (k + jωc)(1 − H_dof)/(jω)`, and the mean power `Re(Z_in)|V|²/2`
 //!   that enters is what the dampers dissipate: `Re(Z_in) = Σ_dampers c |ΔH|² ≥ 0`.
-//! - Time/frequency: the displacement of every DOF driven by a sampled sine settles to
-//!   `A |H(f)| sinc²(f/fs)` with the phase of `H` (FOH: the linear interpolation of the samples
-//!   attenuates the fundamental by sinc², without phase shift).
+//! - Time/frequency: the displacement of every DOF driven by a sampled sine settles, at the
+//!   samples, to `A Σ_m H(f + m·fs) sinc²(f/fs + m)`: the FOH road (the samples joined by straight
+//!   lines) attenuates the fundamental by sinc² without phase shift and adds images at `f + m·fs`,
+//!   which the samples see at `f` (with a tire damper `H` decays only as 1/f and they matter).
+//!
+//! Seeds are fixed (`RngSeed::Fixed`): the same cases every run.
 //! - Units: scaling every mass, stiffness and damping by one factor leaves `H(jω)` unchanged
 //!   (`Z = K − ω²M + jωC` scales as a whole); scaling masses by `α²` and dampings by `α` is a change
 //!   of time scale, `H'(f) = H(α f)`.
 use num_complex::Complex64 as C64;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use ride_freq::{DirectSolver, ModalForm};
 use ride_model::{Model, Node};
 use ride_time::{Discretised, Excitation, Hold, Sine};
@@ -89,7 +93,7 @@ fn h(model: &Model, f: f64) -> Vec<C64> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, rng_seed: RngSeed::Fixed(8), ..ProptestConfig::default() })]
 
     #[test]
     fn static_transmissibility_is_one(c in chain()) {
@@ -183,7 +187,7 @@ fn fit_sine(x: &[f64], t: &[f64], w: f64) -> C64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 12, failure_persistence: None, rng_seed: RngSeed::Fixed(8), ..ProptestConfig::default() })]
 
     #[test]
     fn a_sampled_sine_settles_to_the_transmissibility(c in chain(), lf in (0.3f64).ln()..(15f64).ln()) {
@@ -218,13 +222,17 @@ proptest! {
                 }
             }
         });
-        let arg = PI * f / fs;
-        let foh = (arg.sin() / arg).powi(2);
-        let hv = h(&model, f);
+        // The FOH road is the sampled sine joined by straight lines: lines at f + m fs weighted by
+        // sinc²(f/fs + m); at the samples every one of them is seen at f (a tire damper makes the
+        // images matter: H decays only as 1/f).
+        let sinc2 = |x: f64| if x == 0.0 { 1.0 } else { ((PI * x).sin() / (PI * x)).powi(2) };
+        let lines: Vec<(f64, Vec<C64>)> = (-60i32..=60)
+            .map(|m| (sinc2(f / fs + m as f64), h(&model, f + m as f64 * fs)))
+            .collect();
         prop_assert!(x.iter().flatten().all(|v| v.is_finite()));
         for d in 0..dofs {
             let got = fit_sine(&x[d], &t, 2.0 * PI * f) / amplitude;
-            let want = hv[d] * foh;
+            let want: C64 = lines.iter().map(|(g, hv)| hv[d] * *g).sum();
             prop_assert!(
                 (got - want).norm() <= 1e-6 * want.norm().max(1e-3),
                 "DOF {d} at {f} Hz: {got} vs {want}"

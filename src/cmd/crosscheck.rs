@@ -12,6 +12,7 @@
 //! prints the prediction of the time RMS from the analytic `H` at the record's own harmonics with
 //! the hold's attenuation, which accounts for both.
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -87,6 +88,10 @@ pub struct CrosscheckArgs {
     #[command(flatten)]
     pub force: ForceArg,
 }
+
+/// Longest Welch segment of `--psd-out`: every DOF keeps a few segments in memory, and the CSV has
+/// one row per bin (half a segment).
+pub const MAX_WELCH_SEGMENT: usize = 1 << 20;
 
 fn matmul(a: &Matrix, b: &Matrix) -> Matrix {
     let n = a.rows();
@@ -164,6 +169,16 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
         )));
     }
     let n = samples(duration, fs)?;
+    if args.psd_out.is_some()
+        && !(args.welch_segment >= 4
+            && args.welch_segment % 2 == 0
+            && args.welch_segment <= n.min(MAX_WELCH_SEGMENT))
+    {
+        return Err(CliError::input(format!(
+            "--welch-segment {}: must be even, >= 4 and at most the record's {n} samples and {MAX_WELCH_SEGMENT}",
+            args.welch_segment
+        )));
+    }
     check_stored(
         "--duration",
         duration,
@@ -197,14 +212,6 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
             args.band
         ))
     })?;
-    if args.psd_out.is_some()
-        && !(args.welch_segment >= 4 && args.welch_segment % 2 == 0 && args.welch_segment <= n)
-    {
-        return Err(CliError::input(format!(
-            "--welch-segment {}: must be even, >= 4 and at most the record's {n} samples",
-            args.welch_segment
-        )));
-    }
     let hold = args.hold.hold();
     let filter_curve = choice
         .curve
@@ -401,6 +408,7 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
 
     if let (Some(path), Some(welch)) = (&psd_out, &welch) {
         let estimates: Vec<_> = welch.iter().map(Welch::finish).collect();
+        let mut file = path.create()?;
         let mut csv = String::from("frequency_hz,in_band,welch_road_m2_hz,analytic_road_m2_hz");
         for d in &names {
             let _ = write!(csv, ",welch_{d}_m2_s4_hz,analytic_{d}_m2_s4_hz");
@@ -428,8 +436,10 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
                 let _ = write!(csv, ",{}", Num(v));
             }
             csv.push('\n');
+            file.write_all(csv.as_bytes()).map_err(|e| file.error(e))?;
+            csv.clear();
         }
-        path.write(csv.as_bytes())?;
+        file.commit()?;
     }
 
     let weighting_text = match (choice.curve, choice.method) {

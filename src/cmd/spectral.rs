@@ -1,5 +1,6 @@
 //! `ride spectral`.
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -291,7 +292,7 @@ pub fn run(args: &SpectralArgs) -> CliResult {
             Band::Hz { f1_hz, f2_hz } => (f1_hz, f2_hz),
             Band::Full => (0.01, 1000.0),
         };
-        let grid = FrequencyGrid::log(f1, f2, args.psd_points);
+        let mut file = path.create()?;
         let mut csv = String::from("frequency_hz,road_displacement_psd_m2_hz");
         for n in &names {
             let _ = write!(csv, ",psd_{n}_m2_s4_hz");
@@ -299,7 +300,9 @@ pub fn run(args: &SpectralArgs) -> CliResult {
         csv.push('\n');
         let mut psd = vec![0.0; names.len()];
         let wt = weighting.map(Weighting::new);
-        for &f in &grid.0 {
+        // Streamed row by row (up to 10⁶ rows).
+        for i in 0..args.psd_points {
+            let f = FrequencyGrid::log_point(f1, f2, args.psd_points, i);
             plan.acceleration_psd(&road, f, &mut psd);
             if let Some(w) = &wt {
                 let g = w.magnitude_squared(f);
@@ -311,8 +314,10 @@ pub fn run(args: &SpectralArgs) -> CliResult {
                 let _ = write!(csv, ",{}", Num(*v));
             }
             csv.push('\n');
+            file.write_all(csv.as_bytes()).map_err(|e| file.error(e))?;
+            csv.clear();
         }
-        path.write(csv.as_bytes())?;
+        file.commit()?;
     }
 
     let band_json = match band {
