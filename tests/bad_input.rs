@@ -922,6 +922,13 @@ fn cases() -> Vec<(Vec<&'static str>, Vec<&'static str>)> {
             UNDAMPED_QC,
             &["--set", "undamped"],
         ),
+        v(
+            &[
+                "sweep", "--param", "k_s", "--from", "1e4", "--to", "2e4", "--steps", "2",
+                "spectral", "--force",
+            ],
+            &["--force", "give --force to the study"],
+        ),
         // sobol
         v(
             &["sobol", "--params", "k_s", "--spread", "2", "spectral"],

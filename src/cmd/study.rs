@@ -58,9 +58,21 @@ impl Analysis {
                         p.display()
                     )));
                 }
+                if a.force.force {
+                    return Err(CliError::input(
+                        "--force: a study's analysis writes no file; give --force to the study, before the analysis (ride sweep --force --out FILE ... spectral ...)",
+                    ));
+                }
                 Prepared::Spectral(SpectralRequest::new(a)?)
             }
-            Analysis::Simulate(a) => Prepared::Simulate(Box::new(SimulateRequest::new(a)?)),
+            Analysis::Simulate(a) => {
+                if a.force.force {
+                    return Err(CliError::input(
+                        "--force: a study's analysis writes no file; give --force to the study, before the analysis (ride sweep --force --out FILE ... simulate ...)",
+                    ));
+                }
+                Prepared::Simulate(Box::new(SimulateRequest::new(a)?))
+            }
         })
     }
 
