@@ -136,6 +136,25 @@ fn label(v: f64) -> String {
     }
 }
 
+/// Horizontal grid lines and their labels at the `y` ticks.
+fn y_grid(s: &mut String, ticks: Vec<f64>, py: impl Fn(f64) -> f64, pw: f64) {
+    for t in ticks {
+        let y = py(t);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{LEFT}" y1="{y:.2}" x2="{}" y2="{y:.2}" stroke="#e0e0e0"/>"##,
+            LEFT + pw
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="{:.2}" text-anchor="end">{}</text>"#,
+            LEFT - 6.0,
+            y + 4.0,
+            label(t)
+        );
+    }
+}
+
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -190,21 +209,7 @@ impl Plot {
                 label(t)
             );
         }
-        for t in ticks(y0, y1, self.y.log) {
-            let y = py(t);
-            let _ = writeln!(
-                s,
-                r##"<line x1="{LEFT}" y1="{y:.2}" x2="{}" y2="{y:.2}" stroke="#e0e0e0"/>"##,
-                LEFT + pw
-            );
-            let _ = writeln!(
-                s,
-                r#"<text x="{}" y="{:.2}" text-anchor="end">{}</text>"#,
-                LEFT - 6.0,
-                y + 4.0,
-                label(t)
-            );
-        }
+        y_grid(&mut s, ticks(y0, y1, self.y.log), py, pw);
         let _ = writeln!(
             s,
             r#"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
@@ -338,21 +343,7 @@ impl BarChart {
             LEFT + pw / 2.0,
             escape(&self.title)
         );
-        for t in ticks(lo, hi, false) {
-            let y = py(t);
-            let _ = writeln!(
-                s,
-                r##"<line x1="{LEFT}" y1="{y:.2}" x2="{}" y2="{y:.2}" stroke="#e0e0e0"/>"##,
-                LEFT + pw
-            );
-            let _ = writeln!(
-                s,
-                r#"<text x="{}" y="{:.2}" text-anchor="end">{}</text>"#,
-                LEFT - 6.0,
-                y + 4.0,
-                label(t)
-            );
-        }
+        y_grid(&mut s, ticks(lo, hi, false), py, pw);
         let n = self.categories.len().max(1) as f64;
         let groups = self.series.len().max(1) as f64;
         let slot = pw / n;

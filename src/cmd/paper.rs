@@ -699,7 +699,7 @@ pub fn run(args: &PaperArgs) -> CliResult {
                 let mut x: Vec<C64> = (0..n)
                     .map(|i| C64::new(mats.road_stiffness[i], w * mats.road_damping[i]))
                     .collect();
-                dense_solve(n, &mut z, &mut x);
+                ride_freq::linalg::lu_solve_in_place(n, &mut z, &mut x);
                 x
             };
             let g = FrequencyGrid::log(0.1, 100.0, 4000);
@@ -1063,22 +1063,8 @@ pub fn run(args: &PaperArgs) -> CliResult {
         )
         .map_err(CliError::failure)?;
     let sidx = indices(&part, 100, 0.95).map_err(|e| CliError::failure(e.to_string()))?;
-    let mut sobol_csv = String::from("metric,parameter,first_order,first_order_ci_low,first_order_ci_high,total,total_ci_low,total_ci_high\n");
-    for (m, metric) in sobol_metrics.iter().enumerate() {
-        for (i, p) in body.iter().enumerate() {
-            let x = sidx[m][i];
-            let _ = writeln!(
-                sobol_csv,
-                "{metric},{p},{},{},{},{},{},{}",
-                x.first_order,
-                x.first_order_ci[0],
-                x.first_order_ci[1],
-                x.total,
-                x.total_ci[0],
-                x.total_ci[1]
-            );
-        }
-    }
+    let body_names: Vec<String> = body.iter().map(|s| s.to_string()).collect();
+    let sobol_csv = crate::cmd::study::sobol_csv(&sobol_metrics, &body_names, &sidx);
     out.add("sobol.csv", sobol_csv);
     out.add(
         "plots/sobol.svg",
@@ -1485,35 +1471,6 @@ pub fn run(args: &PaperArgs) -> CliResult {
     }
     println!("{}", args.out.join("report.md").display());
     Ok(())
-}
-
-/// Gaussian elimination with partial pivoting (small dense complex systems).
-fn dense_solve(n: usize, a: &mut [C64], b: &mut [C64]) {
-    for k in 0..n {
-        let p = (k..n)
-            .max_by(|&i, &j| a[i * n + k].norm().total_cmp(&a[j * n + k].norm()))
-            .unwrap_or(k);
-        for j in 0..n {
-            a.swap(k * n + j, p * n + j);
-        }
-        b.swap(k, p);
-        for i in k + 1..n {
-            let f = a[i * n + k] / a[k * n + k];
-            for j in k..n {
-                let t = a[k * n + j];
-                a[i * n + j] -= f * t;
-            }
-            let t = b[k];
-            b[i] -= f * t;
-        }
-    }
-    for k in (0..n).rev() {
-        let mut s = b[k];
-        for j in k + 1..n {
-            s -= a[k * n + j] * b[j];
-        }
-        b[k] = s / a[k * n + k];
-    }
 }
 
 /// Andrew's monotone chain; counter-clockwise, no repeated end point.

@@ -554,6 +554,33 @@ fn parse_shard(text: &str) -> CliResult<(usize, usize)> {
     Ok((i - 1, n))
 }
 
+/// Sobol indices as CSV: one row per metric and parameter (`indices[metric][parameter]`).
+pub fn sobol_csv(
+    metrics: &[String],
+    params: &[String],
+    indices: &[Vec<ride_study::sobol::SobolIndex>],
+) -> String {
+    let mut csv = String::from(
+        "metric,parameter,first_order,first_order_ci_low,first_order_ci_high,total,total_ci_low,total_ci_high\n",
+    );
+    for (m, metric) in metrics.iter().enumerate() {
+        for (i, p) in params.iter().enumerate() {
+            let x = indices[m][i];
+            let _ = writeln!(
+                csv,
+                "{metric},{p},{},{},{},{},{},{}",
+                x.first_order,
+                x.first_order_ci[0],
+                x.first_order_ci[1],
+                x.total,
+                x.total_ci[0],
+                x.total_ci[1]
+            );
+        }
+    }
+    csv
+}
+
 fn sobol_output(part: &Partial, bootstrap: usize, format: StudyFormat) -> CliResult<String> {
     let idx = indices(part, bootstrap, 0.95).map_err(|e| CliError::input(e.to_string()))?;
     let names = &part.design.parameters;
@@ -585,25 +612,7 @@ fn sobol_output(part: &Partial, bootstrap: usize, format: StudyFormat) -> CliRes
             });
             serde_json::to_string_pretty(&v).expect("plain JSON") + "\n"
         }
-        StudyFormat::Csv => {
-            let mut csv = String::from("metric,parameter,first_order,first_order_ci_low,first_order_ci_high,total,total_ci_low,total_ci_high\n");
-            for (m, metric) in part.metrics.iter().enumerate() {
-                for (i, p) in names.iter().enumerate() {
-                    let x = idx[m][i];
-                    let _ = writeln!(
-                        csv,
-                        "{metric},{p},{},{},{},{},{},{}",
-                        x.first_order,
-                        x.first_order_ci[0],
-                        x.first_order_ci[1],
-                        x.total,
-                        x.total_ci[0],
-                        x.total_ci[1]
-                    );
-                }
-            }
-            csv
-        }
+        StudyFormat::Csv => sobol_csv(&part.metrics, names, &idx),
     })
 }
 

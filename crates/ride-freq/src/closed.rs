@@ -478,20 +478,18 @@ impl ChainEvaluator {
                     .collect()
             })
             .collect();
-        let ratio_grad = |a: Option<usize>, b: Option<usize>| match (a, b) {
-            (Some(a), Some(b)) => {
-                let (ra, rb) = (metrics.rms_m_s2[a], metrics.rms_m_s2[b]);
-                Some(
-                    d_rms
-                        .iter()
-                        .map(|g| (g[a] * rb - ra * g[b]) / (rb * rb))
-                        .collect(),
-                )
-            }
-            _ => None,
-        };
-        let d_seat = ratio_grad(self.roles.seat_surface, self.roles.seat_base);
-        let d_stht = ratio_grad(self.roles.head, self.roles.seat_surface);
+        let d_seat = ratio_gradient(
+            &metrics.rms_m_s2,
+            &d_rms,
+            self.roles.seat_surface,
+            self.roles.seat_base,
+        );
+        let d_stht = ratio_gradient(
+            &metrics.rms_m_s2,
+            &d_rms,
+            self.roles.head,
+            self.roles.seat_surface,
+        );
         Ok(ExactGradient {
             metrics,
             d_rms,
@@ -552,20 +550,18 @@ impl ChainEvaluator {
                     .collect::<Vec<f64>>(),
             );
         }
-        let ratio_grad = |a: Option<usize>, b: Option<usize>| match (a, b) {
-            (Some(a), Some(b)) => {
-                let (ra, rb) = (metrics.rms_m_s2[a], metrics.rms_m_s2[b]);
-                Some(
-                    d_rms
-                        .iter()
-                        .map(|g| (g[a] * rb - ra * g[b]) / (rb * rb))
-                        .collect(),
-                )
-            }
-            _ => None,
-        };
-        let d_seat = ratio_grad(self.roles.seat_surface, self.roles.seat_base);
-        let d_stht = ratio_grad(self.roles.head, self.roles.seat_surface);
+        let d_seat = ratio_gradient(
+            &metrics.rms_m_s2,
+            &d_rms,
+            self.roles.seat_surface,
+            self.roles.seat_base,
+        );
+        let d_stht = ratio_gradient(
+            &metrics.rms_m_s2,
+            &d_rms,
+            self.roles.head,
+            self.roles.seat_surface,
+        );
         Ok(ExactGradient {
             metrics,
             d_rms,
@@ -807,6 +803,23 @@ pub struct ChainScratch<T> {
     h: Vec<T>,
     u: Vec<T>,
     out: Vec<T>,
+}
+
+/// `∂(RMS_a/RMS_b)/∂p` for every parameter by the quotient rule, when both roles exist.
+pub(crate) fn ratio_gradient(
+    rms: &[f64],
+    d_rms: &[Vec<f64>],
+    a: Option<usize>,
+    b: Option<usize>,
+) -> Option<Vec<f64>> {
+    let (a, b) = (a?, b?);
+    let (ra, rb) = (rms[a], rms[b]);
+    Some(
+        d_rms
+            .iter()
+            .map(|g| (g[a] * rb - ra * g[b]) / (rb * rb))
+            .collect(),
+    )
 }
 
 fn white_level(road: &TemporalRoadPsd) -> Result<f64, FreqError> {

@@ -127,17 +127,10 @@ pub fn band_gradient(
         .map(|g| g.iter().zip(rms).map(|(dm, r)| dm / (2.0 * r)).collect())
         .collect();
     let roles = model.roles();
-    let ratio = |a: Option<usize>, b: Option<usize>| {
-        a.zip(b).map(|(a, b)| {
-            d_rms
-                .iter()
-                .map(|g| (g[a] * rms[b] - rms[a] * g[b]) / (rms[b] * rms[b]))
-                .collect()
-        })
-    };
+
     Ok(BandGradient {
-        d_seat: ratio(roles.seat_surface, roles.seat_base),
-        d_stht: ratio(roles.head, roles.seat_surface),
+        d_seat: crate::closed::ratio_gradient(rms, &d_rms, roles.seat_surface, roles.seat_base),
+        d_stht: crate::closed::ratio_gradient(rms, &d_rms, roles.head, roles.seat_surface),
         d_rms,
         result,
     })

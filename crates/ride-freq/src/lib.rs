@@ -30,7 +30,7 @@ pub mod closed;
 pub mod direct;
 pub mod exact;
 pub mod gradient;
-mod linalg;
+pub mod linalg;
 pub mod lyapunov;
 pub mod modal;
 pub mod response;
