@@ -70,7 +70,6 @@ impl RoadArgs {
     }
 
     /// The spatial PSD; a level flag is required.
-    #[allow(dead_code)] // for commands whose road has no default (crosscheck)
     pub fn require(&self) -> CliResult<RoadPsd> {
         self.psd()?.ok_or_else(|| {
             CliError::input(
