@@ -1206,9 +1206,17 @@ pub fn run(args: &PaperArgs) -> CliResult {
             100.0 * f[5].parse::<f64>().unwrap_or(f64::NAN)
         );
     }
+    let rows: Vec<f64> = t3
+        .lines()
+        .skip(1)
+        .chain(t4.lines().skip(1))
+        .filter_map(|l| l.split(',').nth(5).and_then(|v| v.parse::<f64>().ok()))
+        .collect();
+    let close = rows.iter().filter(|r| r.abs() < 0.05).count();
     let _ = writeln!(
         md,
-        "\nNone of the paper's numbers is reproduced; the sections below measure why.\n"
+        "\n{close} of the paper's {} values are reproduced within 5 %; the sections below measure why the others are not.\n",
+        rows.len()
     );
     let _ = writeln!(
         md,
