@@ -97,7 +97,7 @@ pub fn run(args: &GradientArgs) -> CliResult {
                 d_rms: r.d_rms,
                 d_seat: r.d_seat,
                 d_stht: r.d_stht,
-                method: "exact full band: chain polynomials and a Hurwitz solve, forward-mode derivatives",
+                method: "exact full band: chain polynomials and a Hurwitz solve, reverse-mode (adjoint) derivatives",
             }
         }
         Band::Hz { .. } => {

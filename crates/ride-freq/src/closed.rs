@@ -15,8 +15,10 @@
 //! (`d_k` the coefficient of `s^{n−k}`) and `e_m` the coefficient of `s^{2m}` in `N(s)N(−s)`. One
 //! Hurwitz solve serves every DOF. RMS² = `L/(4π)·∫`, `L` the one-sided road-velocity PSD.
 //!
-//! Gradients are forward-mode: the same arithmetic on dual numbers `v + ε·dv/dp`, one pass per
-//! parameter, so they are exact to rounding (no step size).
+//! Gradients are reverse-mode ([`ChainEvaluator::gradient`]: one evaluation, then per DOF a
+//! transposed Hurwitz solve and a backward sweep through the polynomial recursions), with
+//! forward-mode dual numbers `v + ε·dv/dp` ([`ChainEvaluator::gradient_forward`], one pass per
+//! parameter) kept as their oracle; both are exact to rounding (no step size).
 use std::f64::consts::PI;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
