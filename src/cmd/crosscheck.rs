@@ -51,7 +51,7 @@ pub struct CrosscheckArgs {
     /// Seed of the road's random phases
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Band F1,F2 in Hz: spectral RMS over [F1,F2], road generated over [F1/v, F2/v] cycles/m
+    /// Band F1,F2 in Hz: spectral RMS from F1 to F2, road generated from F1/v to F2/v cycles/m
     #[arg(long, default_value = "0.5,80")]
     pub band: String,
     /// Sampling rate, Hz

@@ -21,7 +21,7 @@
 //!   chain, a dense complex LU for a general network. Exact up to rounding.
 //! - [`ModalForm`]: `H_d(s) = Σ_k R_dk/(s − λ_k)` over the eigenvalues of the state matrix, factored
 //!   once. Exact up to the rounding of the eigen-decomposition. Tests hold the two to 1e-9 relative.
-//! - [`spectral`]: band RMS by adaptive Gauss–Kronrod quadrature in log-frequency, split at the modal
+//! - [`spectral`](mod@spectral): band RMS by adaptive Gauss–Kronrod quadrature in log-frequency, split at the modal
 //!   frequencies, with an error estimate; [`exact`]: the same integral in closed form from the
 //!   pole–residue form when the road velocity is white (waviness 2).
 #![deny(missing_docs)]

@@ -18,7 +18,7 @@
 //! - [`Model`]: DOFs, parameters and elements; validation ([`Model::validate`]); assembly
 //!   ([`Model::assemble`] gives [`Matrices`], [`Model::state_space`] gives [`StateSpace`]).
 //! - [`presets`]: built-in models, among them [`presets::paper_8dof`], the seed paper's chain.
-//! - [`file`]: the TOML model-file format (`data/paper-8dof.toml` is the preset as a file).
+//! - [`file`](mod@file): the TOML model-file format (`data/paper-8dof.toml` is the preset as a file).
 #![deny(missing_docs)]
 
 mod error;
