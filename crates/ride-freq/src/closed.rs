@@ -351,32 +351,35 @@ impl ChainEvaluator {
                 continue;
             }
             let nw = &s.nums[i];
-            let at = |a: isize| {
-                if a >= 0 && (a as usize) < nw.len() {
-                    nw[a as usize]
-                } else {
-                    0.0
-                }
-            };
             // v_j = e_{deg−1−j}, e_m = Σ_a (−1)^a N_a N_{2m−a}.
+            let len = nw.len();
             for (j, vj) in v.iter_mut().enumerate() {
-                let m = deg - 1 - j;
-                *vj = (0..=2 * m)
-                    .map(|a| if a % 2 == 0 { 1.0 } else { -1.0 } * at(a as isize) * at((2 * m - a) as isize))
-                    .sum();
+                let m2 = 2 * (deg - 1 - j);
+                // Only the index pairs (a, m2 − a) inside the numerator contribute.
+                let (lo, hi) = (m2.saturating_sub(len - 1), m2.min(len - 1));
+                let mut acc = 0.0;
+                if lo <= hi {
+                    for a in lo..=hi {
+                        let t = nw[a] * nw[m2 - a];
+                        acc += if a % 2 == 0 { t } else { -t };
+                    }
+                }
+                *vj = acc;
             }
             let sum: f64 = v.iter().zip(&u).map(|(a, b)| a * b).sum();
             lu.solve_transposed_into(&v, &mut w, &mut work);
             let pref = -(PI / d[0]) * c;
             // ∂J/∂Nw_a = pref · Σ_j u_j · 2(−1)^a Nw_{2(deg−1−j)−a}
             nw_bar.clear();
-            for a in 0..nw.len() {
+            for a in 0..len {
                 let sign = if a % 2 == 0 { 2.0 } else { -2.0 };
-                let acc: f64 = u
-                    .iter()
-                    .enumerate()
-                    .map(|(j, uj)| uj * at(2 * (deg - 1 - j) as isize - a as isize))
-                    .sum();
+                let mut acc = 0.0;
+                for (j, uj) in u.iter().enumerate() {
+                    let idx = 2 * (deg - 1 - j);
+                    if idx >= a && idx - a < len {
+                        acc += uj * nw[idx - a];
+                    }
+                }
                 nw_bar.push(pref * sign * acc);
             }
             // ∂J/∂d_k = pref·(−Σ_{2c+1−r=k} w_r u_c) + [k = 0]·(π/d0²)·S·c, stored ascending.
