@@ -483,24 +483,18 @@ impl ChainEvaluator {
                     .collect()
             })
             .collect();
-        let d_seat = ratio_gradient(
-            &metrics.rms_m_s2,
-            &d_rms,
-            self.roles.seat_surface,
-            self.roles.seat_base,
-        );
-        let d_stht = ratio_gradient(
-            &metrics.rms_m_s2,
-            &d_rms,
-            self.roles.head,
-            self.roles.seat_surface,
-        );
-        Ok(ExactGradient {
+        Ok(self.finish_gradient(metrics, d_rms))
+    }
+
+    /// SEAT and STHT derivatives from the RMS ones, by the quotient rule.
+    fn finish_gradient(&self, metrics: ExactMetrics, d_rms: Vec<Vec<f64>>) -> ExactGradient {
+        let r = self.roles;
+        ExactGradient {
+            d_seat: ratio_gradient(&metrics.rms_m_s2, &d_rms, r.seat_surface, r.seat_base),
+            d_stht: ratio_gradient(&metrics.rms_m_s2, &d_rms, r.head, r.seat_surface),
             metrics,
             d_rms,
-            d_seat,
-            d_stht,
-        })
+        }
     }
 
     /// The road coupling `(k, c)` at the last DOF for parameter vector `p`.
@@ -555,24 +549,7 @@ impl ChainEvaluator {
                     .collect::<Vec<f64>>(),
             );
         }
-        let d_seat = ratio_gradient(
-            &metrics.rms_m_s2,
-            &d_rms,
-            self.roles.seat_surface,
-            self.roles.seat_base,
-        );
-        let d_stht = ratio_gradient(
-            &metrics.rms_m_s2,
-            &d_rms,
-            self.roles.head,
-            self.roles.seat_surface,
-        );
-        Ok(ExactGradient {
-            metrics,
-            d_rms,
-            d_seat,
-            d_stht,
-        })
+        Ok(self.finish_gradient(metrics, d_rms))
     }
 
     fn check(&self, p: &[f64]) -> Result<(), FreqError> {
