@@ -7,11 +7,10 @@ use clap::Args;
 use ride_freq::closed::ChainEvaluator;
 use ride_freq::gradient::band_gradient;
 use ride_freq::{Band, SpectralOptions};
-use ride_iso::{RoadClass, RoadPsd};
 use serde_json::{json, Map, Value};
 
 use crate::cmd::frf::parse_weighting;
-use crate::cmd::spectral::{parse_band, road_json, speed_m_s, RoadArgs};
+use crate::cmd::spectral::{parse_band, road_json, RoadArgs};
 use crate::common::{print_text, require_damped, CliError, CliResult, ForceArg, ModelArgs, Num};
 use crate::output::OutputPath;
 
@@ -67,13 +66,7 @@ fn finite_or_null(v: f64) -> Value {
 pub fn run(args: &GradientArgs) -> CliResult {
     let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
     let model = args.model.load()?;
-    let road = args
-        .road
-        .psd()?
-        .map_or_else(|| RoadPsd::from_class(RoadClass::E, args.road.waviness), Ok)
-        .map_err(|e| CliError::input(format!("--waviness {}: {e}", args.road.waviness)))?
-        .at_speed(speed_m_s(args.speed_kmh)?)
-        .map_err(|e| CliError::input(format!("--speed-kmh {}: {e}", args.speed_kmh)))?;
+    let road = args.road.at_speed_or_class_e(args.speed_kmh)?;
     let band = parse_band(&args.band)?;
     let weighting = parse_weighting(&args.weighting)?;
     require_damped(&model)?;

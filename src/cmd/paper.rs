@@ -675,6 +675,12 @@ pub fn run(args: &PaperArgs) -> CliResult {
 
     // ------------------------------------------------------------------ investigations
     say("investigations of the paper's numbers");
+    // The paper's random road (class E geometric mean, w = 2, 80 km/h) and one plan for every
+    // spectral evaluation of the default model below.
+    let road_e = RoadPsd::from_class(RoadClass::E, 2.0)
+        .and_then(|r| r.at_speed(80.0 / 3.6))
+        .expect("valid");
+    let mut plan_e = SpectralPlan::new(&model).map_err(|e| CliError::failure(e.to_string()))?;
     // (a) Eq. (4) erratum: c_ut in the lt-tp damping term of the tp equation.
     let mats = model.assemble();
     let (lt, tp) = (model.dof_index("lt"), model.dof_index("tp"));
@@ -703,9 +709,6 @@ pub fn run(args: &PaperArgs) -> CliResult {
                 x
             };
             let g = FrequencyGrid::log(0.1, 100.0, 4000);
-            let road_t = RoadPsd::from_class(RoadClass::E, 2.0)
-                .and_then(|r| r.at_speed(80.0 / 3.6))
-                .expect("valid");
             let (mut worst, mut at) = (0.0f64, 0.0);
             let (mut ms_ok, mut ms_typo) = (0.0, 0.0);
             let du = (100f64.ln() - 0.1f64.ln()) / (g.0.len() - 1) as f64;
@@ -718,7 +721,7 @@ pub fn run(args: &PaperArgs) -> CliResult {
                     at = f;
                 }
                 if (0.5..=80.0).contains(&f) {
-                    let psd = w.powi(4) * road_t.displacement_m2_hz(f) * f * du;
+                    let psd = w.powi(4) * road_e.displacement_m2_hz(f) * f * du;
                     ms_ok += psd * a[h].norm_sqr();
                     ms_typo += psd * b[h].norm_sqr();
                 }
@@ -844,7 +847,6 @@ pub fn run(args: &PaperArgs) -> CliResult {
         }
     }
     // (f) Grade E: what the class gives, what level the paper's value would need.
-    let grade = &excitations[lookup("grade_e")];
     let ge = defaults[lookup("grade_e")]["rms_h"];
     let gd0_needed = RoadClass::E.gd0_m3() * (0.0005 / ge).powi(2);
     // Time-domain check of the class E value: simulate the synthesised road.
@@ -865,22 +867,11 @@ pub fn run(args: &PaperArgs) -> CliResult {
     let xc = SimulateRequest::new(&sim_args(&xc_argv)?)?;
     say("time-domain cross-check of the class E road");
     let (xc_sum, _) = xc.summaries(&model).map_err(CliError::failure)?;
-    let spectral_rms = match &grade.analysis {
-        Analysis::Spectral(r) => {
-            let mut plan =
-                SpectralPlan::new(&model).map_err(|e| CliError::failure(e.to_string()))?;
-            plan.evaluate(
-                &r.road,
-                &SpectralOptions {
-                    band: Band::DEFAULT,
-                    ..r.options
-                },
-            )
-            .map_err(|e| CliError::failure(e.to_string()))?
-            .rms_m_s2
-        }
-        Analysis::Time(_) => unreachable!("grade E is spectral"),
-    };
+    // The cross-check's band is ISO 2631-1's 0.5-80 Hz, whatever --road-band says.
+    let spectral_rms = plan_e
+        .evaluate(&road_e, &SpectralOptions::default())
+        .map_err(|e| CliError::failure(e.to_string()))?
+        .rms_m_s2;
     out.add(
         "plots/crosscheck.svg",
         BarChart {
@@ -902,15 +893,11 @@ pub fn run(args: &PaperArgs) -> CliResult {
     let skip = (20.0 * xc.fs_hz()) as usize;
     let welch = ride_time::welch(&xacc[h][skip.min(xacc[h].len())..], xc.fs_hz(), 2048)
         .map_err(|e| CliError::failure(e.to_string()))?;
-    let road_t = RoadPsd::from_class(RoadClass::E, 2.0)
-        .and_then(|r| r.at_speed(80.0 / 3.6))
-        .expect("valid");
-    let mut plan = SpectralPlan::new(&model).map_err(|e| CliError::failure(e.to_string()))?;
     let (mut wf, mut wp, mut ap) = (Vec::new(), Vec::new(), Vec::new());
     let mut psd = vec![0.0; model.len()];
     for (f, p) in welch.frequency_hz.iter().zip(&welch.density) {
         if *f >= 0.5 && *f <= 80.0 {
-            plan.acceleration_psd(&road_t, *f, &mut psd);
+            plan_e.acceleration_psd(&road_e, *f, &mut psd);
             wf.push(*f);
             wp.push(*p);
             ap.push(psd[h]);
@@ -993,9 +980,6 @@ pub fn run(args: &PaperArgs) -> CliResult {
 
     // ------------------------------------------------------------------ beyond the paper
     say("elasticities, Sobol indices, ISO 2631-1");
-    let road_e = RoadPsd::from_class(RoadClass::E, 2.0)
-        .and_then(|r| r.at_speed(80.0 / 3.6))
-        .expect("valid");
     let body: Vec<&str> = PAPER_TABLE5.iter().map(|s| s.parameter).collect();
     let ev = ChainEvaluator::new(&model, None).map_err(|e| CliError::failure(e.to_string()))?;
     let g = ev
@@ -1090,16 +1074,16 @@ pub fn run(args: &PaperArgs) -> CliResult {
     // ISO 2631-1 weighted metrics.
     let mut iso_rows = Vec::new();
     let w_road = {
-        let mut plan = SpectralPlan::new(&model).map_err(|e| CliError::failure(e.to_string()))?;
-        plan.evaluate(
-            &road_e,
-            &SpectralOptions {
-                band: Band::DEFAULT,
-                weighting: Some(WeightingCurve::Wk),
-                ..SpectralOptions::default()
-            },
-        )
-        .map_err(|e| CliError::failure(e.to_string()))?
+        plan_e
+            .evaluate(
+                &road_e,
+                &SpectralOptions {
+                    band: Band::DEFAULT,
+                    weighting: Some(WeightingCurve::Wk),
+                    ..SpectralOptions::default()
+                },
+            )
+            .map_err(|e| CliError::failure(e.to_string()))?
     };
     iso_rows.push((
         "grade_e (spectral)".to_string(),

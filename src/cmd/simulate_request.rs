@@ -1,7 +1,7 @@
 //! `ride simulate` as a study analysis: the validated flags, evaluated for any model.
 use ride_model::Model;
 use ride_time::{
-    Excitation, Metrics, SimulationOptions, Summary, WeightedMetrics, WeightedSimulation,
+    Excitation, Metrics, Sample, SimulationOptions, Summary, WeightedMetrics, WeightedSimulation,
     WeightedSummary,
 };
 
@@ -99,24 +99,33 @@ impl SimulateRequest {
     /// The recorded series of `model`: road displacement (m) and every DOF's acceleration (m/s²,
     /// DOF-major), at the output rate.
     pub fn series(&self, model: &Model) -> Result<(Vec<f64>, Vec<Vec<f64>>), String> {
-        let sim = WeightedSimulation::new(model, &self.options).map_err(|e| e.to_string())?;
         let mut road = Vec::with_capacity(self.samples);
         let mut acc = vec![Vec::with_capacity(self.samples); model.len()];
-        let input = self
-            .excitation
-            .samples(sim.simulation_fs_hz(), sim.simulation_samples(self.samples));
-        sim.simulate(input, |s, _| {
+        self.simulate(model, |s, _| {
             road.push(s.road_m);
             for (d, a) in s.acceleration_m_s2.iter().enumerate() {
                 acc[d].push(*a);
             }
-        });
+        })?;
         Ok((road, acc))
+    }
+
+    /// Discretises `model` and hands every output sample (and its weighted accelerations) to `sink`.
+    fn simulate(
+        &self,
+        model: &Model,
+        sink: impl FnMut(Sample<'_>, Option<&[f64]>),
+    ) -> Result<(), String> {
+        let sim = WeightedSimulation::new(model, &self.options).map_err(|e| e.to_string())?;
+        let road = self
+            .excitation
+            .samples(sim.simulation_fs_hz(), sim.simulation_samples(self.samples));
+        sim.simulate(road, sink);
+        Ok(())
     }
 
     /// The unweighted and (with a weighting) weighted summaries of `model`'s response.
     pub fn summaries(&self, model: &Model) -> Result<(Summary, Option<WeightedSummary>), String> {
-        let sim = WeightedSimulation::new(model, &self.options).map_err(|e| e.to_string())?;
         let dofs = model.len();
         let fs = self.options.fs_hz;
         let mut metrics = Metrics::new(dofs, self.start);
@@ -125,15 +134,12 @@ impl SimulateRequest {
             .weighting
             .map(|_| WeightedMetrics::new(dofs, self.start, fs).map_err(|e| e.to_string()))
             .transpose()?;
-        let road = self
-            .excitation
-            .samples(sim.simulation_fs_hz(), sim.simulation_samples(self.samples));
-        sim.simulate(road, |s, w| {
+        self.simulate(model, |s, w| {
             metrics.observe(&s);
             if let (Some(m), Some(w)) = (weighted.as_mut(), w) {
                 m.observe(s.index, w);
             }
-        });
+        })?;
         let roles = model.roles();
         let s = metrics.summary(fs, roles).ok_or("empty metrics window")?;
         let w = match &weighted {

@@ -69,6 +69,15 @@ impl RoadArgs {
         Ok(None)
     }
 
+    /// The temporal PSD at `speed_kmh`; without a level flag, the seed paper's class E road.
+    pub fn at_speed_or_class_e(&self, speed_kmh: f64) -> CliResult<TemporalRoadPsd> {
+        self.psd()?
+            .map_or_else(|| RoadPsd::from_class(RoadClass::E, self.waviness), Ok)
+            .map_err(|e| CliError::input(format!("--waviness {}: {e}", self.waviness)))?
+            .at_speed(speed_m_s(speed_kmh)?)
+            .map_err(|e| CliError::input(format!("--speed-kmh {speed_kmh}: {e}")))
+    }
+
     /// The spatial PSD; a level flag is required.
     pub fn require(&self) -> CliResult<RoadPsd> {
         self.psd()?.ok_or_else(|| {
@@ -154,6 +163,24 @@ pub struct SpectralArgs {
     pub force: ForceArg,
 }
 
+/// The metric vector of [`SpectralRequest::metric_names`]: the RMS values, then SEAT and STHT when
+/// defined; refused if any is not finite.
+pub fn metric_vector(
+    mut rms: Vec<f64>,
+    seat: Option<f64>,
+    stht: Option<f64>,
+    model_name: &str,
+) -> Result<Vec<f64>, String> {
+    rms.extend(seat);
+    rms.extend(stht);
+    match rms.iter().find(|x| !x.is_finite()) {
+        Some(bad) => Err(format!(
+            "a metric is not finite ({bad}) for model {model_name}"
+        )),
+        None => Ok(rms),
+    }
+}
+
 /// The validated request of `ride spectral`: what a study evaluates for each parameter set.
 #[derive(Debug, Clone)]
 pub struct SpectralRequest {
@@ -166,14 +193,7 @@ pub struct SpectralRequest {
 impl SpectralRequest {
     /// Validates the road, band, weighting and tolerance flags.
     pub fn new(args: &SpectralArgs) -> CliResult<Self> {
-        // Without a level flag: the seed paper's class E road.
-        let road = args
-            .road
-            .psd()?
-            .map_or_else(|| RoadPsd::from_class(RoadClass::E, args.road.waviness), Ok)
-            .map_err(|e| CliError::input(format!("--waviness {}: {e}", args.road.waviness)))?
-            .at_speed(speed_m_s(args.speed_kmh)?)
-            .map_err(|e| CliError::input(format!("--speed-kmh {}: {e}", args.speed_kmh)))?;
+        let road = args.road.at_speed_or_class_e(args.speed_kmh)?;
         let band = parse_band(&args.band)?;
         let weighting = crate::cmd::frf::parse_weighting(&args.weighting)?;
         if !(args.tol.is_finite() && args.tol >= 1e-14 && args.tol <= 0.1) {
@@ -227,16 +247,8 @@ impl SpectralRequest {
         } else {
             self.planned(model)?
         };
-        let (mut v, seat, stht) = r;
-        v.extend(seat);
-        v.extend(stht);
-        if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
-            return Err(format!(
-                "a metric is not finite ({bad}) for model {}",
-                model.name()
-            ));
-        }
-        Ok(v)
+        let (v, seat, stht) = r;
+        metric_vector(v, seat, stht, model.name())
     }
 
     #[allow(clippy::type_complexity)]

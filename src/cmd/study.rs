@@ -159,13 +159,12 @@ impl Evaluator {
             });
             if grounded {
                 let m = ev.evaluate(&p, road).map_err(|e| e.to_string())?;
-                let mut out = m.rms_m_s2;
-                out.extend(m.seat);
-                out.extend(m.stht);
-                if let Some(bad) = out.iter().find(|v| !v.is_finite()) {
-                    return Err(format!("a metric is not finite ({bad})"));
-                }
-                return Ok(out);
+                return crate::cmd::spectral::metric_vector(
+                    m.rms_m_s2,
+                    m.seat,
+                    m.stht,
+                    self.base.name(),
+                );
             }
         }
         let mut m = self.base.clone();

@@ -820,6 +820,22 @@ fn poly_mul_into<T: Scalar>(a: &[T], b: &[T], out: &mut Vec<T>) {
     }
 }
 
+/// The Hurwitz matrix `H_{rc} = d_{2c+1−r}` (row-major, `n × n`) of the descending coefficients
+/// `d_0 … d_n`, zero where the index falls outside them.
+fn hurwitz_matrix<T: Scalar>(d: &[T], h: &mut Vec<T>) {
+    let n = d.len() - 1;
+    h.clear();
+    h.resize(n * n, T::constant(0.0));
+    for r in 0..n {
+        for c in 0..n {
+            let k = 2 * c + 1;
+            if k >= r && k - r <= n {
+                h[r * n + c] = d[k - r];
+            }
+        }
+    }
+}
+
 /// Solves `H u = e_0` for the Hurwitz matrix `H_{rc} = d_{2c+1−r}` of the descending coefficients `d`
 /// (LU with partial pivoting on the values). Fails if `D` is not stable enough to pivot.
 fn hurwitz_first_column<T: Scalar>(
@@ -829,16 +845,7 @@ fn hurwitz_first_column<T: Scalar>(
 ) -> Result<(), FreqError> {
     let n = d.len() - 1;
     let zero = T::constant(0.0);
-    h.clear();
-    h.resize(n * n, zero);
-    for r in 0..n {
-        for c in 0..n {
-            let k = 2 * c + 1;
-            if k >= r && k - r <= n {
-                h[r * n + c] = d[k - r];
-            }
-        }
-    }
+    hurwitz_matrix(d, h);
     rhs.clear();
     rhs.resize(n, zero);
     rhs[0] = T::constant(1.0);
@@ -882,12 +889,8 @@ fn hurwitz_first_column<T: Scalar>(
 
 /// `c = a * b` (convolution).
 fn poly_mul(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0; a.len() + b.len() - 1];
-    for (i, x) in a.iter().enumerate() {
-        for (j, y) in b.iter().enumerate() {
-            out[i + j] += x * y;
-        }
-    }
+    let mut out = Vec::new();
+    poly_mul_into(a, b, &mut out);
     out
 }
 
@@ -928,15 +931,8 @@ struct Lu {
 impl Lu {
     fn hurwitz(d: &[f64]) -> Result<Self, FreqError> {
         let n = d.len() - 1;
-        let mut lu = vec![0.0; n * n];
-        for r in 0..n {
-            for c in 0..n {
-                let k = 2 * c + 1;
-                if k >= r && k - r <= n {
-                    lu[r * n + c] = d[k - r];
-                }
-            }
-        }
+        let mut lu = Vec::with_capacity(n * n);
+        hurwitz_matrix(d, &mut lu);
         let mut perm: Vec<usize> = (0..n).collect();
         for k in 0..n {
             let p = (k..n)
