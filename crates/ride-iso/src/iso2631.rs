@@ -1,9 +1,28 @@
-//! ISO 2631-1 (and ISO 8041-1, BS 6841) frequency weightings and the comfort scale.
+//! ISO 2631-1 / ISO 8041-1 frequency weightings and the comfort scale.
 //!
 //! Each weighting is the product of a band limit (2nd-order Butterworth high-pass at `f1` and
-//! low-pass at `f2`, `Q = 1/√2`), an acceleration–velocity transition `(1 + s/ω3)/(1 + s/(Q4 ω4) +
-//! s²/ω4²)` and an upward step `(ω5/ω6)²·(1 + s/(Q5 ω5) + s²/ω5²)/(1 + s/(Q6 ω6) + s²/ω6²)`, with `ω = 2πf`
-//! (ISO 2631-1:1997 Annex A, Table A.2). A missing `f3`, `f4` or step means that factor is 1.
+//! low-pass at `f2`, `Q = 1/√2`), an acceleration–velocity transition `K·(1 + s/ω3)/(1 + s/(Q4 ω4)
+//! + s²/ω4²)` and an upward step `(ω5/ω6)²·(1 + s/(Q5 ω5) + s²/ω5²)/(1 + s/(Q6 ω6) + s²/ω6²)`, with
+//! `ω = 2πf` (ISO 2631-1:1997 Annex A, Table A.2; ISO 8041-1:2017 Formulae (1)–(5) and Table 3). A
+//! missing `f3`, `f4` or step means that factor is 1.
+//!
+//! ## The gain `K`
+//! ISO 8041-1:2017 Table 3 gives every curve a gain `K`, which its Formula (3) writes into the
+//! acceleration–velocity transition. It is 1 for every curve except **Wb, whose `K = 1.024`**
+//! (without it Wb would be 2.34 % low at every frequency; ISO 2631-1 has no Wb). ride carries `K` in
+//! [`WeightingParameters::gain_k`] and multiplies it into the transition section's numerator (into
+//! the low-pass numerator for a curve without a transition), so the sections, [`Weighting::response`],
+//! [`Weighting::polynomials`] and [`Weighting::state_space`] all include it, and so do the time
+//! domain's filters and the closed form, which are built from them.
+//!
+//! ## Tested against the standard's tables
+//! The oracle for every curve is ISO 8041-1:2017 Annex B (Tables B.1–B.9: the design-goal factor
+//! to four significant figures and the phase at each one-third-octave centre `10^(n/10)` Hz),
+//! checked in as `crates/ride-iso/tests/data/iso8041_annex_b.csv` with its source: every band,
+//! every route (sections, polynomials, state space), magnitude within the printed rounding and
+//! phase within 0.1°. The standard's phases run on a continuous branch (180° added); ride's
+//! [`Weighting::phase_deg`] is the same angle in (−180°, 180°].
+//!
 //! `W(s)` is realised exactly as a cascade of second-order sections ([`Weighting::sections`],
 //! [`Weighting::state_space`]): that is the form the time domain discretises and the closed form
 //! augments.
@@ -12,10 +31,10 @@ use std::f64::consts::{FRAC_1_SQRT_2, PI};
 use std::fmt;
 use std::str::FromStr;
 
-/// The ISO 2631-1 / BS 6841 weighting curves.
+/// The ISO 2631-1 / ISO 8041-1 weighting curves (ISO 8041-1's Wh and Wm are not implemented).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum WeightingCurve {
-    /// BS 6841 vertical seat (comfort).
+    /// Vertical, seated, rail vehicles (ISO 2631-4, after BS 6841), with ISO 8041-1's gain `K = 1.024`.
     Wb,
     /// Seat back, x axis.
     Wc,
@@ -56,18 +75,20 @@ impl WeightingCurve {
         }
     }
 
-    /// The curve's parameters (Hz and quality factors).
+    /// The curve's parameters (Hz, quality factors and the gain `K`), ISO 8041-1:2017 Table 3.
     pub fn parameters(self) -> WeightingParameters {
         let base = WeightingParameters {
             f1_hz: 0.4,
             f2_hz: 100.0,
             transition: None,
             step: None,
+            gain_k: 1.0,
         };
         match self {
             WeightingCurve::Wb => WeightingParameters {
                 transition: Some((Some(16.0), 16.0, 0.55)),
                 step: Some((2.5, 0.9, 4.0, 0.95)),
+                gain_k: 1.024,
                 ..base
             },
             WeightingCurve::Wc => WeightingParameters {
@@ -87,6 +108,7 @@ impl WeightingCurve {
                 f2_hz: 0.63,
                 transition: Some((None, 0.25, 0.86)),
                 step: Some((0.0625, 0.80, 0.1, 0.80)),
+                gain_k: 1.0,
             },
             WeightingCurve::Wj => WeightingParameters {
                 step: Some((3.75, 0.91, 5.32, 0.91)),
@@ -134,7 +156,7 @@ impl FromStr for WeightingCurve {
     }
 }
 
-/// Parameters of a weighting (ISO 2631-1 Table A.2).
+/// Parameters of a weighting (ISO 2631-1 Table A.2; ISO 8041-1:2017 Table 3, which adds `K`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WeightingParameters {
     /// High-pass corner, Hz.
@@ -145,6 +167,10 @@ pub struct WeightingParameters {
     pub transition: Option<(Option<f64>, f64, f64)>,
     /// Upward step `(f5, Q5, f6, Q6)`.
     pub step: Option<(f64, f64, f64, f64)>,
+    /// The gain `K` of ISO 8041-1:2017 Table 3 ("Gain K"), a factor on the whole weighting: its
+    /// Formula (3) writes it into the acceleration–velocity transition. 1.024 for Wb, 1 for every
+    /// other curve.
+    pub gain_k: f64,
 }
 
 /// One second-order section `(b2 s² + b1 s + b0)/(s² + a1 s + a0)`.
@@ -225,6 +251,12 @@ impl Weighting {
                 den: [w6 * w6, w6 / q6],
             });
         }
+        // The gain K on the transition, as ISO 8041-1 Formula (3) writes it; a curve without a
+        // transition (Wj, K = 1) would carry it on the low-pass. Multiplying by K = 1 is exact.
+        let carrier = if p.transition.is_some() { 2 } else { 1 };
+        for b in &mut sections[carrier].num {
+            *b *= p.gain_k;
+        }
         Weighting { curve, sections }
     }
 
@@ -233,7 +265,9 @@ impl Weighting {
         self.curve
     }
 
-    /// The second-order sections, input side first.
+    /// The second-order sections, input side first: high-pass, low-pass, then the transition
+    /// (carrying the gain `K`) and the step where the curve has them. Their product is `W(s)`,
+    /// gain included.
     pub fn sections(&self) -> &[Section] {
         &self.sections
     }
@@ -391,73 +425,6 @@ mod tests {
                 wd.magnitude(f)
             );
         }
-    }
-
-    #[test]
-    fn three_evaluations_agree() {
-        // Product of sections, ratio of expanded polynomials, and the state-space realisation.
-        for curve in WeightingCurve::ALL {
-            let w = Weighting::new(curve);
-            let (num, den) = w.polynomials();
-            let ss = w.state_space();
-            for f in [0.01, 0.1, 0.5, 1.0, 3.0, 10.0, 50.0, 200.0] {
-                let s = C64::new(0.0, 2.0 * PI * f);
-                let eval = |p: &[f64]| {
-                    p.iter()
-                        .rev()
-                        .fold(C64::new(0.0, 0.0), |acc, c| acc * s + c)
-                };
-                let a = w.response(f);
-                let b = eval(&num) / eval(&den);
-                let c = ss_response(&ss, s);
-                assert!(
-                    (a - b).norm() <= 1e-9 * a.norm(),
-                    "{curve} poly at {f}: {a} vs {b}"
-                );
-                assert!(
-                    (a - c).norm() <= 1e-9 * a.norm(),
-                    "{curve} ss at {f}: {a} vs {c}"
-                );
-            }
-        }
-    }
-
-    /// `C (sI − A)⁻¹ B + D` by Gaussian elimination (independent of the cascade algebra).
-    fn ss_response(ss: &WeightingStateSpace, s: C64) -> C64 {
-        let n = ss.states;
-        let mut m: Vec<C64> = (0..n * n)
-            .map(|k| {
-                let (i, j) = (k / n, k % n);
-                (if i == j { s } else { C64::new(0.0, 0.0) }) - ss.a[k]
-            })
-            .collect();
-        let mut x: Vec<C64> = ss.b.iter().map(|&v| C64::new(v, 0.0)).collect();
-        for k in 0..n {
-            let p = (k..n)
-                .max_by(|&a, &b| m[a * n + k].norm().total_cmp(&m[b * n + k].norm()))
-                .unwrap();
-            for j in 0..n {
-                m.swap(k * n + j, p * n + j);
-            }
-            x.swap(k, p);
-            for i in k + 1..n {
-                let f = m[i * n + k] / m[k * n + k];
-                for j in k..n {
-                    let t = m[k * n + j];
-                    m[i * n + j] -= f * t;
-                }
-                let t = x[k];
-                x[i] -= f * t;
-            }
-        }
-        for k in (0..n).rev() {
-            let mut v = x[k];
-            for j in k + 1..n {
-                v -= m[k * n + j] * x[j];
-            }
-            x[k] = v / m[k * n + k];
-        }
-        ss.c.iter().zip(&x).map(|(c, x)| c * x).sum::<C64>() + ss.d
     }
 
     #[test]

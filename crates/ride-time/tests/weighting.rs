@@ -575,3 +575,90 @@ fn zero_padded_fft_weighting_of_a_transient_equals_the_causal_filter() {
         .fold(0.0, f64::max);
     assert!(wrap > 1e-4 * peak, "the wrap-around should show: {wrap:e}");
 }
+
+/// The rows of ISO 8041-1:2017 Annex B for ride's curves, `(curve, band n, f, factor, phase°)`,
+/// from the transcription checked in beside ride-iso's tests (its header names the source). Rows of
+/// curves ride does not have (Wh, Wm) are left out.
+fn annex_b() -> Vec<(WeightingCurve, i32, f64, f64, f64)> {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../ride-iso/tests/data/iso8041_annex_b.csv"
+    );
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    assert_eq!(
+        lines.next(),
+        Some("curve,band_n,frequency_hz,factor,phase_deg")
+    );
+    let num = |s: &str| -> f64 { s.parse().unwrap() };
+    lines
+        .filter_map(|l| {
+            let r: Vec<&str> = l.split(',').collect();
+            let curve = r[0].parse().ok()?;
+            Some((curve, num(r[1]) as i32, num(r[2]), num(r[3]), num(r[4])))
+        })
+        .collect()
+}
+
+/// `|got − printed|` within the table's rounding (half a unit of the 4th significant figure) plus
+/// `extra` relative.
+fn within_print(got: f64, printed: f64, extra: f64) -> bool {
+    let half_unit = 0.5 * 10f64.powi(printed.abs().log10().floor() as i32 - 3);
+    (got - printed).abs() <= half_unit + extra * printed.abs()
+}
+
+#[test]
+fn filter_and_fft_weighting_match_the_iso_8041_annex_b_tables() {
+    // The time domain's two ways of weighting, held to the standard's tables (ISO 8041-1 Annex B)
+    // at every tabulated band of every ride curve, so that nothing of the continuous weighting
+    // (Wb's gain K = 1.024 among it) is lost on the way:
+    // - the exactly discretised FOH filter at 100 kHz: H_d(f) = Σ_m sinc²(f/fs + m)·W(f + m·fs),
+    //   so H_d(f)/sinc²(f/fs) is W(f) up to images below 1e-9 relative (asserted separately);
+    // - FFT weighting of a periodic cosine on an exact bin (N = 1024, bin 16, fs = 64·f): exact.
+    let rows = annex_b();
+    assert_eq!(rows.len(), 7 * 37 - 16, "Wf has 21 bands, the others 37");
+    let fs_filter = 100_000.0;
+    let (n_fft, bin) = (1024usize, 16usize);
+    for curve in WeightingCurve::ALL {
+        let w = Weighting::new(curve);
+        let filter = WeightingFilter::new(curve, fs_filter, Hold::Foh).unwrap();
+        let bands: Vec<_> = rows.iter().filter(|r| r.0 == curve).collect();
+        assert!(bands.len() >= 21, "{curve}");
+        for &&(_, n, f, factor, phase) in &bands {
+            let x = f / fs_filter;
+            let hold = filter.discrete_response(f) / (sinc(x) * sinc(x));
+            let images = (hold - w.response(f)).norm() / w.magnitude(f);
+            assert!(images <= 1e-9, "{curve} n = {n}: images {images:e}");
+
+            let fs = 64.0 * f;
+            let cosine: Vec<f64> = (0..n_fft)
+                .map(|k| (2.0 * PI * (bin * k) as f64 / n_fft as f64).cos())
+                .collect();
+            let out = weight_fft(&cosine, fs, &w, Extension::Periodic).unwrap();
+            let fft: C64 = out
+                .iter()
+                .enumerate()
+                .map(|(k, y)| {
+                    C64::from_polar(
+                        2.0 * y / n_fft as f64,
+                        -2.0 * PI * (bin * k) as f64 / n_fft as f64,
+                    )
+                })
+                .sum();
+
+            for (route, z) in [("FOH filter", hold), ("FFT weighting", fft)] {
+                let deg = z.arg().to_degrees();
+                let dp = (deg - phase + 180.0).rem_euclid(360.0) - 180.0;
+                assert!(
+                    within_print(z.norm(), factor, 1e-9),
+                    "{curve} {route} n = {n} ({f:.5} Hz): |W| = {} vs Annex B {factor}",
+                    z.norm()
+                );
+                assert!(
+                    dp.abs() <= 0.1 && within_print(phase + dp, phase, 1e-9),
+                    "{curve} {route} n = {n} ({f:.5} Hz): phase {deg}° vs Annex B {phase}°"
+                );
+            }
+        }
+    }
+}
