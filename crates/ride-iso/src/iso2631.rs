@@ -9,7 +9,7 @@
 //! ## The gain `K`
 //! ISO 8041-1:2017 Table 3 gives every curve a gain `K`, which its Formula (3) writes into the
 //! acceleration–velocity transition. It is 1 for every curve except **Wb, whose `K = 1.024`**
-//! (without it Wb would be 2.34 % low at every frequency; ISO 2631-1 has no Wb). ride carries `K` in
+//! (without it Wb would be 2.34 % low at every frequency; Wb comes from ISO 2631-4). ride carries `K` in
 //! [`WeightingParameters::gain_k`] and multiplies it into the transition section's numerator (into
 //! the low-pass numerator for a curve without a transition), so the sections, [`Weighting::response`],
 //! [`Weighting::polynomials`] and [`Weighting::state_space`] all include it, and so do the time
