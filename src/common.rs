@@ -60,22 +60,8 @@ impl ModelArgs {
     pub fn load(&self) -> CliResult<Model> {
         let mut model = match &self.model {
             Some(path) => {
-                let limit = file::MAX_FILE_BYTES as u64;
-                if let Ok(meta) = std::fs::metadata(path) {
-                    if meta.is_file() && meta.len() > limit {
-                        return Err(CliError::input(format!(
-                            "--model {}: the file has {} bytes; a model file may have at most {limit}",
-                            path.display(),
-                            meta.len()
-                        )));
-                    }
-                }
-                let text = std::fs::read_to_string(path).map_err(|e| {
-                    CliError::input(format!(
-                        "--model {}: cannot read the file: {e}",
-                        path.display()
-                    ))
-                })?;
+                let text =
+                    crate::output::read_input("--model", path, file::MAX_FILE_BYTES, "model file")?;
                 file::from_toml_str(&text)
                     .map_err(|e| CliError::input(format!("--model {}: {e}", path.display())))?
             }
@@ -150,6 +136,39 @@ pub fn show(v: f64) -> String {
     }
 }
 
+/// Text from a user or a file made safe for a terminal: control characters (other than newline
+/// and tab) are shown as `\u{..}` escapes instead of reaching the terminal.
+pub fn sanitize(text: &str) -> String {
+    if !text
+        .chars()
+        .any(|c| c.is_control() && c != '\n' && c != '\t')
+    {
+        return text.to_string();
+    }
+    text.chars()
+        .map(|c| {
+            if c.is_control() && c != '\n' && c != '\t' {
+                c.escape_unicode().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
+/// A path as messages show it (control characters escaped).
+pub fn show_path(path: &std::path::Path) -> String {
+    sanitize(&path.display().to_string())
+}
+
+/// Writes one line to standard error. A standard error that cannot be written (closed, full)
+/// loses the line but never stops or aborts ride.
+pub fn say(line: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{}", sanitize(line));
+    let _ = err.flush();
+}
+
 /// Parses a positive finite number given to `flag`.
 pub fn positive(flag: &str, value: f64, unit: &str) -> CliResult<f64> {
     if value.is_finite() && value > 0.0 {
@@ -198,6 +217,20 @@ pub fn json_opt(v: Option<f64>) -> serde_json::Value {
         .unwrap_or(serde_json::Value::Null)
 }
 
+/// `println!` that returns a [`CliError`] (exit 1, or a quiet stop on a closed pipe) instead of
+/// panicking when standard output cannot be written (`ride modes > /dev/full`).
+#[macro_export]
+macro_rules! outln {
+    () => { $crate::common::print_text("\n")? };
+    ($($t:tt)*) => { $crate::common::print_text(&format!("{}\n", format_args!($($t)*)))? };
+}
+
+/// `print!` that returns a [`CliError`] instead of panicking (see [`outln!`]).
+#[macro_export]
+macro_rules! out {
+    ($($t:tt)*) => { $crate::common::print_text(&format!($($t)*))? };
+}
+
 /// Prints JSON to stdout.
 pub fn print_json(v: &serde_json::Value) -> CliResult {
     print_text(&(serde_json::to_string_pretty(v).expect("JSON of plain values") + "\n"))
@@ -214,6 +247,13 @@ pub fn print_text(text: &str) -> CliResult {
 /// Highest frequency any flag may give, Hz: far above every mode of a ride model, and low enough
 /// that `(2πf)⁴` stays finite in every PSD.
 pub const MAX_FREQUENCY_HZ: f64 = 1e6;
+
+/// Lowest vehicle speed, km/h: 2.8 mm/s, far below any ride study; below it a road's temporal PSD
+/// moves so far up in frequency that the RMS in a band underflows to 0.
+pub const MIN_SPEED_KMH: f64 = 0.01;
+
+/// Lowest frequency of a log grid, Hz: `fmax/fmin` stays finite.
+pub const MIN_LOG_FREQUENCY_HZ: f64 = 1e-6;
 
 /// Highest vehicle speed, km/h.
 pub const MAX_SPEED_KMH: f64 = 1000.0;

@@ -74,7 +74,9 @@ fn install_panic_hook() {
         if text.contains("Broken pipe") {
             std::process::exit(0);
         }
-        eprintln!("error: internal error in ride (a bug; please report it with the command line):");
+        common::say(
+            "error: internal error in ride (a bug; please report it with the command line):",
+        );
         default(info);
     }));
 }
@@ -84,15 +86,22 @@ fn install_panic_hook() {
 /// a usage error, 0 for --help and --version).
 fn clap_error(e: clap::Error) -> ! {
     use clap::error::ErrorKind;
-    if matches!(
-        e.kind(),
-        ErrorKind::DisplayHelp
-            | ErrorKind::DisplayVersion
-            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
-    ) {
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
         e.exit();
     }
     let text = e.render().to_string();
+    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+        // Bare `ride` (or a command group without its subcommand): the first line still says
+        // what is allowed, then the help follows.
+        common::say(&format!(
+            "error: a command is required; allowed: {}",
+            commands_listed(&text).join(", ")
+        ));
+        for l in text.lines() {
+            common::say(l);
+        }
+        std::process::exit(2);
+    }
     let mut lines = text.lines();
     let mut first = lines
         .next()
@@ -112,23 +121,80 @@ fn clap_error(e: clap::Error) -> ! {
         }
     }
     for (i, l) in rest.iter().enumerate() {
-        if l.trim_start().starts_with("[possible values:") {
+        let t = l.trim_start();
+        if t.starts_with("[possible values:") || t.starts_with("[subcommands:") {
             first.push(' ');
             first.push_str(l.trim());
             shown[i] = true;
         }
     }
-    eprintln!("{first}");
+    common::say(&first);
     for (l, s) in rest.iter().zip(&shown) {
         if !s {
-            eprintln!("{l}");
+            common::say(l);
         }
     }
     std::process::exit(e.exit_code());
 }
 
+/// The command names of a help text's `Commands:` section (without `help`).
+fn commands_listed(help: &str) -> Vec<String> {
+    help.lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .map(str::to_string)
+        .collect()
+}
+
+/// Most worker threads ride starts, whatever `RAYON_NUM_THREADS` asks: more than a few per core
+/// only costs memory (`RAYON_NUM_THREADS=100000` would start 10⁴ threads).
+fn max_threads() -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    (4 * cores).max(8)
+}
+
+/// Sizes rayon's global pool: `RAYON_NUM_THREADS` if it is a number from 1 to [`max_threads`],
+/// clamped (with a warning) above it; the number of cores otherwise.
+fn configure_threads() {
+    let cap = max_threads();
+    let asked = std::env::var("RAYON_NUM_THREADS").ok();
+    let n = match asked.as_deref().map(str::trim) {
+        None | Some("") | Some("0") => None,
+        Some(t) => match t.parse::<usize>() {
+            Ok(n) if n <= cap => Some(n),
+            Ok(n) => {
+                common::say(&format!(
+                    "warning: RAYON_NUM_THREADS={n}: more than {cap} worker threads helps nothing on \
+                     this machine; using {cap}"
+                ));
+                Some(cap)
+            }
+            Err(_) => {
+                common::say(&format!(
+                    "warning: RAYON_NUM_THREADS={}: not a number; using one thread per core",
+                    common::sanitize(t)
+                ));
+                None
+            }
+        },
+    };
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = n {
+        builder = builder.num_threads(n);
+    } else if asked.is_some() {
+        // rayon would read the variable again: give it the core count explicitly.
+        builder = builder.num_threads(std::thread::available_parallelism().map_or(1, |n| n.get()));
+    }
+    // Failing (a pool built already) keeps rayon's default; nothing is lost but the cap.
+    let _ = builder.build_global();
+}
+
 fn main() -> ExitCode {
     install_panic_hook();
+    configure_threads();
     output::install_interrupt_handler();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -154,7 +220,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if e.code == 0 => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", e.message);
+            common::say(&format!("error: {}", e.message));
             ExitCode::from(e.code)
         }
     }

@@ -41,6 +41,24 @@ fn fixtures() -> Vec<(&'static str, String)> {
         ("empty.csv", String::new()),
         ("short.csv", "distance_m,height_mm\n0,0\n10,5\n".to_string()),
         ("notpartial.json", "{}\n".to_string()),
+        // Issue 11.
+        (
+            "three.toml",
+            QUARTER_CAR.replacen(
+                "between = [\"s\", \"u\"]",
+                "between = [\"s\", \"u\", \"road\"]",
+                1,
+            ),
+        ),
+        (
+            "roaddof.toml",
+            "name = \"r\"\n[[dof]]\nname = \"road\"\nmass_kg = 1.0\n".to_string(),
+        ),
+        (
+            "huge.csv",
+            "distance_m,height_m\n0,0\n1,1e300\n2,0\n".to_string(),
+        ),
+        ("far.csv", "distance_m,height_m\n0,0\n1e300,0\n".to_string()),
         (
             "dists.toml",
             "[k_s]\nkind = \"uniform\"\nlow = 1\n".to_string(),
@@ -58,6 +76,11 @@ fn scratch(case: usize) -> PathBuf {
     // A directory that is not a ride paper report.
     std::fs::create_dir_all(d.join("notes")).unwrap();
     std::fs::write(d.join("notes/todo.txt"), "keep me\n").unwrap();
+    // Issue 11: a user's project that happens to hold a report.md.
+    std::fs::create_dir_all(d.join("proj/src")).unwrap();
+    std::fs::write(d.join("proj/report.md"), "# my report\n").unwrap();
+    std::fs::write(d.join("proj/thesis.tex"), "\\documentclass{article}\n").unwrap();
+    std::fs::write(d.join("proj/src/main.c"), "int main(void) { return 0; }\n").unwrap();
     d
 }
 
@@ -165,11 +188,11 @@ fn cases() -> Vec<(Vec<&'static str>, Vec<&'static str>)> {
         ),
         v(
             &["frf", "--fmin", "0"],
-            &["--fmin 0", "> 0 for log spacing"],
+            &["--fmin 0", "from 1e-6 (log spacing)"],
         ),
         v(
             &["frf", "--fmin", "-1", "--spacing", "linear"],
-            &["--fmin -1", ">= 0"],
+            &["--fmin -1", "from 0 Hz"],
         ),
         v(
             &["frf", "--fmax", "1e300", "--out", "out.csv"],
@@ -244,7 +267,7 @@ fn cases() -> Vec<(Vec<&'static str>, Vec<&'static str>)> {
         v(&["spectral", "--speed-kmh", "nan"], &["--speed-kmh NaN"]),
         v(
             &["spectral", "--speed-kmh", "1e300"],
-            &["--speed-kmh 1e300", "at most 1000 km/h"],
+            &["--speed-kmh 1e300", "from 0.01 to 1000 km/h"],
         ),
         v(
             &["spectral", "--road-class", "Z"],
@@ -1065,11 +1088,16 @@ fn cases() -> Vec<(Vec<&'static str>, Vec<&'static str>)> {
         // paper (refused before any work)
         v(
             &["paper", "--out", "notes"],
-            &["--out notes", "does not look like", "report.md", "--force"],
+            &[
+                "--out notes",
+                "did not write",
+                "todo.txt",
+                "even with --force",
+            ],
         ),
         v(
             &["paper", "--out", "exist.csv"],
-            &["--out exist.csv", "not a directory", "--force"],
+            &["--out exist.csv", "not a directory", "remove it"],
         ),
         v(&["paper", "--out", "rep", "--ramp", "1"], &["--ramp 1"]),
         v(
@@ -1085,6 +1113,90 @@ fn cases() -> Vec<(Vec<&'static str>, Vec<&'static str>)> {
             &["quarter-car", "h, st and cf"],
         ),
         v(&["paper", "--ramp", "1"], &["--ramp 1"]),
+        // Issue 11: a directory holding a report.md beside other files is not ride's, even with --force.
+        v(
+            &["paper", "--out", "proj"],
+            &["--out proj", "did not write", "src/main.c", "thesis.tex"],
+        ),
+        v(
+            &["paper", "--out", "proj", "--force"],
+            &["--out proj", "did not write", "even with --force"],
+        ),
+        // Issue 11: the smaller items.
+        v(
+            &["modes", "--model", "three.toml"],
+            &["--model three.toml", "line", "invalid length 3", "two ends"],
+        ),
+        v(
+            &["modes", "--model", "roaddof.toml"],
+            &["--model roaddof.toml", "\"road\" is reserved"],
+        ),
+        v(&["frf", "--fmin", "1e-310"], &["--fmin 1e-310", "1e-6"]),
+        v(
+            &["frf", "--fmin", "4.9e-324", "--points", "3"],
+            &["--fmin 5e-324"],
+        ),
+        v(
+            &["frf", "--frequencies", "1,2", "--points", "5"],
+            &["--frequencies", "cannot be used with", "--points"],
+        ),
+        v(
+            &["frf", "--frequencies", "1,2", "--fmin", "0.5"],
+            &["--frequencies", "cannot be used with", "--fmin"],
+        ),
+        v(
+            &["frf", "--frequencies", "-1,2"],
+            &["--frequencies -1,2", "from 0"],
+        ),
+        v(
+            &["spectral", "--band", "-5,5"],
+            &["--band -5,5", "0 < F1 < F2"],
+        ),
+        v(
+            &["gradient", "--band", "-5,5"],
+            &["--band -5,5", "0 < F1 < F2"],
+        ),
+        v(
+            &["spectral", "--speed-kmh", "1e-200"],
+            &["--speed-kmh 1e-200", "from 0.01 to 1000 km/h"],
+        ),
+        v(
+            &["simulate", "--excitation", "bump", "--speed-kmh", "1e-200"],
+            &["--speed-kmh 1e-200", "from 0.01"],
+        ),
+        v(
+            &[
+                "simulate",
+                "--excitation",
+                "profile",
+                "--profile",
+                "huge.csv",
+                "--speed-kmh",
+                "30",
+            ],
+            &[
+                "--profile huge.csv",
+                "line 3, column 2",
+                "1e300",
+                "out of range",
+            ],
+        ),
+        v(
+            &[
+                "simulate",
+                "--excitation",
+                "profile",
+                "--profile",
+                "far.csv",
+                "--speed-kmh",
+                "30",
+            ],
+            &["--profile far.csv", "line 3, column 1", "out of range"],
+        ),
+        v(
+            &["sobol", "--params", "k_s", "--spread", "0.1"],
+            &["requires a subcommand", "spectral, simulate"],
+        ),
     ]
 }
 

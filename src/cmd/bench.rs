@@ -44,7 +44,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
     } else {
         &FRF_POINTS
     };
-    println!(
+    crate::outln!(
         "ride bench: model {} ({n} DOFs), one thread, best / median of {repeats}",
         model.name()
     );
@@ -53,7 +53,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
     let (b, m) = time(repeats.max(20), || {
         black_box(ModalForm::new(black_box(&model)).ok());
     });
-    println!(
+    crate::outln!(
         "{:<44} {:>10.2} {:>10.2} µs",
         "modal form: eigen + refinement (once)",
         b * 1e6,
@@ -78,7 +78,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             }
             black_box(&out);
         });
-        println!(
+        crate::outln!(
             "{:<44} {:>10.2} {:>10.2} ns/point",
             format!("FRF direct ({label}), one at a time, {points}"),
             b / points as f64 * 1e9,
@@ -88,7 +88,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             solver.solve_batch(&omegas, &mut out, &mut scratch);
             black_box(&out);
         });
-        println!(
+        crate::outln!(
             "{:<44} {:>10.2} {:>10.2} ns/point",
             format!("FRF direct ({label}), batched, {points}"),
             b / points as f64 * 1e9,
@@ -101,7 +101,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             }
             black_box(&out);
         });
-        println!(
+        crate::outln!(
             "{:<44} {:>10.2} {:>10.2} ns/point",
             format!("FRF modal, one at a time, {points}"),
             b / points as f64 * 1e9,
@@ -112,7 +112,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             modal.evaluate_batch(&omegas, &mut out, &mut ms);
             black_box(&out);
         });
-        println!(
+        crate::outln!(
             "{:<44} {:>10.2} {:>10.2} ns/point",
             format!("FRF modal, batched, {points}"),
             b / points as f64 * 1e9,
@@ -136,7 +136,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
         let (b, m) = time(repeats.max(50), || {
             black_box(plan.evaluate(black_box(&road), &options).ok());
         });
-        println!(
+        crate::outln!(
             "{:<44} {:>10.2} {:>10.2} µs/eval ({evals} points)",
             format!("spectral 0.5-80 Hz, class E, tol {label}"),
             b * 1e6,
@@ -150,7 +150,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
     let (b, m) = time(repeats.max(50), || {
         black_box(plan.evaluate(black_box(&road), &options).ok());
     });
-    println!(
+    crate::outln!(
         "{:<44} {:>10.2} {:>10.2} µs/eval",
         "spectral full band, pole-residue closed form",
         b * 1e6,
@@ -161,7 +161,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
         let (b, m) = time(repeats.max(200), || {
             black_box(ev.evaluate(black_box(&p), &road).ok());
         });
-        println!(
+        crate::outln!(
             "{:<44} {:>10.2} {:>10.2} µs/eval",
             "exact full band, chain polynomials + Hurwitz",
             b * 1e6,
@@ -170,7 +170,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
         let (b, m) = time(repeats.max(20), || {
             black_box(ev.gradient(black_box(&p), &road).ok());
         });
-        println!(
+        crate::outln!(
             "{:<44} {:>10.2} {:>10.2} µs/gradient ({} parameters)",
             "exact full-band gradient, reverse mode",
             b * 1e6,
@@ -180,7 +180,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
         let (b, m) = time(repeats.max(10), || {
             black_box(ev.gradient_forward(black_box(&p), &road).ok());
         });
-        println!(
+        crate::outln!(
             "{:<44} {:>10.2} {:>10.2} µs/gradient (the oracle)",
             "exact full-band gradient, forward mode",
             b * 1e6,
@@ -207,7 +207,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             let (b, m) = time(3, || {
                 black_box(pool.install(|| ev.evaluate_many(black_box(&sets), &road)));
             });
-            println!(
+            crate::outln!(
                 "{:<44} {:>10.0} {:>10.0} sets/s ({sets_n} sets, {threads} thread{})",
                 "exact evaluations, batch",
                 sets_n as f64 / b,
@@ -248,7 +248,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             repeats.min(5),
         )
         .map_err(|e| CliError::failure(e.to_string()))?;
-        println!(
+        crate::outln!(
             "{:<44} {:>10.2} {:>10.2} ns/step ({} steps: {:.1} ms best)",
             label,
             t.best_ns_per_step,
@@ -270,7 +270,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             repeats.min(3),
         )
         .map_err(|e| CliError::failure(e.to_string()))?;
-        println!(
+        crate::outln!(
             "{:<44} {:>10.2} {:>10.2} ns/simulation step ({:.1} ms best)",
             label,
             t.best_ns_per_step,
@@ -291,7 +291,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             .ok(),
         );
     });
-    println!(
+    crate::outln!(
         "{:<44} {:>10.2} {:>10.2} µs/eval",
         "spectral incl. planning, tol 1e-6",
         b * 1e6,

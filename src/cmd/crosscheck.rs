@@ -52,7 +52,7 @@ pub struct CrosscheckArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Band F1,F2 in Hz: spectral RMS from F1 to F2, road generated from F1/v to F2/v cycles/m
-    #[arg(long, default_value = "0.5,80")]
+    #[arg(long, default_value = "0.5,80", allow_hyphen_values = true)]
     pub band: String,
     /// Sampling rate, Hz
     #[arg(long, value_name = "HZ", default_value_t = 200.0)]
@@ -234,7 +234,7 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
         })
         .collect();
     for w in &warnings {
-        eprintln!("warning: {w}");
+        crate::common::say(&format!("warning: {w}"));
     }
     // Warm-up in output samples: the model's transient from rest, then the filter's own.
     let warmup = match args.settle {
@@ -529,13 +529,18 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
             print_json(&out)?;
         }
         Format::Table => {
-            println!("model {}; {matching}", model.name());
-            println!(
+            crate::outln!("model {}; {matching}", model.name());
+            crate::outln!(
                 "{:>4} {:>14} {:>14} {:>10} {:>14} {:>10}   weighting {curve_name}",
-                "dof", "spectral RMS", "time RMS", "rel diff", "predicted", "vs pred"
+                "dof",
+                "spectral RMS",
+                "time RMS",
+                "rel diff",
+                "predicted",
+                "vs pred"
             );
             for (i, name) in names.iter().enumerate() {
-                println!(
+                crate::outln!(
                     "{name:>4} {:>14.6} {:>14.6} {:>+10.2e} {:>14.6} {:>+10.2e}",
                     spectral.rms_m_s2[i],
                     time_rms[i],
@@ -545,15 +550,15 @@ pub fn run(args: &CrosscheckArgs) -> CliResult {
                 );
             }
             if let (Some(a), Some(b)) = (spectral.seat, time_seat) {
-                println!("SEAT spectral {a:.6}  time {b:.6}");
+                crate::outln!("SEAT spectral {a:.6}  time {b:.6}");
             }
             if let (Some(a), Some(b)) = (spectral.stht, time_stht) {
-                println!("STHT spectral {a:.6}  time {b:.6}");
+                crate::outln!("STHT spectral {a:.6}  time {b:.6}");
             }
             if let Some((Some(a), Some(b))) = seat_pct {
-                println!("SEAT% ({curve_name}-weighted) spectral {a:.3} %  time {b:.3} %");
+                crate::outln!("SEAT% ({curve_name}-weighted) spectral {a:.3} %  time {b:.3} %");
             }
-            println!("max |relative difference| = {worst:.3e}");
+            crate::outln!("max |relative difference| = {worst:.3e}");
         }
     }
     Ok(())

@@ -11,7 +11,7 @@ use ride_iso::{Weighting, WeightingCurve};
 
 use crate::common::{
     ensure_finite, number_list, show, CliError, CliResult, ForceArg, ModelArgs, Num,
-    MAX_FREQUENCY_HZ,
+    MAX_FREQUENCY_HZ, MIN_LOG_FREQUENCY_HZ,
 };
 use crate::output::{self, OutputPath, Sink};
 use crate::plot::{Axis, Plot, Series};
@@ -46,7 +46,12 @@ pub struct GridArgs {
     #[arg(long, value_enum, default_value_t = Spacing::Log)]
     pub spacing: Spacing,
     /// Explicit frequencies F1,F2,... in Hz (replaces --fmin/--fmax/--points)
-    #[arg(long, value_name = "F1,F2,...")]
+    #[arg(
+        long,
+        value_name = "F1,F2,...",
+        allow_hyphen_values = true,
+        conflicts_with_all = ["fmin", "fmax", "points", "spacing"]
+    )]
     pub frequencies: Option<String>,
 }
 
@@ -154,17 +159,17 @@ pub fn grid(args: &GridArgs) -> CliResult<Grid> {
         )));
     }
     let lower_ok = match args.spacing {
-        Spacing::Log => args.fmin > 0.0,
+        Spacing::Log => args.fmin >= MIN_LOG_FREQUENCY_HZ,
         Spacing::Linear => args.fmin >= 0.0,
     };
     if !args.fmin.is_finite() || !lower_ok || args.fmin >= max {
         return Err(CliError::input(format!(
-            "--fmin {}: must be finite, {} Hz and below {max} Hz",
+            "--fmin {}: must be a finite number from {} Hz and below {max} Hz",
             show(args.fmin),
             if args.spacing == Spacing::Log {
-                "> 0 for log spacing"
+                "1e-6 (log spacing)"
             } else {
-                ">= 0"
+                "0"
             }
         )));
     }

@@ -30,7 +30,7 @@ pub struct GradientArgs {
     #[arg(long, value_name = "V", default_value_t = 80.0)]
     pub speed_kmh: f64,
     /// Band F1,F2 in Hz, or full (exact closed form; needs waviness 2 and a chain model)
-    #[arg(long, default_value = "0.5,80")]
+    #[arg(long, default_value = "0.5,80", allow_hyphen_values = true)]
     pub band: String,
     /// ISO 2631-1 weighting of the accelerations
     #[arg(long, default_value = "none", value_name = "none|wb|wc|wd|we|wf|wj|wk")]

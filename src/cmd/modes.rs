@@ -55,17 +55,20 @@ pub fn run(args: &ModesArgs) -> CliResult {
             }))?;
         }
         Format::Table => {
-            println!("model {} ({} DOFs)", model.name(), model.len());
-            print!(
+            crate::outln!("model {} ({} DOFs)", model.name(), model.len());
+            crate::out!(
                 "{:>4} {:>12} {:>12} {:>9}  ",
-                "mode", "f_n [Hz]", "f_d [Hz]", "zeta"
+                "mode",
+                "f_n [Hz]",
+                "f_d [Hz]",
+                "zeta"
             );
             for n in &names {
-                print!("{n:>7}");
+                crate::out!("{n:>7}");
             }
-            println!("   (|shape|, largest = 1)");
+            crate::outln!("   (|shape|, largest = 1)");
             for (i, m) in modes.oscillatory.iter().enumerate() {
-                print!(
+                crate::out!(
                     "{:>4} {:>12.5} {:>12.5} {:>9.5}  ",
                     i + 1,
                     m.frequency_hz,
@@ -73,22 +76,22 @@ pub fn run(args: &ModesArgs) -> CliResult {
                     m.damping_ratio
                 );
                 for c in &m.shape {
-                    print!("{:>7.3}", c.norm());
+                    crate::out!("{:>7.3}", c.norm());
                 }
-                println!();
+                crate::outln!();
             }
             let real: Vec<String> = modes
                 .real_poles_per_s
                 .iter()
                 .map(|p| format!("{p:.4}"))
                 .collect();
-            println!("real (overdamped) poles [1/s]: {}", real.join(", "));
+            crate::outln!("real (overdamped) poles [1/s]: {}", real.join(", "));
             let und: Vec<String> = modes
                 .undamped_hz
                 .iter()
                 .map(|f| format!("{f:.5}"))
                 .collect();
-            println!("undamped natural frequencies [Hz]: {}", und.join(", "));
+            crate::outln!("undamped natural frequencies [Hz]: {}", und.join(", "));
         }
     }
     Ok(())

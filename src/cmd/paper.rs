@@ -48,7 +48,7 @@ pub struct PaperArgs {
     #[arg(long, default_value_t = 5.0)]
     pub obstacle_duration: f64,
     /// Band of the Grade E spectral RMS, Hz (F1,F2 or full)
-    #[arg(long, default_value = "0.5,80")]
+    #[arg(long, default_value = "0.5,80", allow_hyphen_values = true)]
     pub road_band: String,
     /// Base samples of the Sobol study of the 12 body parameters
     #[arg(long, default_value_t = 1024)]
@@ -137,8 +137,8 @@ impl Output {
 
     /// Writes everything into a temporary directory beside `dir`, then swaps it in for `dir`
     /// (`crate::output::write_dir`: an interrupt leaves the old report or the new one, whole).
-    fn commit(&self, dir: &Path) -> CliResult {
-        crate::output::write_dir("--out", dir, &self.files)
+    fn commit(&self, dir: &Path, force: bool) -> CliResult {
+        crate::output::write_report_dir("--out", dir, "paper", &self.files, force)
     }
 }
 
@@ -191,10 +191,10 @@ fn fit_json(x: &[f64], y: &[f64]) -> serde_json::Value {
 }
 
 pub fn run(args: &PaperArgs) -> CliResult {
-    crate::output::check_report_dir("--out", &args.out, "report.md", args.force.force)?;
+    crate::output::check_report_dir("--out", &args.out, args.force.force)?;
     let say = |m: &str| {
         if !args.quiet {
-            eprintln!("ride paper: {m}");
+            crate::common::say(&format!("ride paper: {m}"));
         }
     };
     let model = args.model.load()?;
@@ -1453,15 +1453,18 @@ pub fn run(args: &PaperArgs) -> CliResult {
     out.add("report.md", md.clone());
     let html = markdown_to_html(&md, &out);
     out.add("report.html", html);
-    out.commit(&args.out)?;
+    out.commit(&args.out, args.force.force)?;
     if !args.quiet {
-        eprintln!(
+        crate::common::say(&format!(
             "ride paper: wrote {} files to {}",
             out.files.len(),
-            args.out.display()
-        );
+            crate::common::show_path(&args.out)
+        ));
     }
-    println!("{}", args.out.join("report.md").display());
+    crate::common::print_text(&format!(
+        "{}\n",
+        crate::common::show_path(&args.out.join("report.md"))
+    ))?;
     Ok(())
 }
 

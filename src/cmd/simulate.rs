@@ -211,7 +211,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Band F1,F2 (Hz) of the random road, generated over the spatial band [F1/v, F2/v]
-    #[arg(long, default_value = "0.5,80")]
+    #[arg(long, default_value = "0.5,80", allow_hyphen_values = true)]
     pub band: String,
     /// Harmonic amplitudes of the random road
     #[arg(long, value_enum, default_value_t = AmplitudesArg::Deterministic)]
@@ -530,22 +530,12 @@ pub(crate) fn build_excitation(
             let path = args.profile.as_ref().ok_or_else(|| {
                 CliError::input("--profile FILE.csv: required with --excitation profile")
             })?;
-            let limit = ride_time::profile::MAX_PROFILE_BYTES;
-            if let Ok(meta) = std::fs::metadata(path) {
-                if meta.is_file() && meta.len() > limit as u64 {
-                    return Err(CliError::input(format!(
-                        "--profile {}: the file has {} bytes; a profile may have at most {limit}",
-                        path.display(),
-                        meta.len()
-                    )));
-                }
-            }
-            let text = std::fs::read_to_string(path).map_err(|e| {
-                CliError::input(format!(
-                    "--profile {}: cannot read the file: {e}",
-                    path.display()
-                ))
-            })?;
+            let text = crate::output::read_input(
+                "--profile",
+                path,
+                ride_time::profile::MAX_PROFILE_BYTES,
+                "profile",
+            )?;
             let profile = Profile::from_csv_str(&text, &path.display().to_string())
                 .map_err(|e| CliError::input(format!("--profile {e}")))?;
             if !profile.length_m().is_finite() {
@@ -764,7 +754,7 @@ pub fn run(args: &SimulateArgs) -> CliResult {
         format!("{w} (ride: --oversample K with K fs > 400 Hz, or --weighting-method fft)")
     }));
     for w in &warnings {
-        eprintln!("warning: {w}");
+        crate::common::say(&format!("warning: {w}"));
     }
     let names = model.dof_names();
     let dofs = model.len();
@@ -917,7 +907,7 @@ pub fn run(args: &SimulateArgs) -> CliResult {
             print_json(&out)?;
         }
         Format::Table => {
-            println!(
+            crate::outln!(
                 "model {}; excitation {}; {} samples at {fs} Hz ({}{}), metrics over t >= {settle} s ({} samples)",
                 model.name(),
                 description,
@@ -930,46 +920,58 @@ pub fn run(args: &SimulateArgs) -> CliResult {
                 },
                 summary.samples
             );
-            println!(
+            crate::outln!(
                 "{:>4} {:>14} {:>14} {:>14}",
-                "dof", "max [m/s2]", "min [m/s2]", "RMS [m/s2]"
+                "dof",
+                "max [m/s2]",
+                "min [m/s2]",
+                "RMS [m/s2]"
             );
             for (d, name) in names.iter().enumerate() {
-                println!(
+                crate::outln!(
                     "{name:>4} {:>14.6} {:>14.6} {:>14.6}",
-                    summary.max_m_s2[d], summary.min_m_s2[d], summary.rms_m_s2[d]
+                    summary.max_m_s2[d],
+                    summary.min_m_s2[d],
+                    summary.rms_m_s2[d]
                 );
             }
             if let Some(s) = summary.seat {
-                println!("SEAT (RMS st / RMS cf) = {s:.6}");
+                crate::outln!("SEAT (RMS st / RMS cf) = {s:.6}");
             }
             if let Some(s) = summary.stht {
-                println!("STHT (RMS h / RMS st)  = {s:.6}");
+                crate::outln!("STHT (RMS h / RMS st)  = {s:.6}");
             }
             if let (Some(curve), Some(w)) = (choice.curve, &weighted) {
-                println!(
+                crate::outln!(
                     "ISO 2631-1 {curve}-weighted ({}), MTVV over a linear {MTVV_INTEGRATION_TIME_S} s window:",
                     choice.method.name()
                 );
-                println!(
+                crate::outln!(
                     "{:>4} {:>14} {:>14} {:>14} {:>8}",
-                    "dof", "a_w RMS [m/s2]", "VDV [m/s1.75]", "MTVV [m/s2]", "crest"
+                    "dof",
+                    "a_w RMS [m/s2]",
+                    "VDV [m/s1.75]",
+                    "MTVV [m/s2]",
+                    "crest"
                 );
                 for (d, name) in names.iter().enumerate() {
                     let mtvv = w
                         .mtvv_m_s2
                         .as_ref()
                         .map_or("-".to_string(), |m| format!("{:.6}", m[d]));
-                    println!(
+                    crate::outln!(
                         "{name:>4} {:>14.6} {:>14.6} {:>14} {:>8.3}",
-                        w.rms_m_s2[d], w.vdv_m_s175[d], mtvv, w.crest_factor[d]
+                        w.rms_m_s2[d],
+                        w.vdv_m_s175[d],
+                        mtvv,
+                        w.crest_factor[d]
                     );
                 }
                 if let Some(p) = w.seat_percent {
-                    println!("SEAT% (Griffin, {curve}-weighted) = {p:.2} %");
+                    crate::outln!("SEAT% (Griffin, {curve}-weighted) = {p:.2} %");
                 }
                 if let Some(c) = &comfort {
-                    println!(
+                    crate::outln!(
                         "comfort (ISO 2631-1 Annex C, {curve}-weighted RMS at {} = {:.4} m/s2): {}",
                         c["dof"].as_str().unwrap_or("?"),
                         c["value_m_s2"].as_f64().unwrap_or(0.0),

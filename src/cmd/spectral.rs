@@ -13,7 +13,7 @@ use serde_json::{json, Map, Value};
 
 use crate::common::{
     ensure_finite, json_opt, number_list, positive, print_json, require_damped, show, CliError,
-    CliResult, ForceArg, Format, ModelArgs, Num, MAX_FREQUENCY_HZ, MAX_SPEED_KMH,
+    CliResult, ForceArg, Format, ModelArgs, Num, MAX_FREQUENCY_HZ, MAX_SPEED_KMH, MIN_SPEED_KMH,
 };
 use crate::output::OutputPath;
 
@@ -88,12 +88,12 @@ impl RoadArgs {
     }
 }
 
-/// `--speed-kmh` to m/s: finite, > 0 and at most [`MAX_SPEED_KMH`].
+/// `--speed-kmh` to m/s: finite, from [`MIN_SPEED_KMH`] to [`MAX_SPEED_KMH`].
 pub fn speed_m_s(speed_kmh: f64) -> CliResult<f64> {
     let v = positive("--speed-kmh", speed_kmh, "km/h")?;
-    if v > MAX_SPEED_KMH {
+    if !(MIN_SPEED_KMH..=MAX_SPEED_KMH).contains(&v) {
         return Err(CliError::input(format!(
-            "--speed-kmh {}: must be at most {MAX_SPEED_KMH} km/h",
+            "--speed-kmh {}: must be from {MIN_SPEED_KMH} to {MAX_SPEED_KMH} km/h",
             show(speed_kmh)
         )));
     }
@@ -142,7 +142,7 @@ pub struct SpectralArgs {
     #[arg(long, value_name = "V", default_value_t = 80.0)]
     pub speed_kmh: f64,
     /// Frequency band F1,F2 in Hz, or full for (0, inf)
-    #[arg(long, default_value = "0.5,80")]
+    #[arg(long, default_value = "0.5,80", allow_hyphen_values = true)]
     pub band: String,
     /// ISO 2631-1 weighting of the accelerations: none, wb, wc, wd, we, wf, wj, wk
     #[arg(long, default_value = "none", value_name = "none|wb|wc|wd|we|wf|wj|wk")]
@@ -381,7 +381,7 @@ pub fn run(args: &SpectralArgs) -> CliResult {
         }
         Format::Table => {
             let r = road.road();
-            println!(
+            crate::outln!(
                 "model {}; road Gd(n0) = {:e} m^3{} , w = {}, speed {} km/h; band {}",
                 model.name(),
                 r.gd0_m3(),
@@ -395,7 +395,7 @@ pub fn run(args: &SpectralArgs) -> CliResult {
                     Band::Full => "full (0, inf)".to_string(),
                 }
             );
-            println!(
+            crate::outln!(
                 "{:>4} {:>16} {:>12}   weighting {}",
                 "dof",
                 "RMS acc [m/s2]",
@@ -403,29 +403,30 @@ pub fn run(args: &SpectralArgs) -> CliResult {
                 weighting.map_or("none", |w| w.name())
             );
             for (d, n) in names.iter().enumerate() {
-                println!(
+                crate::outln!(
                     "{n:>4} {:>16.6} {:>12.1e}",
-                    result.rms_m_s2[d], result.rms_rel_error[d]
+                    result.rms_m_s2[d],
+                    result.rms_rel_error[d]
                 );
             }
             if let Some(s) = result.seat {
-                println!("SEAT (RMS st / RMS cf) = {s:.6}");
+                crate::outln!("SEAT (RMS st / RMS cf) = {s:.6}");
             }
             if let Some(s) = result.stht {
-                println!("STHT (RMS h / RMS st)  = {s:.6}");
+                crate::outln!("STHT (RMS h / RMS st)  = {s:.6}");
             }
             if let Some(p) = seat_percent {
-                println!("SEAT% (Griffin, {iso_curve}-weighted) = {p:.2} %");
+                crate::outln!("SEAT% (Griffin, {iso_curve}-weighted) = {p:.2} %");
             }
             if let Some(c) = &comfort {
-                println!(
+                crate::outln!(
                     "comfort (ISO 2631-1 Annex C, {iso_curve}-weighted RMS at {} = {:.4} m/s2): {}",
                     c["dof"].as_str().unwrap_or("?"),
                     c["value_m_s2"].as_f64().unwrap_or(f64::NAN),
                     c["label"].as_str().unwrap_or("?")
                 );
             }
-            println!(
+            crate::outln!(
                 "{integration}, {} frequency evaluations",
                 result.evaluations
             );

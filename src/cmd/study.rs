@@ -395,7 +395,7 @@ pub fn run_sweep(args: &SweepArgs) -> CliResult {
     };
     for n in &notes {
         if !args.quiet {
-            eprintln!("note: {n}");
+            crate::common::say(&format!("note: {n}"));
         }
     }
     emit(&out, &text)
@@ -459,12 +459,12 @@ impl ParamSpace {
                 })
                 .collect::<CliResult<Vec<_>>>()?,
             (None, Some(path)) => {
-                let text = std::fs::read_to_string(path).map_err(|e| {
-                    CliError::input(format!(
-                        "--distributions {}: cannot read: {e}",
-                        path.display()
-                    ))
-                })?;
+                let text = crate::output::read_input(
+                    "--distributions",
+                    path,
+                    MAX_DISTRIBUTIONS_BYTES,
+                    "distributions file",
+                )?;
                 let file: DistFile = toml::from_str(&text).map_err(|e| {
                     CliError::input(format!("--distributions {}: {e}", path.display()))
                 })?;
@@ -679,13 +679,18 @@ pub struct MergeArgs {
     pub force: ForceArg,
 }
 
+/// Largest `--distributions` file, bytes.
+const MAX_DISTRIBUTIONS_BYTES: usize = 1 << 20;
+
+/// Largest partial file `ride merge` reads, bytes (65536 rows of 34 points × 40 metrics fit).
+const MAX_PARTIAL_BYTES: usize = 1 << 31;
+
 pub fn run_merge(args: &MergeArgs) -> CliResult {
     let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
     let mut parts = Vec::new();
     let mut bootstrap = None;
     for path in &args.files {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| CliError::input(format!("{}: cannot read: {e}", path.display())))?;
+        let text = crate::output::read_input("merge", path, MAX_PARTIAL_BYTES, "partial file")?;
         let f: PartialFile = serde_json::from_str(&text).map_err(|e| {
             CliError::input(format!(
                 "{}: not a ride sobol partial file: {e}",

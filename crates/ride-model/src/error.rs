@@ -35,6 +35,11 @@ pub enum ModelError {
         /// Unit of the parameter.
         unit: &'static str,
     },
+    /// A DOF or parameter takes a name ride reserves (`road`, the road input).
+    ReservedName {
+        /// The name.
+        name: String,
+    },
     /// Two DOFs or two parameters share a name.
     DuplicateName {
         /// The repeated name.
@@ -132,6 +137,10 @@ impl fmt::Display for ModelError {
                 short(*value),
                 short(*min),
                 short(*max)
+            ),
+            ModelError::ReservedName { name } => write!(
+                f,
+                "name {name:?} is reserved for the road input; give the DOF or parameter another name"
             ),
             ModelError::DuplicateName { name } => write!(
                 f,

@@ -281,10 +281,23 @@ struct FileDof {
     mass_name: Option<String>,
 }
 
+/// `between`: exactly two ends (a fixed-size array would silently drop a third).
+fn two_ends<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[String; 2], D::Error> {
+    let v: Vec<String> = Vec::deserialize(d)?;
+    match <[String; 2]>::try_from(v) {
+        Ok(ends) => Ok(ends),
+        Err(v) => Err(serde::de::Error::invalid_length(
+            v.len(),
+            &"two ends: [DOF, DOF] or [DOF, \"road\"]",
+        )),
+    }
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FileSpring {
     name: String,
+    #[serde(deserialize_with = "two_ends")]
     between: [String; 2],
     stiffness_n_m: f64,
 }
@@ -293,6 +306,7 @@ struct FileSpring {
 #[serde(deny_unknown_fields)]
 struct FileDamper {
     name: String,
+    #[serde(deserialize_with = "two_ends")]
     between: [String; 2],
     damping_n_s_m: f64,
 }

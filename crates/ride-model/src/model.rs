@@ -330,7 +330,12 @@ impl ModelBuilder {
             check_name("DOF", name)?;
             check_name("parameter", mass_name)?;
             for n in [name.as_str(), mass_name.as_str()] {
-                if names.contains(&n) || n == ROAD {
+                if n == ROAD {
+                    return Err(ModelError::ReservedName {
+                        name: n.to_string(),
+                    });
+                }
+                if names.contains(&n) {
                     return Err(ModelError::DuplicateName {
                         name: n.to_string(),
                     });
@@ -367,7 +372,10 @@ impl ModelBuilder {
                     element: name.clone(),
                 });
             }
-            if names.contains(&name.as_str()) || name == ROAD {
+            if name == ROAD {
+                return Err(ModelError::ReservedName { name: name.clone() });
+            }
+            if names.contains(&name.as_str()) {
                 return Err(ModelError::DuplicateName { name: name.clone() });
             }
             names.push(name);

@@ -14,6 +14,13 @@ use std::fmt;
 /// Largest profile text accepted, bytes (about 10⁷ points).
 pub const MAX_PROFILE_BYTES: usize = 256 << 20;
 
+/// Largest height magnitude accepted, m: a datum offset of any real road (altitude included) fits;
+/// `1e300` would overflow the simulation.
+pub const MAX_PROFILE_HEIGHT_M: f64 = 1e4;
+
+/// Largest distance magnitude accepted, m (a million kilometres).
+pub const MAX_PROFILE_DISTANCE_M: f64 = 1e9;
+
 /// What is wrong with a profile file.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ProfileErrorKind {
@@ -43,6 +50,13 @@ pub enum ProfileErrorKind {
     NotANumber {
         /// The field's text.
         text: String,
+    },
+    /// A number beyond [`MAX_PROFILE_DISTANCE_M`] or [`MAX_PROFILE_HEIGHT_M`].
+    OutOfRange {
+        /// The value, m.
+        value_m: f64,
+        /// The largest magnitude allowed, m.
+        max_m: f64,
     },
     /// A distance not greater than the previous one.
     NotIncreasing {
@@ -111,6 +125,10 @@ impl fmt::Display for ProfileError {
             ProfileErrorKind::NotANumber { text } => {
                 write!(f, ": {text:?} is not a finite number")
             }
+            ProfileErrorKind::OutOfRange { value_m, max_m } => write!(
+                f,
+                ": {value_m:e} m is out of range; values must be within ±{max_m:e} m"
+            ),
             ProfileErrorKind::NotIncreasing {
                 distance_m,
                 previous_m,
@@ -166,6 +184,20 @@ impl Profile {
                     ProfileErrorKind::NotANumber {
                         text: v.to_string(),
                     },
+                ));
+            }
+        }
+        for (i, &v) in distance_m.iter().chain(&height_m).enumerate() {
+            let max_m = if i < distance_m.len() {
+                MAX_PROFILE_DISTANCE_M
+            } else {
+                MAX_PROFILE_HEIGHT_M
+            };
+            if v.abs() > max_m {
+                return Err(err(
+                    0,
+                    if i < distance_m.len() { 1 } else { 2 },
+                    ProfileErrorKind::OutOfRange { value_m: v, max_m },
                 ));
             }
         }
@@ -263,6 +295,17 @@ impl Profile {
                             },
                         )
                     })?;
+                let max_m = [MAX_PROFILE_DISTANCE_M, MAX_PROFILE_HEIGHT_M][c];
+                if values[c].abs() > max_m {
+                    return Err(err(
+                        line,
+                        c + 1,
+                        ProfileErrorKind::OutOfRange {
+                            value_m: values[c],
+                            max_m,
+                        },
+                    ));
+                }
             }
             if let Some(&previous) = distance.last() {
                 if values[0] <= previous {

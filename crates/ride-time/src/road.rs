@@ -71,6 +71,13 @@ pub enum RoadError {
         /// `fs/2`, Hz.
         nyquist_hz: f64,
     },
+    /// The memory for the record could not be had.
+    OutOfMemory {
+        /// The samples asked for.
+        samples: usize,
+        /// The bytes of the buffer that could not be allocated.
+        bytes: usize,
+    },
     /// The record is too short to resolve the lower band edge (`T·f1 < 1`).
     RecordTooShort {
         /// Record length, s.
@@ -91,6 +98,11 @@ impl fmt::Display for RoadError {
             } => write!(
                 f,
                 "band {f1_hz},{f2_hz} Hz: must satisfy 0 < f1 < f2 < fs/2 = {nyquist_hz} Hz"
+            ),
+            RoadError::OutOfMemory { samples, bytes } => write!(
+                f,
+                "a road record of {samples} samples needs a buffer of {bytes} bytes that the \
+                 system refused; shorten the record or lower the sampling rate"
             ),
             RoadError::RecordTooShort { duration_s, f1_hz } => write!(
                 f,
@@ -130,6 +142,18 @@ pub struct RandomRoad {
     samples: Vec<f64>,
     harmonics: Vec<Harmonic>,
     band_mean_square_m2: f64,
+}
+
+/// A vector of `len` copies of `value`, or [`RoadError::OutOfMemory`] instead of an abort.
+fn try_filled<T: Clone>(len: usize, value: T, samples: usize) -> Result<Vec<T>, RoadError> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len)
+        .map_err(|_| RoadError::OutOfMemory {
+            samples,
+            bytes: len.saturating_mul(std::mem::size_of::<T>()),
+        })?;
+    v.resize(len, value);
+    Ok(v)
 }
 
 /// `u ∈ [0, 1)` with 53 random bits.
@@ -175,12 +199,20 @@ impl RandomRoad {
         let g = spec.psd.gd0_m3() * ride_iso::N0_CYCLES_PER_M.powf(w);
         let count = (n / 2).saturating_sub(1);
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(spec.seed);
-        let phases: Vec<f64> = (0..count)
-            .map(|_| 2.0 * std::f64::consts::PI * uniform(&mut rng))
-            .collect();
+        // Every buffer sized by the input is allocated fallibly (no abort on a huge record); the
+        // harmonics inside the band are at most those whose bins reach [n1, n2].
+        let in_band = ((n2 / dn + 1.5).min(count as f64) - (n1 / dn - 1.5).max(0.0)).max(0.0);
         let mut harmonics = Vec::new();
-        let mut spectrum = vec![Complex64::new(0.0, 0.0); n];
-        for (i, &phase) in phases.iter().enumerate() {
+        harmonics
+            .try_reserve_exact(in_band as usize + 1)
+            .map_err(|_| RoadError::OutOfMemory {
+                samples: n,
+                bytes: (in_band as usize + 1) * std::mem::size_of::<Harmonic>(),
+            })?;
+        let mut spectrum = try_filled(n, Complex64::new(0.0, 0.0), n)?;
+        // All phases are drawn in ascending k (also outside the band), then the Rayleigh draws.
+        for i in 0..count {
+            let phase = 2.0 * std::f64::consts::PI * uniform(&mut rng);
             let k = i + 1;
             let centre = k as f64 * dn;
             let (a, b) = ((centre - 0.5 * dn).max(n1), (centre + 0.5 * dn).min(n2));
@@ -205,9 +237,19 @@ impl RandomRoad {
             spectrum[k] = Complex64::from_polar(h.amplitude_m, h.phase_rad);
         }
         if n > 0 {
-            FftPlanner::new().plan_fft_inverse(n).process(&mut spectrum);
+            let fft = FftPlanner::new().plan_fft_inverse(n);
+            let mut scratch =
+                try_filled(fft.get_inplace_scratch_len(), Complex64::new(0.0, 0.0), n)?;
+            fft.process_with_scratch(&mut spectrum, &mut scratch);
         }
-        let samples = spectrum.iter().map(|c| c.re).collect();
+        let mut samples = try_filled(0, 0.0, n)?;
+        samples
+            .try_reserve_exact(n)
+            .map_err(|_| RoadError::OutOfMemory {
+                samples: n,
+                bytes: n * 8,
+            })?;
+        samples.extend(spectrum.iter().map(|c| c.re));
         Ok(RandomRoad {
             spec: *spec,
             fs_hz,
