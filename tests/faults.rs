@@ -263,7 +263,7 @@ fn a_signal_at_any_moment_of_paper_leaves_the_old_report_or_the_new_one() {
     let new_manifest = std::fs::read_to_string(dir.join("new/ride-manifest.json")).unwrap();
     assert_ne!(old_manifest, new_manifest);
     // The full run takes about half a second: signals from its start to past its end.
-    let (mut interrupted, mut finished) = (0, 0);
+    let mut interrupted = 0;
     for i in 0..16u64 {
         let delay = Duration::from_millis((i * 53 + (i * i * 7) % 41) % 800);
         let signal = ["TERM", "INT", "HUP"][i as usize % 3];
@@ -288,8 +288,6 @@ fn a_signal_at_any_moment_of_paper_leaves_the_old_report_or_the_new_one() {
         );
         if code == Some(130) {
             interrupted += 1;
-        } else {
-            finished += 1;
         }
         assert!(
             temporaries(&dir).is_empty(),

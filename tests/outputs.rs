@@ -36,12 +36,16 @@ fn interrupt_leaves_nothing(name: &str, args: &[&str], output: &str) {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let tmp = format!(".{output}.tmp-{}", child.id());
+    let prefix = format!(".{output}.tmp-{}-", child.id());
+    let find = |dir: &std::path::Path| names(dir).into_iter().find(|n| n.starts_with(&prefix));
     let start = Instant::now();
-    while !dir.join(&tmp).exists() {
+    let tmp = loop {
+        if let Some(t) = find(&dir) {
+            break t;
+        }
         assert!(
             start.elapsed() < Duration::from_secs(60),
-            "{name}: no temporary file {tmp} after 60 s: {:?}",
+            "{name}: no temporary file {prefix}* after 60 s: {:?}",
             names(&dir)
         );
         assert!(
@@ -49,7 +53,7 @@ fn interrupt_leaves_nothing(name: &str, args: &[&str], output: &str) {
             "{name}: finished before the interrupt"
         );
         std::thread::sleep(Duration::from_millis(20));
-    }
+    };
     // Let it write for a moment, so that the file is really partial.
     std::thread::sleep(Duration::from_millis(200));
     let size = std::fs::metadata(dir.join(&tmp))
@@ -310,7 +314,7 @@ fn an_existing_file_is_replaced_only_with_force() {
 }
 
 #[test]
-fn paper_replaces_its_own_report_and_a_foreign_directory_only_with_force() {
+fn paper_replaces_its_own_report_and_never_a_foreign_file() {
     let dir = scratch("paper");
     let run = |extra: &[&str]| {
         let mut a = vec!["paper", "--quiet", "--out", "rep"];
@@ -318,8 +322,7 @@ fn paper_replaces_its_own_report_and_a_foreign_directory_only_with_force() {
         ride().args(&a).current_dir(&dir).output().unwrap()
     };
     assert!(run(&[]).status.success());
-    std::fs::write(dir.join("rep/stale.txt"), "from an older run\n").unwrap();
-    // Its own report (it has report.md) is replaced as a whole, without --force.
+    // Its own report (everything listed in its manifest) is replaced as a whole, without --force.
     let again = run(&[]);
     assert!(
         again.status.success(),
@@ -327,17 +330,19 @@ fn paper_replaces_its_own_report_and_a_foreign_directory_only_with_force() {
         String::from_utf8_lossy(&again.stderr)
     );
     assert!(dir.join("rep/report.md").is_file());
-    assert!(!dir.join("rep/stale.txt").exists(), "replaced as a whole");
-    // A directory of other things is refused, then replaced with --force.
+    // A file ride did not write is never deleted (issue 11), not even with --force.
+    std::fs::write(dir.join("rep/thesis.tex"), "keep me\n").unwrap();
+    for extra in [&[][..], &["--force"][..]] {
+        let refused = run(extra);
+        assert_eq!(refused.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&refused.stderr).contains("thesis.tex"));
+        assert!(dir.join("rep/thesis.tex").is_file());
+    }
+    std::fs::remove_file(dir.join("rep/thesis.tex")).unwrap();
+    // An empty directory is taken.
     std::fs::remove_dir_all(dir.join("rep")).unwrap();
     std::fs::create_dir_all(dir.join("rep")).unwrap();
-    std::fs::write(dir.join("rep/thesis.tex"), "keep me\n").unwrap();
-    let refused = run(&[]);
-    assert_eq!(refused.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&refused.stderr).contains("--force"));
-    assert!(dir.join("rep/thesis.tex").is_file());
-    assert!(run(&["--force"]).status.success());
-    assert!(!dir.join("rep/thesis.tex").exists());
+    assert!(run(&[]).status.success());
     assert!(dir.join("rep/report.md").is_file());
     // Nothing but the report is left beside it.
     assert_eq!(names(&dir), ["rep"]);
