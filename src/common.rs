@@ -3,7 +3,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use ride_model::{file, presets, Model};
+use ride_model::Model;
 
 /// A user-facing failure: the message (first line names the flag or field, the value and what is
 /// allowed) and the exit status.
@@ -41,6 +41,37 @@ impl CliError {
 
 pub type CliResult<T = ()> = Result<T, CliError>;
 
+/// The flag that sets a config key of ride-analysis (`speed_kmh` → `--speed-kmh`).
+pub fn flag(key: &'static str) -> String {
+    match key {
+        "road_level" => "--road-class, --gd0 or --phi0".into(),
+        "gd0_m3" => "--gd0".into(),
+        "phi0_m3" => "--phi0".into(),
+        "fs_hz" => "--fs".into(),
+        "ramp_m" => "--ramp".into(),
+        "length_m" => "--length".into(),
+        "height_m" => "--height".into(),
+        "depth_m" => "--depth".into(),
+        "amplitude_m" => "--amplitude".into(),
+        "wavelength_m" => "--wavelength".into(),
+        "delay_s" => "--delay".into(),
+        "duration_s" => "--duration".into(),
+        "settle_s" => "--settle".into(),
+        k => format!("--{}", k.replace('_', "-")),
+    }
+}
+
+impl From<ride_analysis::AnalysisError> for CliError {
+    fn from(e: ride_analysis::AnalysisError) -> Self {
+        let message = e.message(&flag);
+        if e.is_input() {
+            CliError::input(message)
+        } else {
+            CliError::failure(message)
+        }
+    }
+}
+
 /// The model flags every command takes.
 #[derive(Args, Debug, Clone)]
 pub struct ModelArgs {
@@ -56,39 +87,52 @@ pub struct ModelArgs {
 }
 
 impl ModelArgs {
+    /// The model as ride-analysis takes it: `--model` (a file) or `--preset`, and every `--set`.
+    pub fn spec(&self) -> CliResult<ride_analysis::ModelSpec> {
+        let source = match &self.model {
+            Some(path) => ride_analysis::ModelSource::File(path.clone()),
+            None => ride_analysis::ModelSource::Preset(self.preset.clone()),
+        };
+        let set = self
+            .set
+            .iter()
+            .map(|assignment| {
+                let (name, value) = assignment.split_once('=').ok_or_else(|| {
+                    CliError::input(format!(
+                        "--set {assignment}: expected NAME=VALUE, e.g. --set m_h=6.0"
+                    ))
+                })?;
+                let value: f64 = value.trim().parse().map_err(|_| {
+                    CliError::input(format!(
+                        "--set {assignment}: value {value:?} is not a number"
+                    ))
+                })?;
+                Ok((name.trim().to_string(), value))
+            })
+            .collect::<CliResult<Vec<_>>>()?;
+        Ok(ride_analysis::ModelSpec { source, set })
+    }
+
     /// Loads the model and applies every `--set`.
     pub fn load(&self) -> CliResult<Model> {
-        let mut model = match &self.model {
-            Some(path) => {
-                let text =
-                    crate::output::read_input("--model", path, file::MAX_FILE_BYTES, "model file")?;
-                file::from_toml_str(&text)
-                    .map_err(|e| CliError::input(format!("--model {}: {e}", path.display())))?
+        let spec = self.spec()?;
+        spec.load().map_err(|e| match e {
+            // Name the assignment as the user typed it.
+            ride_analysis::AnalysisError::Model {
+                field: "set",
+                value,
+                source,
+            } => {
+                let typed = spec
+                    .set
+                    .iter()
+                    .zip(&self.set)
+                    .find(|((n, v), _)| format!("{n}={}", ride_analysis::show(*v)) == value)
+                    .map_or(value, |(_, t)| t.clone());
+                CliError::input(format!("--set {typed}: {source}"))
             }
-            None => presets::by_name(&self.preset).ok_or_else(|| {
-                CliError::input(format!(
-                    "--preset {}: unknown preset; allowed: {}",
-                    self.preset,
-                    presets::NAMES.join(", ")
-                ))
-            })?,
-        };
-        for assignment in &self.set {
-            let (name, value) = assignment.split_once('=').ok_or_else(|| {
-                CliError::input(format!(
-                    "--set {assignment}: expected NAME=VALUE, e.g. --set m_h=6.0"
-                ))
-            })?;
-            let value: f64 = value.trim().parse().map_err(|_| {
-                CliError::input(format!(
-                    "--set {assignment}: value {value:?} is not a number"
-                ))
-            })?;
-            model
-                .set(name.trim(), value)
-                .map_err(|e| CliError::input(format!("--set {assignment}: {e}")))?;
-        }
-        Ok(model)
+            e => e.into(),
+        })
     }
 }
 
@@ -248,15 +292,8 @@ pub fn print_text(text: &str) -> CliResult {
 /// that `(2πf)⁴` stays finite in every PSD.
 pub const MAX_FREQUENCY_HZ: f64 = 1e6;
 
-/// Lowest vehicle speed, km/h: 2.8 mm/s, far below any ride study; below it a road's temporal PSD
-/// moves so far up in frequency that the RMS in a band underflows to 0.
-pub const MIN_SPEED_KMH: f64 = 0.01;
-
 /// Lowest frequency of a log grid, Hz: `fmax/fmin` stays finite.
 pub const MIN_LOG_FREQUENCY_HZ: f64 = 1e-6;
-
-/// Highest vehicle speed, km/h.
-pub const MAX_SPEED_KMH: f64 = 1000.0;
 
 /// Lowest and highest sampling rate, Hz.
 pub const FS_RANGE_HZ: (f64, f64) = (1.0, 1e6);

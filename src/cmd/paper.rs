@@ -23,9 +23,10 @@ use serde_json::json;
 
 use crate::cmd::simulate::SimulateArgs;
 use crate::cmd::simulate_request::SimulateRequest;
-use crate::cmd::spectral::{SpectralArgs, SpectralRequest};
+use crate::cmd::spectral::SpectralArgs;
 use crate::common::{CliError, CliResult, ForceArg, ModelArgs};
 use crate::plot::{Axis, BarChart, Plot, Series};
+use ride_analysis::spectral::{SpectralConfig, SpectralRequest};
 
 #[derive(Args, Debug)]
 pub struct PaperArgs {
@@ -118,7 +119,7 @@ impl Excitation {
     fn eval(&self, model: &Model) -> Result<BTreeMap<String, f64>, String> {
         let v = match &self.analysis {
             Analysis::Time(r) => r.metrics(model)?,
-            Analysis::Spectral(r) => r.metrics(model)?,
+            Analysis::Spectral(r) => r.metrics(model).map_err(|e| e.to_string())?,
         };
         Ok(self.names(model).into_iter().zip(v).collect())
     }
@@ -314,7 +315,7 @@ pub fn run(args: &PaperArgs) -> CliResult {
             title: "Grade E road",
             metric: "rms_h",
             command: format!("ride spectral {}", road.join(" ")),
-            analysis: Analysis::Spectral(SpectralRequest::new(&spec_args(&road)?)?),
+            analysis: Analysis::Spectral(SpectralConfig::try_from(&spec_args(&road)?)?.request()?),
         },
     ];
     let mut out = Output::default();

@@ -20,9 +20,10 @@ use serde_json::{json, Map, Value};
 
 use crate::cmd::simulate::SimulateArgs;
 use crate::cmd::simulate_request::SimulateRequest;
-use crate::cmd::spectral::{SpectralArgs, SpectralRequest};
+use crate::cmd::spectral::SpectralArgs;
 use crate::common::{print_text, require_damped, CliError, CliResult, ForceArg, Num};
 use crate::output::OutputPath;
+use ride_analysis::spectral::{SpectralConfig, SpectralRequest};
 
 /// The analysis a study runs.
 #[derive(Subcommand, Debug)]
@@ -63,7 +64,7 @@ impl Analysis {
                         "--force: a study's analysis writes no file; give --force to the study, before the analysis (ride sweep --force --out FILE ... spectral ...)",
                     ));
                 }
-                Prepared::Spectral(SpectralRequest::new(a)?)
+                Prepared::Spectral(SpectralConfig::try_from(a)?.request()?)
             }
             Analysis::Simulate(a) => {
                 if a.force.force {
@@ -92,7 +93,7 @@ impl Prepared {
 
     fn metrics(&self, model: &Model) -> Result<Vec<f64>, String> {
         match self {
-            Prepared::Spectral(r) => r.metrics(model),
+            Prepared::Spectral(r) => r.metrics(model).map_err(|e| e.to_string()),
             Prepared::Simulate(r) => r.metrics(model),
         }
     }
@@ -159,12 +160,9 @@ impl Evaluator {
             });
             if grounded {
                 let m = ev.evaluate(&p, road).map_err(|e| e.to_string())?;
-                return crate::cmd::spectral::metric_vector(
-                    m.rms_m_s2,
-                    m.seat,
-                    m.stht,
-                    self.base.name(),
-                );
+                return ride_analysis::Metrics::from(m)
+                    .vector(self.base.name())
+                    .map_err(|e| e.to_string());
             }
         }
         let mut m = self.base.clone();

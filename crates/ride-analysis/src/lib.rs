@@ -1,0 +1,56 @@
+//! # ride-analysis: the application layer
+//!
+//! What a user of ride runs, as a library: typed, clap-free configs (serde, so a study can record
+//! the analysis it ran as JSON and a Python user can pass keyword arguments), each evaluated on a
+//! [`ride_model::Model`] into a report whose JSON is what `ride <command> --format json` prints.
+//! The CLI (`src/`) and the Python package are thin layers over it.
+//!
+//! - [`input`]: where a model comes from ([`ModelSpec`]), bounded reading of input files, the one
+//!   stability check ([`require_stable`]).
+//! - [`road`]: ISO 8608 roads at a speed, bands, weightings, the limits of the flags.
+//! - [`metrics`]: the shared vocabulary: [`Metrics`] (RMS per DOF, SEAT, STHT), [`PerDof`],
+//!   [`Comfort`], SEAT%.
+//! - [`spectral`]: `ride spectral`.
+//! - [`error`]: [`AnalysisError`], which names the config field and the value.
+//!
+//! ## Conventions
+//! SI units throughout; names carry units (`speed_kmh`, `fs_hz`, `rms_m_s2`). DOF order is the
+//! model's declaration order in every vector and map. PSDs are one-sided; phases are in degrees.
+//! A config field is named in errors by its key (`speed_kmh`); the CLI shows it as its flag
+//! (`--speed-kmh`).
+//!
+//! **Architecture invariant:** this crate is the only one that sees both `ride-freq` and
+//! `ride-time`; it compares the two domains (the cross-check) but neither depends on the other.
+#![deny(missing_docs)]
+
+pub mod error;
+pub mod input;
+pub mod metrics;
+pub mod number;
+pub mod road;
+pub mod spectral;
+
+pub use error::{AnalysisError, Result};
+pub use input::{model_digest, read_text, require_stable, ModelSource, ModelSpec};
+pub use metrics::{Comfort, Metrics, PerDof};
+pub use number::{show, Num};
+
+/// Text from a user or a file made safe for a terminal: control characters (other than newline
+/// and tab) are shown as `\u{..}` escapes instead of reaching the terminal.
+pub fn sanitize(text: &str) -> String {
+    if !text
+        .chars()
+        .any(|c| c.is_control() && c != '\n' && c != '\t')
+    {
+        return text.to_string();
+    }
+    text.chars()
+        .map(|c| {
+            if c.is_control() && c != '\n' && c != '\t' {
+                c.escape_unicode().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}

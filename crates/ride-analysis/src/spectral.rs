@@ -1,0 +1,361 @@
+//! `spectral`: RMS accelerations of every DOF, SEAT and STHT on an ISO 8608 road, from the PSD.
+//!
+//! [`SpectralConfig`] is what a user asks (road, speed, band, weighting, tolerance);
+//! [`SpectralConfig::request`] validates it into a [`SpectralRequest`] (the road at the speed and
+//! the options), which the studies evaluate for every parameter set; [`run`] evaluates one model
+//! into a [`SpectralReport`] (whose JSON is what `ride spectral --format json` prints) and
+//! [`PsdCurve`] gives the PSD of every DOF on a log grid (`--psd-out`).
+use std::fmt::Write as _;
+
+use ride_freq::{Band, FrequencyGrid, Integration, SpectralOptions, SpectralPlan};
+use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
+use ride_model::Model;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{AnalysisError, Result};
+use crate::input::require_stable;
+use crate::metrics::{ensure_finite, Comfort, Metrics, PerDof};
+use crate::road::{band_serde, check_band, weighting_serde, BandReport, RoadConfig, RoadReport};
+
+/// What `ride spectral` computes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpectralConfig {
+    /// The road (default: the seed paper's class E).
+    #[serde(default)]
+    pub road: RoadConfig,
+    /// Vehicle speed, km/h.
+    #[serde(default = "default_speed")]
+    pub speed_kmh: f64,
+    /// The band.
+    #[serde(with = "band_serde", default = "default_band")]
+    pub band: Band,
+    /// ISO 2631-1 weighting of every acceleration PSD.
+    #[serde(with = "weighting_serde", default)]
+    pub weighting: Option<WeightingCurve>,
+    /// Target relative error of each mean square.
+    #[serde(default = "default_tol")]
+    pub tol: f64,
+}
+
+fn default_speed() -> f64 {
+    80.0
+}
+
+fn default_band() -> Band {
+    Band::DEFAULT
+}
+
+fn default_tol() -> f64 {
+    1e-8
+}
+
+impl Default for SpectralConfig {
+    fn default() -> Self {
+        SpectralConfig {
+            road: RoadConfig::default(),
+            speed_kmh: default_speed(),
+            band: default_band(),
+            weighting: None,
+            tol: default_tol(),
+        }
+    }
+}
+
+impl SpectralConfig {
+    /// Validates the road, band, weighting and tolerance.
+    pub fn request(&self) -> Result<SpectralRequest> {
+        let road = self.road.at_speed_or_class_e(self.speed_kmh)?;
+        let band = check_band(self.band)?;
+        if !(self.tol.is_finite() && self.tol >= 1e-14 && self.tol <= 0.1) {
+            return Err(AnalysisError::invalid(
+                "tol",
+                self.tol.to_string(),
+                "must be in [1e-14, 0.1]",
+            ));
+        }
+        Ok(SpectralRequest {
+            road,
+            options: SpectralOptions {
+                band,
+                rel_tol: self.tol,
+                weighting: self.weighting,
+                ..SpectralOptions::default()
+            },
+        })
+    }
+}
+
+/// A validated spectral request: what a study evaluates for each parameter set.
+#[derive(Debug, Clone)]
+pub struct SpectralRequest {
+    /// The road at the speed.
+    pub road: TemporalRoadPsd,
+    /// Band, tolerance, weighting.
+    pub options: SpectralOptions,
+}
+
+impl SpectralRequest {
+    /// Names of the metrics [`SpectralRequest::metrics`] returns ([`Metrics::names`]).
+    pub fn metric_names(&self, model: &Model) -> Vec<String> {
+        Metrics::names(model)
+    }
+
+    /// The metrics of one model (the fast exact closed form for a chain over the full band with
+    /// waviness 2, else a spectral plan).
+    pub fn metrics(&self, model: &Model) -> Result<Vec<f64>> {
+        let m: Metrics =
+            if self.options.band == Band::Full && self.road.white_velocity_level().is_some() {
+                match ride_freq::closed::ChainEvaluator::new(model, self.options.weighting) {
+                    Ok(ev) => ev
+                        .evaluate(ev.nominal(), &self.road)
+                        .map_err(|e| AnalysisError::failed(e.to_string()))?
+                        .into(),
+                    Err(_) => self.planned(model)?,
+                }
+            } else {
+                self.planned(model)?
+            };
+        m.vector(model.name())
+    }
+
+    fn planned(&self, model: &Model) -> Result<Metrics> {
+        let mut plan =
+            SpectralPlan::new(model).map_err(|e| AnalysisError::failed(e.to_string()))?;
+        let r = plan
+            .evaluate(&self.road, &self.options)
+            .map_err(|e| AnalysisError::failed(e.to_string()))?;
+        Ok(r.into())
+    }
+}
+
+/// The result of `ride spectral` (its JSON, key for key).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpectralReport {
+    /// The model's name.
+    pub model: String,
+    /// The road at the speed.
+    pub road: RoadReport,
+    /// The band.
+    pub band_hz: BandReport,
+    /// The weighting of the RMS values (`none`).
+    pub weighting: &'static str,
+    /// RMS acceleration per DOF, m/s² (weighted with a weighting).
+    pub rms_acceleration_m_s2: PerDof<f64>,
+    /// Estimated relative error of each RMS.
+    pub rms_relative_error_estimate: PerDof<f64>,
+    /// SEAT (paper, unweighted ratio of the values above).
+    pub seat: Option<f64>,
+    /// STHT.
+    pub stht: Option<f64>,
+    /// Griffin's SEAT%, with [`SpectralReport::seat_percent_weighting`].
+    pub seat_percent: Option<f64>,
+    /// The weighting of SEAT% and the comfort value (the requested one, or Wk).
+    pub seat_percent_weighting: &'static str,
+    /// ISO 2631-1 Annex C at the seat surface.
+    pub comfort: Option<Comfort>,
+    /// How it was integrated.
+    pub integration: &'static str,
+    /// Frequencies at which `H` was evaluated.
+    pub frequency_evaluations: usize,
+    /// True when every DOF met the tolerance.
+    pub converged: bool,
+}
+
+/// Evaluates `model` as `config` asks.
+pub fn run(model: &Model, config: &SpectralConfig) -> Result<SpectralReport> {
+    let SpectralRequest { road, options } = config.request()?;
+    require_stable(model)?;
+    let mut plan = SpectralPlan::new(model).map_err(|e| AnalysisError::FreqInput {
+        field: "model",
+        value: model.name().to_string(),
+        source: e,
+    })?;
+    let result = plan
+        .evaluate(&road, &options)
+        .map_err(AnalysisError::Freq)?;
+    ensure_finite("ride spectral", result.rms_m_s2.iter().copied())?;
+    // ISO 2631-1 evaluation at the seat surface: with the requested weighting, or Wk (vertical,
+    // seat surface) when the accelerations above are unweighted.
+    let iso = match options.weighting {
+        Some(_) => result.clone(),
+        None => plan
+            .evaluate(
+                &road,
+                &SpectralOptions {
+                    weighting: Some(WeightingCurve::Wk),
+                    ..options
+                },
+            )
+            .map_err(AnalysisError::Freq)?,
+    };
+    let iso_curve = options.weighting.unwrap_or(WeightingCurve::Wk);
+    let names = model.dof_names();
+    Ok(SpectralReport {
+        model: model.name().to_string(),
+        road: RoadReport::new(&road),
+        band_hz: BandReport(options.band),
+        weighting: options.weighting.map_or("none", |w| w.name()),
+        rms_acceleration_m_s2: PerDof::new(&names, result.rms_m_s2.iter().copied()),
+        rms_relative_error_estimate: PerDof::new(&names, result.rms_rel_error.iter().copied()),
+        seat: result.seat,
+        stht: result.stht,
+        seat_percent: seat_percent_raw(model, &iso.rms_m_s2),
+        seat_percent_weighting: iso_curve.name(),
+        comfort: Comfort::at_seat(model, &iso.rms_m_s2, iso_curve),
+        integration: match result.integration {
+            Integration::Quadrature => "adaptive Gauss-Kronrod quadrature",
+            Integration::ClosedForm => "closed form (pole-residue, white road velocity)",
+        },
+        frequency_evaluations: result.evaluations,
+        converged: result.converged,
+    })
+}
+
+/// SEAT% as `ride spectral` has always computed it (no guard against a still seat base: the
+/// spectral RMS of a moving DOF is never 0).
+fn seat_percent_raw(model: &Model, rms: &[f64]) -> Option<f64> {
+    let r = model.roles();
+    r.seat_surface
+        .zip(r.seat_base)
+        .map(|(st, cf)| 100.0 * rms[st] / rms[cf])
+}
+
+impl SpectralReport {
+    /// The human-readable table of `ride spectral`; `config` is what was asked (the speed as given).
+    pub fn table(&self, config: &SpectralConfig) -> String {
+        let mut s = String::new();
+        let r = &self.road;
+        let _ = writeln!(
+            s,
+            "model {}; road Gd(n0) = {:e} m^3{} , w = {}, speed {} km/h; band {}",
+            self.model,
+            r.gd0_m3,
+            r.class
+                .as_ref()
+                .map(|c| format!(" (class {c})"))
+                .unwrap_or_default(),
+            r.waviness,
+            config.speed_kmh,
+            match self.band_hz.0 {
+                Band::Hz { f1_hz, f2_hz } => format!("{f1_hz}-{f2_hz} Hz"),
+                Band::Full => "full (0, inf)".to_string(),
+            }
+        );
+        let _ = writeln!(
+            s,
+            "{:>4} {:>16} {:>12}   weighting {}",
+            "dof", "RMS acc [m/s2]", "rel. error", self.weighting
+        );
+        for ((n, rms), (_, err)) in self
+            .rms_acceleration_m_s2
+            .0
+            .iter()
+            .zip(&self.rms_relative_error_estimate.0)
+        {
+            let _ = writeln!(s, "{n:>4} {rms:>16.6} {err:>12.1e}");
+        }
+        if let Some(v) = self.seat {
+            let _ = writeln!(s, "SEAT (RMS st / RMS cf) = {v:.6}");
+        }
+        if let Some(v) = self.stht {
+            let _ = writeln!(s, "STHT (RMS h / RMS st)  = {v:.6}");
+        }
+        let curve_display = self.seat_percent_weighting;
+        if let Some(p) = self.seat_percent {
+            let _ = writeln!(s, "SEAT% (Griffin, {curve_display}-weighted) = {p:.2} %");
+        }
+        if let Some(c) = &self.comfort {
+            let _ = writeln!(
+                s,
+                "comfort (ISO 2631-1 Annex C, {curve_display}-weighted RMS at {} = {:.4} m/s2): {}",
+                c.dof, c.value_m_s2, c.label
+            );
+        }
+        let _ = writeln!(
+            s,
+            "{}, {} frequency evaluations",
+            self.integration, self.frequency_evaluations
+        );
+        s
+    }
+}
+
+/// The PSD of every DOF's acceleration on a log grid over the band (0.01–1000 Hz for `full`),
+/// evaluated row by row (`--psd-out` streams up to 10⁶ rows).
+pub struct PsdCurve {
+    plan: SpectralPlan,
+    road: TemporalRoadPsd,
+    weighting: Option<Weighting>,
+    f1_hz: f64,
+    f2_hz: f64,
+    points: usize,
+    psd: Vec<f64>,
+}
+
+/// Most rows of a PSD curve.
+pub const MAX_PSD_POINTS: usize = 1_000_000;
+
+impl PsdCurve {
+    /// Plans the curve of `model` for `request` with `points` rows.
+    pub fn new(model: &Model, request: &SpectralRequest, points: usize) -> Result<Self> {
+        if !(2..=MAX_PSD_POINTS).contains(&points) {
+            return Err(AnalysisError::invalid(
+                "psd_points",
+                points.to_string(),
+                format!("must be between 2 and {MAX_PSD_POINTS}"),
+            ));
+        }
+        let (f1_hz, f2_hz) = match request.options.band {
+            Band::Hz { f1_hz, f2_hz } => (f1_hz, f2_hz),
+            Band::Full => (0.01, 1000.0),
+        };
+        Ok(PsdCurve {
+            plan: SpectralPlan::new(model).map_err(AnalysisError::Freq)?,
+            road: request.road,
+            weighting: request.options.weighting.map(Weighting::new),
+            f1_hz,
+            f2_hz,
+            points,
+            psd: vec![0.0; model.len()],
+        })
+    }
+
+    /// The CSV header: `frequency_hz,road_displacement_psd_m2_hz,psd_<dof>_m2_s4_hz…`.
+    pub fn header(model: &Model) -> Vec<String> {
+        let mut h = vec![
+            "frequency_hz".to_string(),
+            "road_displacement_psd_m2_hz".to_string(),
+        ];
+        h.extend(
+            model
+                .dof_names()
+                .iter()
+                .map(|n| format!("psd_{n}_m2_s4_hz")),
+        );
+        h
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.points
+    }
+
+    /// True for no rows (never: at least 2).
+    pub fn is_empty(&self) -> bool {
+        self.points == 0
+    }
+
+    /// Row `i`: frequency (Hz), road displacement PSD (m²/Hz), then every DOF's acceleration PSD
+    /// (m²/s⁴/Hz), weighted with the request's weighting.
+    pub fn row(&mut self, i: usize) -> Result<(f64, f64, &[f64])> {
+        let f = FrequencyGrid::log_point(self.f1_hz, self.f2_hz, self.points, i);
+        self.plan.acceleration_psd(&self.road, f, &mut self.psd);
+        if let Some(w) = &self.weighting {
+            let g = w.magnitude_squared(f);
+            self.psd.iter_mut().for_each(|v| *v *= g);
+        }
+        ensure_finite("the PSD curve", self.psd.iter().copied())?;
+        Ok((f, self.road.displacement_m2_hz(f), &self.psd))
+    }
+}
