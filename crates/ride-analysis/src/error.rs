@@ -70,7 +70,7 @@ pub enum AnalysisError {
         /// The file's name.
         value: String,
         /// Why.
-        source: FileError,
+        source: Box<FileError>,
     },
     /// The model's response to a stationary road is unbounded (a pole on or right of the axis).
     Unstable {
@@ -276,7 +276,7 @@ impl std::error::Error for AnalysisError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             AnalysisError::Model { source, .. } => Some(source),
-            AnalysisError::ModelFile { source, .. } => Some(source),
+            AnalysisError::ModelFile { source, .. } => Some(source.as_ref()),
             AnalysisError::FreqInput { source, .. } => Some(source),
             AnalysisError::Freq(e) => Some(e),
             AnalysisError::Time(e) => Some(e),

@@ -89,7 +89,7 @@ fn parse_toml(text: &str, origin: &str) -> Result<Model> {
     file::from_toml_str(text).map_err(|source| AnalysisError::ModelFile {
         field: "model",
         value: origin.to_string(),
-        source,
+        source: Box::new(source),
     })
 }
 
