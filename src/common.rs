@@ -45,6 +45,7 @@ pub type CliResult<T = ()> = Result<T, CliError>;
 pub fn flag(key: &'static str) -> String {
     match key {
         "road_level" => "--road-class, --gd0 or --phi0".into(),
+        "grid" => "--frequencies/--fmin/--fmax".into(),
         "gd0_m3" => "--gd0".into(),
         "phi0_m3" => "--phi0".into(),
         "fs_hz" => "--fs".into(),
@@ -225,25 +226,6 @@ pub fn positive(flag: &str, value: f64, unit: &str) -> CliResult<f64> {
     }
 }
 
-/// Parses a comma-separated list of finite numbers given to `flag`.
-pub fn number_list(flag: &str, text: &str) -> CliResult<Vec<f64>> {
-    text.split(',')
-        .map(|t| {
-            let v: f64 = t.trim().parse().map_err(|_| {
-                CliError::input(format!(
-                    "{flag} {text}: {:?} is not a number; expected comma-separated numbers",
-                    t.trim()
-                ))
-            })?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(CliError::input(format!("{flag} {text}: {v} is not finite")))
-            }
-        })
-        .collect()
-}
-
 /// Checks that every number about to be written is finite (no NaN or infinity ever reaches a file).
 pub fn ensure_finite(what: &str, values: impl IntoIterator<Item = f64>) -> CliResult {
     if values.into_iter().all(f64::is_finite) {
@@ -287,13 +269,6 @@ pub fn print_text(text: &str) -> CliResult {
         .and_then(|()| out.flush())
         .map_err(crate::output::stdout_error)
 }
-
-/// Highest frequency any flag may give, Hz: far above every mode of a ride model, and low enough
-/// that `(2πf)⁴` stays finite in every PSD.
-pub const MAX_FREQUENCY_HZ: f64 = 1e6;
-
-/// Lowest frequency of a log grid, Hz: `fmax/fmin` stays finite.
-pub const MIN_LOG_FREQUENCY_HZ: f64 = 1e-6;
 
 /// Lowest and highest sampling rate, Hz.
 pub const FS_RANGE_HZ: (f64, f64) = (1.0, 1e6);

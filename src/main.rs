@@ -6,7 +6,6 @@ use clap::{Parser, Subcommand};
 mod cmd;
 mod common;
 mod output;
-mod plot;
 
 /// ride: ride comfort of lumped-parameter vehicle-seat-occupant models
 #[derive(Parser, Debug)]

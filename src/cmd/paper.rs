@@ -25,7 +25,7 @@ use crate::cmd::simulate::SimulateArgs;
 use crate::cmd::simulate_request::SimulateRequest;
 use crate::cmd::spectral::SpectralArgs;
 use crate::common::{CliError, CliResult, ForceArg, ModelArgs};
-use crate::plot::{Axis, BarChart, Plot, Series};
+use ride_analysis::plot::{Axis, BarChart, Plot, Series};
 use ride_analysis::spectral::{SpectralConfig, SpectralRequest};
 
 #[derive(Args, Debug)]

@@ -3,10 +3,10 @@ use std::io::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
-use ride_iso::{Weighting, WeightingCurve};
+use ride_iso::WeightingCurve;
 
 use crate::cmd::frf::{grid, GridArgs};
-use crate::common::{ensure_finite, CliError, CliResult, ForceArg, Num};
+use crate::common::{CliError, CliResult, ForceArg, Num};
 use crate::output::{OutputPath, Sink};
 
 #[derive(Args, Debug)]
@@ -31,16 +31,12 @@ pub fn run(args: &WeightingArgs) -> CliResult {
             args.curve
         ))
     })?;
-    let w = Weighting::new(curve);
     let grid = grid(&args.grid)?;
     let mut sink = Sink::open(out.as_ref())?;
     sink.write_all(b"frequency_hz,magnitude,phase_deg\n")
         .map_err(|e| sink.error(e))?;
-    for i in 0..grid.len() {
-        let f = grid.at(i);
-        let (m, p) = (w.magnitude(f), w.phase_deg(f));
-        ensure_finite("ride weighting", [m, p])?;
-        writeln!(sink, "{},{},{}", Num(f), Num(m), Num(p)).map_err(|e| sink.error(e))?;
-    }
+    ride_analysis::frf::weighting_rows(curve, &grid, |&[f, m, p]| -> CliResult {
+        writeln!(sink, "{},{},{}", Num(f), Num(m), Num(p)).map_err(|e| sink.error(e))
+    })?;
     sink.finish()
 }

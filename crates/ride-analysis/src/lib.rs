@@ -11,6 +11,9 @@
 //! - [`metrics`]: the shared vocabulary: [`Metrics`] (RMS per DOF, SEAT, STHT), [`PerDof`],
 //!   [`Comfort`], SEAT%.
 //! - [`spectral`]: `ride spectral`.
+//! - [`frf`]: `ride frf` (streamed rows, the transmissibility plot) and `ride weighting`'s rows.
+//! - [`modes`]: `ride modes`.
+//! - [`gradient`]: `ride gradient`: one gradient type with elasticities.
 //! - [`error`]: [`AnalysisError`], which names the config field and the value.
 //!
 //! ## Conventions
@@ -24,9 +27,13 @@
 #![deny(missing_docs)]
 
 pub mod error;
+pub mod frf;
+pub mod gradient;
 pub mod input;
 pub mod metrics;
+pub mod modes;
 pub mod number;
+pub mod plot;
 pub mod road;
 pub mod spectral;
 

@@ -6,11 +6,14 @@ use std::fmt::Write as _;
 /// An axis.
 #[derive(Debug, Clone)]
 pub struct Axis {
+    /// Axis label, with its unit.
     pub label: String,
+    /// Logarithmic scale.
     pub log: bool,
 }
 
 impl Axis {
+    /// An axis labelled `label`.
     pub fn new(label: &str, log: bool) -> Self {
         Axis {
             label: label.to_string(),
@@ -22,15 +25,20 @@ impl Axis {
 /// One curve.
 #[derive(Debug, Clone)]
 pub struct Series {
+    /// Legend text.
     pub label: String,
+    /// Abscissae.
     pub x: Vec<f64>,
+    /// Ordinates.
     pub y: Vec<f64>,
+    /// Dashed line.
     pub dashed: bool,
     /// Draw markers at the points instead of a line.
     pub points: bool,
 }
 
 impl Series {
+    /// A solid line.
     pub fn line(label: &str, x: &[f64], y: &[f64]) -> Self {
         Series {
             label: label.to_string(),
@@ -41,6 +49,7 @@ impl Series {
         }
     }
 
+    /// Markers only.
     pub fn points(label: &str, x: &[f64], y: &[f64]) -> Self {
         Series {
             points: true,
@@ -48,6 +57,7 @@ impl Series {
         }
     }
 
+    /// A dashed line.
     pub fn dashed(label: &str, x: &[f64], y: &[f64]) -> Self {
         Series {
             dashed: true,
@@ -59,9 +69,13 @@ impl Series {
 /// A plot of several curves on shared axes.
 #[derive(Debug, Clone)]
 pub struct Plot {
+    /// Title above the plot.
     pub title: String,
+    /// Horizontal axis.
     pub x: Axis,
+    /// Vertical axis.
     pub y: Axis,
+    /// The curves.
     pub series: Vec<Series>,
 }
 
@@ -312,14 +326,18 @@ impl Plot {
 /// Grouped vertical bars: one group of bars per category, one colour per series.
 #[derive(Debug, Clone)]
 pub struct BarChart {
+    /// Title above the chart.
     pub title: String,
+    /// Label of the value axis.
     pub y_label: String,
+    /// One label per bar group.
     pub categories: Vec<String>,
     /// `(label, one value per category)`.
     pub series: Vec<(String, Vec<f64>)>,
 }
 
 impl BarChart {
+    /// The chart as an SVG document.
     pub fn to_svg(&self) -> String {
         let values = self
             .series

@@ -1,0 +1,541 @@
+//! `frf`: `H(jω)` of every DOF (magnitude and phase), the seat-to-head curve `|H_h/H_st|` and the
+//! seat curve `|H_st/H_cf|` on a frequency grid, computed and handed out a block at a time so that
+//! 10⁷ frequencies need no more memory than ten; and the transmissibility plot.
+use num_complex::Complex64 as C64;
+use ride_freq::response::phase_deg;
+use ride_freq::{FreqError, FrequencyGrid, Method, ResponsePlan};
+use ride_iso::{Weighting, WeightingCurve};
+use ride_model::Model;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{AnalysisError, Result};
+use crate::metrics::ensure_finite;
+use crate::number::show;
+use crate::plot::{Axis, Plot, Series};
+use crate::road::MAX_FREQUENCY_HZ;
+
+/// Most frequencies one request may ask for (the rows are streamed: memory does not grow with it).
+pub const MAX_POINTS: usize = 10_000_000;
+
+/// Lowest frequency of a log grid, Hz: `fmax/fmin` stays finite.
+pub const MIN_LOG_FREQUENCY_HZ: f64 = 1e-6;
+
+/// Frequencies computed and handed out together.
+const BLOCK: usize = 4096;
+
+/// Grid spacing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Spacing {
+    /// `f_i = fmin·(fmax/fmin)^(i/(N−1))`.
+    #[default]
+    Log,
+    /// `f_i = fmin + i·(fmax − fmin)/(N−1)`.
+    Linear,
+}
+
+/// A frequency grid as asked: a range with a count and a spacing, or an explicit list (Hz).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum GridSpec {
+    /// An explicit list, Hz.
+    List {
+        /// The frequencies, Hz.
+        frequencies_hz: Vec<f64>,
+    },
+    /// A range.
+    Range {
+        /// Lowest frequency, Hz.
+        fmin_hz: f64,
+        /// Highest frequency, Hz.
+        fmax_hz: f64,
+        /// Number of frequencies, both ends included.
+        points: usize,
+        /// Spacing.
+        #[serde(default)]
+        spacing: Spacing,
+    },
+}
+
+impl Default for GridSpec {
+    fn default() -> Self {
+        GridSpec::Range {
+            fmin_hz: 0.1,
+            fmax_hz: 100.0,
+            points: 1000,
+            spacing: Spacing::Log,
+        }
+    }
+}
+
+/// A validated frequency grid, generated point by point (a 10⁷-point grid is never stored).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Grid {
+    /// An explicit list.
+    List(Vec<f64>),
+    /// [`FrequencyGrid::log_point`].
+    Log {
+        /// Lowest frequency, Hz.
+        fmin: f64,
+        /// Highest frequency, Hz.
+        fmax: f64,
+        /// Points.
+        points: usize,
+    },
+    /// [`FrequencyGrid::linear_point`].
+    Linear {
+        /// Lowest frequency, Hz.
+        fmin: f64,
+        /// Highest frequency, Hz.
+        fmax: f64,
+        /// Points.
+        points: usize,
+    },
+}
+
+impl Grid {
+    /// Number of frequencies.
+    pub fn len(&self) -> usize {
+        match self {
+            Grid::List(v) => v.len(),
+            Grid::Log { points, .. } | Grid::Linear { points, .. } => *points,
+        }
+    }
+
+    /// True for an empty list.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Frequency `i`, Hz.
+    pub fn at(&self, i: usize) -> f64 {
+        match *self {
+            Grid::List(ref v) => v[i],
+            Grid::Log { fmin, fmax, points } => FrequencyGrid::log_point(fmin, fmax, points, i),
+            Grid::Linear { fmin, fmax, points } => {
+                FrequencyGrid::linear_point(fmin, fmax, points, i)
+            }
+        }
+    }
+
+    /// True when every frequency is > 0 and the grid is logarithmic (or a list): log x axis.
+    pub fn log_axis(&self) -> bool {
+        match self {
+            Grid::List(v) => v.iter().all(|f| *f > 0.0),
+            Grid::Log { .. } => true,
+            Grid::Linear { .. } => false,
+        }
+    }
+}
+
+impl GridSpec {
+    /// Validates the grid.
+    pub fn grid(&self) -> Result<Grid> {
+        let max = MAX_FREQUENCY_HZ;
+        match self {
+            GridSpec::List { frequencies_hz: f } => {
+                let list = || f.iter().map(|v| show(*v)).collect::<Vec<_>>().join(",");
+                if let Some(bad) = f.iter().find(|v| !(**v >= 0.0 && **v <= max)) {
+                    return Err(AnalysisError::invalid(
+                        "frequencies",
+                        list(),
+                        format!(
+                            "{} is out of range; frequencies must be from 0 to {max} Hz",
+                            show(*bad)
+                        ),
+                    ));
+                }
+                if f.len() > MAX_POINTS {
+                    return Err(AnalysisError::missing(
+                        "frequencies",
+                        format!("{} values; at most {MAX_POINTS}", f.len()),
+                    ));
+                }
+                Ok(Grid::List(f.clone()))
+            }
+            &GridSpec::Range {
+                fmin_hz: fmin,
+                fmax_hz: fmax,
+                points,
+                spacing,
+            } => {
+                if !(2..=MAX_POINTS).contains(&points) {
+                    return Err(AnalysisError::invalid(
+                        "points",
+                        points.to_string(),
+                        format!("must be between 2 and {MAX_POINTS}"),
+                    ));
+                }
+                let lower_ok = match spacing {
+                    Spacing::Log => fmin >= MIN_LOG_FREQUENCY_HZ,
+                    Spacing::Linear => fmin >= 0.0,
+                };
+                if !fmin.is_finite() || !lower_ok || fmin >= max {
+                    return Err(AnalysisError::invalid(
+                        "fmin",
+                        show(fmin),
+                        format!(
+                            "must be a finite number from {} Hz and below {max} Hz",
+                            if spacing == Spacing::Log {
+                                "1e-6 (log spacing)"
+                            } else {
+                                "0"
+                            }
+                        ),
+                    ));
+                }
+                if !fmax.is_finite() || fmax <= fmin || fmax > max {
+                    return Err(AnalysisError::conflict(
+                        "fmax",
+                        show(fmax),
+                        format!("must be finite, above fmin and at most {max} Hz"),
+                        "fmin",
+                        show(fmin),
+                    ));
+                }
+                Ok(match spacing {
+                    Spacing::Log => Grid::Log { fmin, fmax, points },
+                    Spacing::Linear => Grid::Linear { fmin, fmax, points },
+                })
+            }
+        }
+    }
+}
+
+/// How `H(jω)` is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FrfMethod {
+    /// Direct solve of the dynamic stiffness per frequency (chain recursion or dense LU).
+    #[default]
+    Direct,
+    /// Modal pole–residue sum.
+    Modal,
+}
+
+/// What `ride frf` computes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct FrfConfig {
+    /// The frequencies.
+    #[serde(default)]
+    pub grid: GridSpec,
+    /// ISO 2631-1 weighting applied to every DOF's transmissibility (`W·H`).
+    #[serde(with = "crate::road::weighting_serde", default)]
+    pub weighting: Option<WeightingCurve>,
+    /// How `H` is computed.
+    #[serde(default)]
+    pub method: FrfMethod,
+}
+
+/// A planned frequency response: the rows of `ride frf`'s CSV, a block at a time.
+pub struct Frf {
+    grid: Grid,
+    plan: ResponsePlan,
+    weighting: Option<Weighting>,
+    dofs: usize,
+    stht: Option<(usize, usize)>,
+    seat: Option<(usize, usize)>,
+    model_name: String,
+    names: Vec<String>,
+}
+
+impl Frf {
+    /// Plans the response of `model` as `config` asks.
+    pub fn new(model: &Model, config: &FrfConfig) -> Result<Self> {
+        let grid = config.grid.grid()?;
+        let method = match config.method {
+            FrfMethod::Direct => Method::Direct,
+            FrfMethod::Modal => Method::Modal,
+        };
+        let plan = ResponsePlan::new(model, method).map_err(|e| {
+            AnalysisError::invalid(
+                "method",
+                if method == Method::Modal {
+                    "modal"
+                } else {
+                    "direct"
+                },
+                format!(
+                    "model {}: {e}; --method direct evaluates it off its natural frequencies",
+                    model.name()
+                ),
+            )
+        })?;
+        let roles = model.roles();
+        Ok(Frf {
+            grid,
+            plan,
+            weighting: config.weighting.map(Weighting::new),
+            dofs: model.len(),
+            stht: roles.head.zip(roles.seat_surface),
+            seat: roles.seat_surface.zip(roles.seat_base),
+            model_name: model.name().to_string(),
+            names: model.dof_names().iter().map(|n| n.to_string()).collect(),
+        })
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The column names: `frequency_hz`, `<dof>_mag,<dof>_phase_deg` per DOF, then `stht_mag` and
+    /// `seat_mag` when the model has those roles.
+    pub fn header(&self) -> Vec<String> {
+        let mut h = vec!["frequency_hz".to_string()];
+        for n in &self.names {
+            h.push(format!("{n}_mag"));
+            h.push(format!("{n}_phase_deg"));
+        }
+        if self.stht.is_some() {
+            h.push("stht_mag".into());
+        }
+        if self.seat.is_some() {
+            h.push("seat_mag".into());
+        }
+        h
+    }
+
+    /// Number of curves of the plot: every DOF, then STHT and SEAT when defined.
+    fn curves(&self) -> usize {
+        self.dofs + usize::from(self.stht.is_some()) + usize::from(self.seat.is_some())
+    }
+
+    /// Computes every row in grid order and hands it to `sink` as `[f, |H_1|, ∠H_1, …, stht,
+    /// seat]`; a non-finite value stops with an error, as does an error of `sink`.
+    pub fn for_each_row<E: From<AnalysisError>>(
+        &mut self,
+        mut sink: impl FnMut(&[f64]) -> std::result::Result<(), E>,
+    ) -> std::result::Result<(), E> {
+        let dofs = self.dofs;
+        let mut freqs = Vec::with_capacity(BLOCK);
+        let mut values = vec![C64::new(0.0, 0.0); BLOCK * dofs];
+        let mut row = Vec::with_capacity(1 + 2 * dofs + 2);
+        let mut start = 0;
+        while start < self.grid.len() {
+            let end = (start + BLOCK).min(self.grid.len());
+            freqs.clear();
+            freqs.extend((start..end).map(|i| self.grid.at(i)));
+            let h = &mut values[..freqs.len() * dofs];
+            self.plan.evaluate(&freqs, h).map_err(|e| match e {
+                FreqError::Singular { frequency_hz } => AnalysisError::missing(
+                    "grid",
+                    format!(
+                        "{frequency_hz} Hz is a natural frequency of the undamped model {}: H is \
+                         infinite there; leave it out of the grid or add damping",
+                        self.model_name
+                    ),
+                ),
+                e => AnalysisError::Freq(e),
+            })?;
+            for (i, &f) in freqs.iter().enumerate() {
+                let hi = &mut h[i * dofs..(i + 1) * dofs];
+                if let Some(w) = &self.weighting {
+                    // Weighted transmissibility W·H; the STHT and SEAT ratios are unchanged by it.
+                    let g = w.response(f);
+                    hi.iter_mut().for_each(|v| *v *= g);
+                }
+                row.clear();
+                row.push(f);
+                for v in hi.iter() {
+                    let (m, p) = (v.norm(), phase_deg(*v));
+                    ensure_finite("ride frf", [m, p])?;
+                    row.push(m);
+                    row.push(p);
+                }
+                let ratios = row.len();
+                for (a, b) in self.stht.iter().chain(self.seat.iter()) {
+                    row.push(hi[*a].norm() / hi[*b].norm());
+                }
+                ensure_finite("ride frf", row[ratios..].iter().copied())?;
+                sink(&row)?;
+            }
+            start = end;
+        }
+        Ok(())
+    }
+
+    /// A collector of the rows for the transmissibility plot (decimated, see [`Decimator`]).
+    pub fn plot_collector(&self) -> TransmissibilityPlot {
+        TransmissibilityPlot {
+            curves: (0..self.curves())
+                .map(|_| Decimator::new(self.grid.len()))
+                .collect(),
+            dofs: self.dofs,
+            stht: self.stht.is_some(),
+            seat: self.seat.is_some(),
+            names: self.names.clone(),
+            log_x: self.grid.log_axis(),
+            title: match &self.weighting {
+                Some(w) => format!(
+                    "Transmissibility weighted by {}, model {}",
+                    w.curve(),
+                    self.model_name
+                ),
+                None => format!("Transmissibility, model {}", self.model_name),
+            },
+        }
+    }
+}
+
+/// The transmissibility plot of a frequency response, fed row by row.
+pub struct TransmissibilityPlot {
+    curves: Vec<Decimator>,
+    dofs: usize,
+    stht: bool,
+    seat: bool,
+    names: Vec<String>,
+    log_x: bool,
+    title: String,
+}
+
+impl TransmissibilityPlot {
+    /// Takes one row of [`Frf::for_each_row`].
+    pub fn push(&mut self, row: &[f64]) {
+        let f = row[0];
+        for d in 0..self.dofs {
+            self.curves[d].push(f, row[1 + 2 * d]);
+        }
+        for j in 0..self.curves.len() - self.dofs {
+            self.curves[self.dofs + j].push(f, row[1 + 2 * self.dofs + j]);
+        }
+    }
+
+    /// The plot as SVG.
+    pub fn svg(mut self) -> String {
+        self.curves.iter_mut().for_each(Decimator::flush);
+        let c = &self.curves;
+        let mut series: Vec<Series> = self
+            .names
+            .iter()
+            .enumerate()
+            .map(|(d, n)| Series::line(&format!("|H_{n}|"), &c[d].x, &c[d].y))
+            .collect();
+        let mut k = self.dofs;
+        if self.stht {
+            series.push(Series::dashed("STHT |H_h/H_st|", &c[k].x, &c[k].y));
+            k += 1;
+        }
+        if self.seat {
+            series.push(Series::dashed("SEAT |H_st/H_cf|", &c[k].x, &c[k].y));
+        }
+        Plot {
+            title: self.title,
+            x: Axis::new("frequency [Hz]", self.log_x),
+            y: Axis::new("|X/Y| [-]", true),
+            series,
+        }
+        .to_svg()
+    }
+}
+
+/// Keeps at most about `2·PLOT_BUCKETS` points of a long curve for a plot: the lowest and the
+/// highest point of every bucket of consecutive frequencies, in frequency order, so that no peak
+/// is lost.
+pub struct Decimator {
+    bucket: usize,
+    count: usize,
+    lo: (f64, f64),
+    hi: (f64, f64),
+    /// Kept abscissae.
+    pub x: Vec<f64>,
+    /// Kept ordinates.
+    pub y: Vec<f64>,
+}
+
+/// Buckets of a decimated plot curve.
+pub const PLOT_BUCKETS: usize = 2000;
+
+impl Decimator {
+    /// A decimator for a curve of `points` points.
+    pub fn new(points: usize) -> Self {
+        Decimator {
+            bucket: points.div_ceil(PLOT_BUCKETS).max(1),
+            count: 0,
+            lo: (0.0, f64::INFINITY),
+            hi: (0.0, f64::NEG_INFINITY),
+            x: Vec::new(),
+            y: Vec::new(),
+        }
+    }
+
+    /// Takes the next point.
+    pub fn push(&mut self, x: f64, y: f64) {
+        if y < self.lo.1 {
+            self.lo = (x, y);
+        }
+        if y > self.hi.1 {
+            self.hi = (x, y);
+        }
+        self.count += 1;
+        if self.count == self.bucket {
+            self.flush();
+        }
+    }
+
+    /// Ends the current bucket (call once more after the last point).
+    pub fn flush(&mut self) {
+        if self.count == 0 {
+            return;
+        }
+        let (a, b) = if self.lo.0 <= self.hi.0 {
+            (self.lo, self.hi)
+        } else {
+            (self.hi, self.lo)
+        };
+        self.x.push(a.0);
+        self.y.push(a.1);
+        if b.0 != a.0 {
+            self.x.push(b.0);
+            self.y.push(b.1);
+        }
+        self.count = 0;
+        self.lo = (0.0, f64::INFINITY);
+        self.hi = (0.0, f64::NEG_INFINITY);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_every_extreme_in_frequency_order() {
+        let n = 1_000_003;
+        let mut d = Decimator::new(n);
+        let y = |i: usize| ((i as f64) * 0.001).sin() + if i == 777_777 { 50.0 } else { 0.0 };
+        for i in 0..n {
+            d.push(i as f64, y(i));
+        }
+        d.flush();
+        assert!(d.x.len() <= 2 * PLOT_BUCKETS + 2, "{} points", d.x.len());
+        assert!(d.x.windows(2).all(|w| w[0] < w[1]), "in order");
+        // The spike and the overall minimum survive.
+        assert!(d.x.contains(&777_777.0));
+        let min = (0..n).map(y).fold(f64::INFINITY, f64::min);
+        assert!(d.y.contains(&min));
+        // A short curve is kept whole.
+        let mut d = Decimator::new(10);
+        (0..10).for_each(|i| d.push(i as f64, 1.0));
+        d.flush();
+        assert_eq!(d.x.len(), 10);
+    }
+}
+
+/// The rows of `ride weighting`: `[f, |W(j2πf)|, ∠W (deg)]` for every frequency of `grid`, handed
+/// to `sink` in order.
+pub fn weighting_rows<E: From<AnalysisError>>(
+    curve: WeightingCurve,
+    grid: &Grid,
+    mut sink: impl FnMut(&[f64; 3]) -> std::result::Result<(), E>,
+) -> std::result::Result<(), E> {
+    let w = Weighting::new(curve);
+    for i in 0..grid.len() {
+        let f = grid.at(i);
+        let (m, p) = (w.magnitude(f), w.phase_deg(f));
+        ensure_finite("ride weighting", [m, p])?;
+        sink(&[f, m, p])?;
+    }
+    Ok(())
+}

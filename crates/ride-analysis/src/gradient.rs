@@ -1,0 +1,305 @@
+//! `gradient`: analytic derivatives and elasticities of every spectral metric with respect to every
+//! named parameter: over the full band exactly (chain polynomials, reverse mode), over a band by
+//! the adjoint of the dynamic stiffness on the converged quadrature partition.
+use std::fmt::Write as _;
+
+use ride_freq::closed::ChainEvaluator;
+use ride_freq::gradient::band_gradient;
+use ride_freq::{Band, SpectralOptions};
+use ride_iso::WeightingCurve;
+use ride_model::Model;
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Serialize, Serializer};
+
+use crate::error::{AnalysisError, Result};
+use crate::input::require_stable;
+use crate::metrics::{Metrics, PerDof};
+use crate::number::{show, Num};
+use crate::road::{band_serde, check_band, weighting_serde, BandReport, RoadConfig, RoadReport};
+
+/// What `ride gradient` computes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GradientConfig {
+    /// The road (default: the seed paper's class E).
+    #[serde(default)]
+    pub road: RoadConfig,
+    /// Vehicle speed, km/h.
+    #[serde(default = "default_speed")]
+    pub speed_kmh: f64,
+    /// The band (`full`: exact, needs waviness 2 and a chain model).
+    #[serde(with = "band_serde", default = "default_band")]
+    pub band: Band,
+    /// ISO 2631-1 weighting of the accelerations.
+    #[serde(with = "weighting_serde", default)]
+    pub weighting: Option<WeightingCurve>,
+}
+
+fn default_speed() -> f64 {
+    80.0
+}
+
+fn default_band() -> Band {
+    Band::DEFAULT
+}
+
+impl Default for GradientConfig {
+    fn default() -> Self {
+        GradientConfig {
+            road: RoadConfig::default(),
+            speed_kmh: default_speed(),
+            band: default_band(),
+            weighting: None,
+        }
+    }
+}
+
+/// The metrics at a point and their derivatives with respect to every model parameter (in
+/// [`Model::parameters`] order), in metric units per parameter unit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gradients {
+    /// The metrics.
+    pub metrics: Metrics,
+    /// `d_rms[p][d]` = ∂RMS_d/∂p.
+    pub d_rms: Vec<Vec<f64>>,
+    /// ∂SEAT/∂p per parameter.
+    pub d_seat: Option<Vec<f64>>,
+    /// ∂STHT/∂p per parameter.
+    pub d_stht: Option<Vec<f64>>,
+    /// How they were computed.
+    pub method: &'static str,
+}
+
+/// The elasticity `(p/J)·dJ/dp` (0 at `p = 0` with a finite derivative).
+pub fn elasticity(p: f64, d: f64, j: f64) -> f64 {
+    if p == 0.0 && d.is_finite() {
+        0.0
+    } else {
+        p / j * d
+    }
+}
+
+/// The gradients of `model`'s spectral metrics as `config` asks.
+pub fn gradients(model: &Model, config: &GradientConfig) -> Result<Gradients> {
+    let road = config.road.at_speed_or_class_e(config.speed_kmh)?;
+    let band = check_band(config.band)?;
+    require_stable(model)?;
+    Ok(match band {
+        Band::Full => {
+            if road.white_velocity_level().is_none() {
+                return Err(AnalysisError::conflict(
+                    "band",
+                    "full",
+                    "the exact full-band gradient needs waviness 2 (white road velocity); give a finite band",
+                    "waviness",
+                    show(road.road().waviness()),
+                ));
+            }
+            let ev = ChainEvaluator::new(model, config.weighting).map_err(|e| {
+                AnalysisError::invalid("band", "full", format!("{e}; give a finite band"))
+            })?;
+            let r = ev
+                .gradient(ev.nominal(), &road)
+                .map_err(AnalysisError::Freq)?;
+            Gradients {
+                metrics: r.metrics.into(),
+                d_rms: r.d_rms,
+                d_seat: r.d_seat,
+                d_stht: r.d_stht,
+                method: "exact full band: chain polynomials and a Hurwitz solve, reverse-mode (adjoint) derivatives",
+            }
+        }
+        Band::Hz { .. } => {
+            let options = SpectralOptions {
+                band,
+                weighting: config.weighting,
+                rel_tol: 1e-10,
+                ..SpectralOptions::default()
+            };
+            let r = band_gradient(model, &road, &options).map_err(AnalysisError::Freq)?;
+            Gradients {
+                metrics: r.result.into(),
+                d_rms: r.d_rms,
+                d_seat: r.d_seat,
+                d_stht: r.d_stht,
+                method: "adjoint dH/dp = -Z^-1 (dZ/dp) H, Gauss-Kronrod on the converged quadrature partition",
+            }
+        }
+    })
+}
+
+/// One parameter's derivatives and elasticities (`null` where a derivative diverges).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterGradient {
+    /// The parameter's name.
+    pub name: String,
+    /// Its value.
+    pub value: f64,
+    /// Its unit.
+    pub unit: &'static str,
+    /// ∂RMS_d/∂p per DOF.
+    pub d_rms: PerDof<f64>,
+    /// ∂SEAT/∂p and the elasticity, when SEAT is defined.
+    pub seat: Option<(f64, f64)>,
+    /// ∂STHT/∂p and the elasticity, when STHT is defined.
+    pub stht: Option<(f64, f64)>,
+    /// Elasticity of every DOF's RMS.
+    pub elasticity_rms: PerDof<f64>,
+}
+
+fn finite_or_none(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+impl Serialize for ParameterGradient {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry("value", &self.value)?;
+        m.serialize_entry("unit", self.unit)?;
+        for (n, d) in &self.d_rms.0 {
+            m.serialize_entry(&format!("d_rms_{n}"), &finite_or_none(*d))?;
+        }
+        for (key, v) in [("seat", self.seat), ("stht", self.stht)] {
+            if let Some((d, e)) = v {
+                m.serialize_entry(&format!("d_{key}"), &finite_or_none(d))?;
+                m.serialize_entry(&format!("elasticity_{key}"), &finite_or_none(e))?;
+            }
+        }
+        for (n, e) in &self.elasticity_rms.0 {
+            m.serialize_entry(&format!("elasticity_rms_{n}"), &finite_or_none(*e))?;
+        }
+        m.end()
+    }
+}
+
+/// Parameter gradients keyed by name, in model order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterGradients(pub Vec<ParameterGradient>);
+
+impl Serialize for ParameterGradients {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for p in &self.0 {
+            m.serialize_entry(&p.name, p)?;
+        }
+        m.end()
+    }
+}
+
+/// The result of `ride gradient` (its JSON, key for key).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GradientReport {
+    /// The model's name.
+    pub model: String,
+    /// The road at the speed.
+    pub road: RoadReport,
+    /// The band.
+    pub band_hz: BandReport,
+    /// The weighting.
+    pub weighting: &'static str,
+    /// How the derivatives were computed.
+    pub method: &'static str,
+    /// RMS acceleration per DOF (`null` where it diverges).
+    pub rms_acceleration_m_s2: PerDof<Option<f64>>,
+    /// SEAT.
+    pub seat: Option<f64>,
+    /// STHT.
+    pub stht: Option<f64>,
+    /// Per parameter.
+    pub parameters: ParameterGradients,
+    /// How to read the numbers.
+    pub note: &'static str,
+}
+
+/// Evaluates the gradients of `model` as `config` asks.
+pub fn run(model: &Model, config: &GradientConfig) -> Result<GradientReport> {
+    let g = gradients(model, config)?;
+    let road = config.road.at_speed_or_class_e(config.speed_kmh)?;
+    let names = model.dof_names();
+    let rms = &g.metrics.rms_m_s2;
+    let parameters = model
+        .parameters()
+        .iter()
+        .enumerate()
+        .map(|(k, p)| ParameterGradient {
+            name: p.name.clone(),
+            value: p.value,
+            unit: p.kind.unit(),
+            d_rms: PerDof::new(&names, g.d_rms[k].iter().copied()),
+            seat: g
+                .d_seat
+                .as_ref()
+                .zip(g.metrics.seat)
+                .map(|(d, s)| (d[k], elasticity(p.value, d[k], s))),
+            stht: g
+                .d_stht
+                .as_ref()
+                .zip(g.metrics.stht)
+                .map(|(d, s)| (d[k], elasticity(p.value, d[k], s))),
+            elasticity_rms: PerDof::new(
+                &names,
+                (0..names.len()).map(|d| elasticity(p.value, g.d_rms[k][d], rms[d])),
+            ),
+        })
+        .collect();
+    Ok(GradientReport {
+        model: model.name().to_string(),
+        road: RoadReport::new(&road),
+        band_hz: BandReport(config.band),
+        weighting: config.weighting.map_or("none", |w| w.name()),
+        method: g.method,
+        rms_acceleration_m_s2: PerDof::new(&names, rms.iter().map(|v| finite_or_none(*v))),
+        seat: g.metrics.seat,
+        stht: g.metrics.stht,
+        parameters: ParameterGradients(parameters),
+        note: "d_* are derivatives in metric units per parameter unit; elasticity = (p/J) dJ/dp; null marks a derivative that diverges (e.g. the unweighted full-band RMS of the unsprung mass with respect to a zero tire damper)",
+    })
+}
+
+impl GradientReport {
+    /// The CSV: one row per parameter, `parameter,value,d_rms_<dof>…,d_seat,d_stht,
+    /// elasticity_rms_<dof>…,elasticity_seat,elasticity_stht` (empty cells where undefined).
+    pub fn csv(&self) -> String {
+        let names: Vec<&str> = self
+            .rms_acceleration_m_s2
+            .0
+            .iter()
+            .map(|(n, _)| n.as_str())
+            .collect();
+        let mut csv = String::from("parameter,value");
+        for n in &names {
+            let _ = write!(csv, ",d_rms_{n}");
+        }
+        csv.push_str(",d_seat,d_stht");
+        for n in &names {
+            let _ = write!(csv, ",elasticity_rms_{n}");
+        }
+        csv.push_str(",elasticity_seat,elasticity_stht\n");
+        let cell = |v: Option<f64>| match v {
+            Some(x) if x.is_finite() => Num(x).to_string(),
+            _ => String::new(),
+        };
+        for p in &self.parameters.0 {
+            let _ = write!(csv, "{},{}", p.name, p.value);
+            for d in p.d_rms.values() {
+                let _ = write!(csv, ",{}", cell(Some(*d)));
+            }
+            let _ = write!(
+                csv,
+                ",{},{}",
+                cell(p.seat.map(|s| s.0)),
+                cell(p.stht.map(|s| s.0))
+            );
+            for e in p.elasticity_rms.values() {
+                let _ = write!(csv, ",{}", cell(Some(*e)));
+            }
+            let _ = writeln!(
+                csv,
+                ",{},{}",
+                cell(p.seat.map(|s| s.1)),
+                cell(p.stht.map(|s| s.1))
+            );
+        }
+        csv
+    }
+}

@@ -1,0 +1,135 @@
+//! `modes`: natural frequencies, damping ratios and complex mode shapes (state-matrix
+//! eigenvalues), real poles and undamped natural frequencies.
+use std::fmt::Write as _;
+
+use ride_freq::response::phase_deg;
+use ride_freq::ModalForm;
+use ride_model::Model;
+use serde::Serialize;
+
+use crate::error::{AnalysisError, Result};
+use crate::metrics::PerDof;
+
+/// One component of a mode shape.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ShapeEntry {
+    /// `|φ_d|`, the largest entry being 1.
+    pub magnitude: f64,
+    /// Its phase, degrees.
+    pub phase_deg: f64,
+}
+
+/// One oscillatory mode (a complex pole pair).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModeReport {
+    /// `|λ|/2π`, Hz.
+    pub frequency_hz: f64,
+    /// `Im λ/2π`, Hz.
+    pub damped_frequency_hz: f64,
+    /// `−Re λ/|λ|`.
+    pub damping_ratio: f64,
+    /// `Re λ`, 1/s.
+    pub eigenvalue_re_per_s: f64,
+    /// `Im λ`, 1/s.
+    pub eigenvalue_im_per_s: f64,
+    /// The DOF with the largest entry.
+    pub dominant_dof: String,
+    /// The shape, scaled so the largest entry is 1.
+    pub shape: PerDof<ShapeEntry>,
+}
+
+/// The result of `ride modes` (its JSON, key for key).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModesReport {
+    /// The model's name.
+    pub model: String,
+    /// Oscillatory modes sorted by frequency.
+    pub modes: Vec<ModeReport>,
+    /// Real (overdamped) poles, 1/s.
+    pub real_poles_per_s: Vec<f64>,
+    /// Natural frequencies of the undamped model, Hz.
+    pub undamped_natural_frequencies_hz: Vec<f64>,
+    /// True when every pole is left of the imaginary axis.
+    pub stable: bool,
+}
+
+/// The modes of `model`.
+pub fn run(model: &Model) -> Result<ModesReport> {
+    let modal = ModalForm::new(model).map_err(AnalysisError::Freq)?;
+    let modes = modal.modes(model).map_err(AnalysisError::Freq)?;
+    let names = model.dof_names();
+    Ok(ModesReport {
+        model: model.name().to_string(),
+        modes: modes
+            .oscillatory
+            .iter()
+            .map(|m| ModeReport {
+                frequency_hz: m.frequency_hz,
+                damped_frequency_hz: m.damped_frequency_hz,
+                damping_ratio: m.damping_ratio,
+                eigenvalue_re_per_s: m.eigenvalue.re,
+                eigenvalue_im_per_s: m.eigenvalue.im,
+                dominant_dof: names[m
+                    .shape
+                    .iter()
+                    .position(|c| (c.norm() - 1.0).abs() < 1e-12)
+                    .unwrap_or(0)]
+                .to_string(),
+                shape: PerDof::new(
+                    &names,
+                    m.shape.iter().map(|c| ShapeEntry {
+                        magnitude: c.norm(),
+                        phase_deg: phase_deg(*c),
+                    }),
+                ),
+            })
+            .collect(),
+        real_poles_per_s: modes.real_poles_per_s,
+        undamped_natural_frequencies_hz: modes.undamped_hz,
+        stable: modal.is_stable(),
+    })
+}
+
+impl ModesReport {
+    /// The human-readable table of `ride modes` (`dofs` = the model's DOF count).
+    pub fn table(&self, names: &[&str]) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "model {} ({} DOFs)", self.model, names.len());
+        let _ = write!(
+            s,
+            "{:>4} {:>12} {:>12} {:>9}  ",
+            "mode", "f_n [Hz]", "f_d [Hz]", "zeta"
+        );
+        for n in names {
+            let _ = write!(s, "{n:>7}");
+        }
+        let _ = writeln!(s, "   (|shape|, largest = 1)");
+        for (i, m) in self.modes.iter().enumerate() {
+            let _ = write!(
+                s,
+                "{:>4} {:>12.5} {:>12.5} {:>9.5}  ",
+                i + 1,
+                m.frequency_hz,
+                m.damped_frequency_hz,
+                m.damping_ratio
+            );
+            for c in m.shape.values() {
+                let _ = write!(s, "{:>7.3}", c.magnitude);
+            }
+            let _ = writeln!(s);
+        }
+        let real: Vec<String> = self
+            .real_poles_per_s
+            .iter()
+            .map(|p| format!("{p:.4}"))
+            .collect();
+        let _ = writeln!(s, "real (overdamped) poles [1/s]: {}", real.join(", "));
+        let und: Vec<String> = self
+            .undamped_natural_frequencies_hz
+            .iter()
+            .map(|f| format!("{f:.5}"))
+            .collect();
+        let _ = writeln!(s, "undamped natural frequencies [Hz]: {}", und.join(", "));
+        s
+    }
+}
