@@ -1,7 +1,6 @@
 //! Parameter distributions, sampled through their quantile functions so that low-discrepancy points
 //! in `[0, 1)` map to the distribution.
 use serde::{Deserialize, Serialize};
-use std::fmt;
 
 /// A one-dimensional parameter distribution.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -31,24 +30,28 @@ pub enum Distribution {
 }
 
 /// An invalid distribution.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DistributionError(pub String);
-
-impl fmt::Display for DistributionError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.0)
-    }
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum DistributionError {
+    /// [`Distribution::spread`] with a relative spread outside `(0, 1)`.
+    #[error("spread {spread}: must be in (0, 1)")]
+    Spread {
+        /// The spread given.
+        spread: f64,
+    },
+    /// Bounds or scales that define no distribution: non-finite, `low >= high`, `sd <= 0` or
+    /// `sigma <= 0`.
+    #[error("{distribution:?}: needs finite values, low < high, sd > 0, sigma > 0")]
+    Invalid {
+        /// The distribution as given.
+        distribution: Distribution,
+    },
 }
-
-impl std::error::Error for DistributionError {}
 
 impl Distribution {
     /// Uniform on `[(1 − spread)·value, (1 + spread)·value]`.
     pub fn spread(value: f64, spread: f64) -> Result<Self, DistributionError> {
         if !(spread.is_finite() && spread > 0.0 && spread < 1.0) {
-            return Err(DistributionError(format!(
-                "spread {spread}: must be in (0, 1)"
-            )));
+            return Err(DistributionError::Spread { spread });
         }
         Distribution::Uniform {
             low: value * (1.0 - spread),
@@ -71,9 +74,7 @@ impl Distribution {
         if ok {
             Ok(self)
         } else {
-            Err(DistributionError(format!(
-                "{self:?}: needs finite values, low < high, sd > 0, sigma > 0"
-            )))
+            Err(DistributionError::Invalid { distribution: self })
         }
     }
 
@@ -157,9 +158,22 @@ mod tests {
             sigma: 0.5,
         };
         assert!((ln.quantile(0.5) - 1f64.exp()).abs() < 1e-12);
-        assert!(Distribution::spread(1.0, 1.5).is_err());
-        assert!(Distribution::Normal { mean: 0.0, sd: 0.0 }
-            .validated()
-            .is_err());
+        assert_eq!(
+            Distribution::spread(1.0, 1.5),
+            Err(DistributionError::Spread { spread: 1.5 })
+        );
+        assert_eq!(
+            Distribution::spread(1.0, 1.5).unwrap_err().to_string(),
+            "spread 1.5: must be in (0, 1)"
+        );
+        let bad = Distribution::Normal { mean: 0.0, sd: 0.0 };
+        assert_eq!(
+            bad.validated(),
+            Err(DistributionError::Invalid { distribution: bad })
+        );
+        assert_eq!(
+            bad.validated().unwrap_err().to_string(),
+            "Normal { mean: 0.0, sd: 0.0 }: needs finite values, low < high, sd > 0, sigma > 0"
+        );
     }
 }

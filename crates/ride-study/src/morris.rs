@@ -34,14 +34,10 @@ pub fn trajectories(
     seed: u64,
 ) -> Result<Vec<Trajectory>, StudyError> {
     if levels < 2 || levels % 2 != 0 {
-        return Err(StudyError::Design(format!(
-            "--levels {levels}: must be an even number >= 2"
-        )));
+        return Err(StudyError::LevelsNotEven { levels });
     }
     if r < 2 {
-        return Err(StudyError::Design(format!(
-            "--trajectories {r}: must be >= 2"
-        )));
+        return Err(StudyError::TooFewTrajectories { trajectories: r });
     }
     let delta = levels as f64 / (2.0 * (levels - 1) as f64);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);

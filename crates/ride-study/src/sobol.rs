@@ -12,8 +12,8 @@
 //!
 //! **Shards**: rows `[start, end)` can be evaluated anywhere ([`SobolDesign::run`]) and the
 //! [`Partial`] results merged ([`merge`]); reductions run in row order, so merged shards give
-//! bit-identical indices to one run.
-use std::fmt;
+//! bit-identical indices to one run. Partials may come from files: [`merge`] and [`indices`]
+//! check every partial's shape first ([`Partial::validate`]) and refuse non-finite outputs.
 use std::ops::Range;
 
 use rand::rngs::Xoshiro256PlusPlus;
@@ -21,29 +21,173 @@ use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::Distribution;
+use crate::{Distribution, DistributionError};
 
 /// Largest base sample count (the Sobol generator's sequence length).
 pub const MAX_SAMPLES: usize = 1 << 16;
 
-/// Why a study cannot be run or merged.
-#[derive(Debug, Clone, PartialEq)]
+/// Why a study cannot be designed, merged or estimated.
+///
+/// Each variant carries the offending values; the messages of the design errors name the CLI flag
+/// (`--params`, `--samples`, `--levels`, `--trajectories`) they come from.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StudyError {
-    /// A design argument out of range (the message names it).
-    Design(String),
-    /// Partial files that do not belong together or do not cover the design.
-    Merge(String),
+    /// No parameter, or not one distribution per parameter.
+    #[error(
+        "--params: {parameters} parameters for {distributions} distributions; give at least one parameter"
+    )]
+    ParameterCount {
+        /// Parameters given.
+        parameters: usize,
+        /// Distributions given.
+        distributions: usize,
+    },
+    /// More parameters than the Sobol generator has dimension pairs.
+    #[error("--params: {given} parameters; at most {max} are supported")]
+    TooManyParameters {
+        /// Parameters given.
+        given: usize,
+        /// The largest supported count.
+        max: usize,
+    },
+    /// A base sample count outside `2..=max`.
+    #[error("--samples {samples}: must be between 2 and {max}")]
+    SamplesOutOfRange {
+        /// The count given.
+        samples: usize,
+        /// [`MAX_SAMPLES`].
+        max: usize,
+    },
+    /// A parameter's distribution is invalid (a design read from a file).
+    #[error("parameter {parameter}: {source}")]
+    InvalidDistribution {
+        /// The parameter.
+        parameter: String,
+        /// What is wrong with its distribution.
+        source: DistributionError,
+    },
+    /// Morris grid levels that are odd or below 2.
+    #[error("--levels {levels}: must be an even number >= 2")]
+    LevelsNotEven {
+        /// The levels given.
+        levels: usize,
+    },
+    /// Fewer than two Morris trajectories.
+    #[error("--trajectories {trajectories}: must be >= 2")]
+    TooFewTrajectories {
+        /// The count given.
+        trajectories: usize,
+    },
+    /// A confidence level outside `(0, 1)`.
+    #[error("confidence {confidence}: must be in (0, 1)")]
+    Confidence {
+        /// The level given.
+        confidence: f64,
+    },
+    /// [`merge`] of nothing.
+    #[error("no partial files given")]
+    NoShards,
+    /// Shards of different designs, metric sets or analyses.
+    #[error("rows {rows:?}: a different design, metric set or analysis than rows {other_rows:?}")]
+    ShardMismatch {
+        /// The rows of the shard that differs.
+        rows: Range<usize>,
+        /// The rows of the first shard, which it was compared with.
+        other_rows: Range<usize>,
+    },
+    /// Shards that overlap or leave a gap.
+    #[error("rows {rows:?} follow rows ending at {expected}: shards overlap or one is missing")]
+    ShardGap {
+        /// The rows of the shard.
+        rows: Range<usize>,
+        /// The row it should have started at.
+        expected: usize,
+    },
+    /// Shards that do not reach the end of the design.
+    #[error("the shards cover rows 0..{end} of {samples}: some are missing")]
+    Incomplete {
+        /// One past the last row covered.
+        end: usize,
+        /// The design's row count.
+        samples: usize,
+    },
+    /// Indices asked of a shard.
+    #[error("rows {rows:?} of {samples}: merge every shard first")]
+    NotMerged {
+        /// The shard's rows.
+        rows: Range<usize>,
+        /// The design's row count.
+        samples: usize,
+    },
+    /// A shard whose rows are not within the design's.
+    #[error("rows {rows:?}: not within the design's rows 0..{samples}")]
+    RowsOutOfRange {
+        /// The shard's rows.
+        rows: Range<usize>,
+        /// The design's row count.
+        samples: usize,
+    },
+    /// A shard with a different number of output rows than its row range.
+    #[error("rows {rows:?}: {len} rows of outputs, expected {}", rows.len())]
+    RowCount {
+        /// The shard's rows.
+        rows: Range<usize>,
+        /// Rows of outputs it holds.
+        len: usize,
+    },
+    /// An output row of the wrong length.
+    #[error(
+        "row {row}: {len} output values, expected {expected} ({points} points A, B, AB_i times {metrics} metrics)"
+    )]
+    RowLength {
+        /// The design row.
+        row: usize,
+        /// Values it holds.
+        len: usize,
+        /// Values it should hold: `points × metrics`.
+        expected: usize,
+        /// Points per row, `k + 2`.
+        points: usize,
+        /// Metrics per point.
+        metrics: usize,
+    },
+    /// A NaN or infinite output (they are refused: no index can be estimated from them).
+    #[error("row {row}, point {}, metric {metric}: {value} is not finite", point_name(*.point))]
+    NonFinite {
+        /// The design row.
+        row: usize,
+        /// The point within the row: 0 for `A`, 1 for `B`, `2 + i` for `AB_i`.
+        point: usize,
+        /// The metric's name.
+        metric: String,
+        /// The value.
+        value: f64,
+    },
+    /// A study without output metrics.
+    #[error("no output metrics")]
+    NoMetrics,
+    /// A metric with an empty name.
+    #[error("metric {index}: empty name")]
+    EmptyMetricName {
+        /// Its position in the metric list.
+        index: usize,
+    },
+    /// A metric name given twice.
+    #[error("metric {name:?} appears more than once")]
+    DuplicateMetric {
+        /// The name.
+        name: String,
+    },
 }
 
-impl fmt::Display for StudyError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            StudyError::Design(m) | StudyError::Merge(m) => write!(f, "{m}"),
-        }
+/// `A`, `B` or `AB_i` (1-based `i`, as in the formulas) for point `p` of a row.
+fn point_name(p: usize) -> String {
+    match p {
+        0 => "A".into(),
+        1 => "B".into(),
+        p => format!("AB_{}", p - 1),
     }
 }
-
-impl std::error::Error for StudyError {}
 
 /// A Saltelli design over named parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -66,31 +210,45 @@ impl SobolDesign {
         samples: usize,
         seed: u32,
     ) -> Result<Self, StudyError> {
-        if parameters.is_empty() || parameters.len() != distributions.len() {
-            return Err(StudyError::Design(format!(
-                "--params: {} parameters for {} distributions; give at least one parameter",
-                parameters.len(),
-                distributions.len()
-            )));
-        }
-        if 2 * parameters.len() > sobol_burley::NUM_DIMENSIONS as usize {
-            return Err(StudyError::Design(format!(
-                "--params: {} parameters; at most {} are supported",
-                parameters.len(),
-                sobol_burley::NUM_DIMENSIONS / 2
-            )));
-        }
-        if !(2..=MAX_SAMPLES).contains(&samples) {
-            return Err(StudyError::Design(format!(
-                "--samples {samples}: must be between 2 and {MAX_SAMPLES}"
-            )));
-        }
-        Ok(SobolDesign {
+        let design = SobolDesign {
             parameters,
             distributions,
             samples,
             seed,
-        })
+        };
+        design.validate()?;
+        Ok(design)
+    }
+
+    /// Checks what [`SobolDesign::new`] checks, for a design read from a file: at least one
+    /// parameter, one valid distribution each, at most `NUM_DIMENSIONS / 2` of them, `2 ≤ N ≤`
+    /// [`MAX_SAMPLES`].
+    pub fn validate(&self) -> Result<(), StudyError> {
+        let k = self.parameters.len();
+        if k == 0 || k != self.distributions.len() {
+            return Err(StudyError::ParameterCount {
+                parameters: k,
+                distributions: self.distributions.len(),
+            });
+        }
+        let max = sobol_burley::NUM_DIMENSIONS as usize / 2;
+        if k > max {
+            return Err(StudyError::TooManyParameters { given: k, max });
+        }
+        if !(2..=MAX_SAMPLES).contains(&self.samples) {
+            return Err(StudyError::SamplesOutOfRange {
+                samples: self.samples,
+                max: MAX_SAMPLES,
+            });
+        }
+        for (name, d) in self.parameters.iter().zip(&self.distributions) {
+            d.validated()
+                .map_err(|source| StudyError::InvalidDistribution {
+                    parameter: name.clone(),
+                    source,
+                })?;
+        }
+        Ok(())
     }
 
     /// Number of parameters `k`.
@@ -123,7 +281,8 @@ impl SobolDesign {
     }
 
     /// Evaluates rows `rows` of the design with `f` (parallel; results in row order). `tick` is called
-    /// once per finished row (for progress bars).
+    /// once per finished row (for progress bars). The outputs are not checked here: [`merge`] and
+    /// [`indices`] refuse rows of the wrong length and non-finite values.
     pub fn run<E: Send>(
         &self,
         rows: Range<usize>,
@@ -180,6 +339,59 @@ impl Partial {
             && self.end == self.design.samples
             && self.outputs.len() == self.design.samples
     }
+
+    /// Checks the shape of a partial that may come from a file, so that nothing downstream indexes
+    /// out of bounds: a valid design ([`SobolDesign::validate`]); at least one metric, with non-empty,
+    /// unique names; `start ≤ end ≤ N`; one output row per design row, each of exactly
+    /// `(k + 2) × metrics` values, all finite.
+    pub fn validate(&self) -> Result<(), StudyError> {
+        self.design.validate()?;
+        if self.metrics.is_empty() {
+            return Err(StudyError::NoMetrics);
+        }
+        for (index, name) in self.metrics.iter().enumerate() {
+            if name.is_empty() {
+                return Err(StudyError::EmptyMetricName { index });
+            }
+            if self.metrics[..index].contains(name) {
+                return Err(StudyError::DuplicateMetric { name: name.clone() });
+            }
+        }
+        let rows = self.start..self.end;
+        if self.start > self.end || self.end > self.design.samples {
+            return Err(StudyError::RowsOutOfRange {
+                rows,
+                samples: self.design.samples,
+            });
+        }
+        if self.outputs.len() != rows.len() {
+            return Err(StudyError::RowCount {
+                rows,
+                len: self.outputs.len(),
+            });
+        }
+        let (points, metrics) = (self.design.k() + 2, self.metrics.len());
+        for (row, values) in rows.zip(&self.outputs) {
+            if values.len() != points * metrics {
+                return Err(StudyError::RowLength {
+                    row,
+                    len: values.len(),
+                    expected: points * metrics,
+                    points,
+                    metrics,
+                });
+            }
+            if let Some(at) = values.iter().position(|v| !v.is_finite()) {
+                return Err(StudyError::NonFinite {
+                    row,
+                    point: at / metrics,
+                    metric: self.metrics[at % metrics].clone(),
+                    value: values[at],
+                });
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Rows `[i·N/count, (i+1)·N/count)` of a design of `N` rows: shard `i` (0-based) of `count`.
@@ -187,49 +399,48 @@ pub fn shard_rows(samples: usize, index: usize, count: usize) -> Range<usize> {
     (index * samples / count)..((index + 1) * samples / count)
 }
 
-/// Joins partial results of one design into a complete one.
+/// Joins partial results of one design into a complete one. Every partial is validated first
+/// ([`Partial::validate`]); they must share design, metrics and signature and tile `0..N` without
+/// gaps or overlaps (in any order).
 pub fn merge(mut parts: Vec<Partial>) -> Result<Partial, StudyError> {
     if parts.is_empty() {
-        return Err(StudyError::Merge("no partial files given".into()));
+        return Err(StudyError::NoShards);
     }
     parts.sort_by_key(|p| p.start);
-    let first = parts[0].clone();
+    for p in &parts {
+        p.validate()?;
+    }
+    let first = &parts[0];
+    let first_rows = first.start..first.end;
     let mut out = Partial {
-        outputs: Vec::new(),
+        design: first.design.clone(),
+        metrics: first.metrics.clone(),
+        signature: first.signature.clone(),
         start: 0,
         end: 0,
-        ..first.clone()
+        outputs: Vec::with_capacity(first.design.samples),
     };
     for p in parts {
-        if p.design != first.design || p.metrics != first.metrics || p.signature != first.signature
-        {
-            return Err(StudyError::Merge(format!(
-                "rows {}..{}: a different design, metric set or analysis than rows {}..{}",
-                p.start, p.end, first.start, first.end
-            )));
+        if p.design != out.design || p.metrics != out.metrics || p.signature != out.signature {
+            return Err(StudyError::ShardMismatch {
+                rows: p.start..p.end,
+                other_rows: first_rows,
+            });
         }
         if p.start != out.end {
-            return Err(StudyError::Merge(format!(
-                "rows {}..{} follow rows ending at {}: shards overlap or one is missing",
-                p.start, p.end, out.end
-            )));
-        }
-        if p.outputs.len() != p.end - p.start {
-            return Err(StudyError::Merge(format!(
-                "rows {}..{}: {} rows of outputs",
-                p.start,
-                p.end,
-                p.outputs.len()
-            )));
+            return Err(StudyError::ShardGap {
+                rows: p.start..p.end,
+                expected: out.end,
+            });
         }
         out.end = p.end;
         out.outputs.extend(p.outputs);
     }
     if !out.is_complete() {
-        return Err(StudyError::Merge(format!(
-            "the shards cover rows 0..{} of {}: some are missing",
-            out.end, out.design.samples
-        )));
+        return Err(StudyError::Incomplete {
+            end: out.end,
+            samples: out.design.samples,
+        });
     }
     Ok(out)
 }
@@ -237,7 +448,7 @@ pub fn merge(mut parts: Vec<Partial>) -> Result<Partial, StudyError> {
 /// First-order and total indices of one parameter for one metric, with confidence intervals.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SobolIndex {
-    /// `S_i`.
+    /// `S_i`, as estimated: not clipped, so a small index can be negative.
     pub first_order: f64,
     /// Bootstrap percentile interval of `S_i`.
     pub first_order_ci: [f64; 2],
@@ -245,6 +456,27 @@ pub struct SobolIndex {
     pub total: f64,
     /// Bootstrap percentile interval of `S_Ti`.
     pub total_ci: [f64; 2],
+}
+
+/// Indices of every parameter for every metric (`result[metric][parameter]`) from a complete design,
+/// with `bootstrap` resamples for the intervals at `confidence` (e.g. 0.95; with no resample the
+/// intervals are NaN). The partial is validated first ([`Partial::validate`]).
+pub fn indices(
+    part: &Partial,
+    bootstrap: usize,
+    confidence: f64,
+) -> Result<Vec<Vec<SobolIndex>>, StudyError> {
+    part.validate()?;
+    if !part.is_complete() {
+        return Err(StudyError::NotMerged {
+            rows: part.start..part.end,
+            samples: part.design.samples,
+        });
+    }
+    if !(confidence > 0.0 && confidence < 1.0) {
+        return Err(StudyError::Confidence { confidence });
+    }
+    Ok(estimate_all(part, bootstrap, confidence))
 }
 
 /// The values of one metric, row-major `N × (k + 2)` (`A`, `B`, `AB_1 … AB_k` per row).
@@ -291,19 +523,7 @@ fn estimate(table: &[f64], k: usize, rows: &[usize]) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Indices of every parameter for every metric (`result[metric][parameter]`) from a complete design,
-/// with `bootstrap` resamples for the intervals at `confidence` (e.g. 0.95).
-pub fn indices(
-    part: &Partial,
-    bootstrap: usize,
-    confidence: f64,
-) -> Result<Vec<Vec<SobolIndex>>, StudyError> {
-    if !part.is_complete() {
-        return Err(StudyError::Merge(format!(
-            "rows {}..{} of {}: merge every shard first",
-            part.start, part.end, part.design.samples
-        )));
-    }
+fn estimate_all(part: &Partial, bootstrap: usize, confidence: f64) -> Vec<Vec<SobolIndex>> {
     let n = part.design.samples;
     let k = part.design.k();
     let all: Vec<usize> = (0..n).collect();
@@ -330,7 +550,7 @@ pub fn indices(
     };
     // Metrics and resamples in parallel; each estimate is a sequential sum, so the result does not
     // depend on the thread count.
-    Ok((0..part.metrics.len())
+    (0..part.metrics.len())
         .into_par_iter()
         .map(|metric| {
             let table = metric_table(part, metric);
@@ -358,5 +578,5 @@ pub fn indices(
                 })
                 .collect()
         })
-        .collect())
+        .collect()
 }
