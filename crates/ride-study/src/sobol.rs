@@ -5,23 +5,51 @@
 //! mapped through each parameter's quantile function; `AB_i` is `A` with column `i` from `B`. Row `j`
 //! of the design needs `k + 2` evaluations: `A_j`, `B_j`, `AB_1,j … AB_k,j`.
 //!
-//! **Estimators**, with `V` the variance of the pooled `f(A)` and `f(B)` values:
-//! first order `S_i = (1/N) Σ_j f(B)_j (f(AB_i)_j − f(A)_j) / V` (Saltelli 2010) and total effect
-//! `S_Ti = (1/2N) Σ_j (f(A)_j − f(AB_i)_j)² / V` (Jansen 1999). Confidence intervals: percentile
-//! bootstrap over rows (seeded Xoshiro256++), 95 % by default.
+//! **Estimators.** Over the `N` rows of the sample being estimated (the design, or one bootstrap
+//! resample of its rows), with `y_A`, `y_B`, `y_ABi` one metric at a row's points, `μ` the mean and
+//! `V` the variance (divisor `2N`) of the pooled `y_A` and `y_B`:
+//!
+//! - first order (Saltelli 2010, on centred outputs): `S_i = (1/N) Σ_j (y_B − μ)(y_ABi − y_A) / V`;
+//! - total effect (Jansen 1999): `S_Ti = (1/2N) Σ_j (y_A − y_ABi)² / V`.
+//!
+//! Both are exactly invariant under `y → y + c`. Saltelli's first-order estimator is usually written
+//! with `y_B` uncentred; that form is unbiased too, but its variance grows with `μ²/V` (`μ`
+//! contributes `μ (1/N) Σ (y_ABi − y_A)`, zero only on average), which made the intervals of
+//! metrics with a large mean useless (issue 15). A metric that is constant over the sample
+//! (`V = 0`) has all indices 0. Estimates are reported as computed: a small first-order index can
+//! come out negative, and `S_i ≤ S_Ti` or `Σ S_i ≤ 1` need not hold exactly.
+//!
+//! **Computation.** Each estimate is a function of sums over rows of per-row terms. With `m` the mean
+//! of the pooled `y_A`, `y_B` over the whole design (a fixed shift, so that no sum cancels),
+//! `a = y_A − m`, `b = y_B − m`, `d_i = y_ABi − y_A`, and `Σ` a sum over the sample's rows:
+//! `μ' = (Σa + Σb)/2N`, `V = Σ(a² + b²)/2N − μ'²`, `S_i = (Σ b d_i − μ' Σ d_i)/(N V)`,
+//! `S_Ti = Σ d_i²/(2N V)`. The `3 + 3k` terms of every row are tabulated once per metric; a bootstrap
+//! resample is then `N` vector additions of table rows.
+//!
+//! **Confidence intervals**: percentile bootstrap over rows, 95 % by default. Resample `r` draws `N`
+//! rows with replacement from a Xoshiro256++ generator seeded by (design seed, `r`); its sums run
+//! over the drawn rows in ascending order, a row drawn `w` times counting `w` times. The bootstrap
+//! treats the rows as independent, but they are points of a scrambled Sobol net: usually the
+//! estimators vary less from seed to seed than the interval says (it is conservative), but for some
+//! (function, parameter) pairs the net integrates worse than independent points and the interval is
+//! too narrow (Sobol G with 8 parameters: `S_6` and `S_T7`, see `tests/coverage.rs`).
+//!
+//! **Determinism.** Each sum is taken in an order fixed by the data alone (rows in ascending order,
+//! two interleaved partial sums, additions only); parallelism (rayon) and the SIMD level only decide
+//! where a sum runs. Results are bit-identical whatever the thread count, and merged shards give
+//! the same indices as one run.
 //!
 //! **Shards**: rows `[start, end)` can be evaluated anywhere ([`SobolDesign::run`]) and the
-//! [`Partial`] results merged ([`merge`]); reductions run in row order, so merged shards give
-//! bit-identical indices to one run. Partials may come from files: [`merge`] and [`indices`]
+//! [`Partial`] results merged ([`merge`]). Partials may come from files: [`merge`] and [`indices`]
 //! check every partial's shape first ([`Partial::validate`]) and refuse non-finite outputs.
 use std::ops::Range;
 
-use rand::rngs::Xoshiro256PlusPlus;
-use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::{Distribution, DistributionError};
+
+mod estimator;
 
 /// Largest base sample count (the Sobol generator's sequence length).
 pub const MAX_SAMPLES: usize = 1 << 16;
@@ -476,107 +504,5 @@ pub fn indices(
     if !(confidence > 0.0 && confidence < 1.0) {
         return Err(StudyError::Confidence { confidence });
     }
-    Ok(estimate_all(part, bootstrap, confidence))
-}
-
-/// The values of one metric, row-major `N × (k + 2)` (`A`, `B`, `AB_1 … AB_k` per row).
-fn metric_table(part: &Partial, metric: usize) -> Vec<f64> {
-    let m = part.metrics.len();
-    let points = part.design.k() + 2;
-    part.outputs
-        .iter()
-        .flat_map(|row| (0..points).map(move |p| row[p * m + metric]))
-        .collect()
-}
-
-fn estimate(table: &[f64], k: usize, rows: &[usize]) -> Vec<(f64, f64)> {
-    let stride = k + 2;
-    let n = rows.len() as f64;
-    let (mut sum, mut sum2) = (0.0, 0.0);
-    for &r in rows {
-        for v in &table[r * stride..r * stride + 2] {
-            sum += v;
-            sum2 += v * v;
-        }
-    }
-    let mean = sum / (2.0 * n);
-    let var = sum2 / (2.0 * n) - mean * mean;
-    let mut s1 = vec![0.0; k];
-    let mut st = vec![0.0; k];
-    for &r in rows {
-        let row = &table[r * stride..(r + 1) * stride];
-        let (fa, fb) = (row[0], row[1]);
-        for i in 0..k {
-            let fab = row[2 + i];
-            s1[i] += fb * (fab - fa);
-            st[i] += (fa - fab) * (fa - fab);
-        }
-    }
-    (0..k)
-        .map(|i| {
-            if var > 0.0 {
-                (s1[i] / n / var, st[i] / (2.0 * n) / var)
-            } else {
-                (0.0, 0.0)
-            }
-        })
-        .collect()
-}
-
-fn estimate_all(part: &Partial, bootstrap: usize, confidence: f64) -> Vec<Vec<SobolIndex>> {
-    let n = part.design.samples;
-    let k = part.design.k();
-    let all: Vec<usize> = (0..n).collect();
-    // The resampled row sets, shared by every metric.
-    let mut rng =
-        Xoshiro256PlusPlus::seed_from_u64(0x5eed_0000_0000_0000 ^ part.design.seed as u64);
-    let resamples: Vec<Vec<usize>> = (0..bootstrap)
-        .map(|_| {
-            (0..n)
-                .map(|_| (rng.next_u64() % n as u64) as usize)
-                .collect()
-        })
-        .collect();
-    let lo = (1.0 - confidence) / 2.0;
-    let pct = |v: &mut Vec<f64>, q: f64| {
-        v.sort_by(f64::total_cmp);
-        let pos = q * (v.len() - 1) as f64;
-        let (i, f) = (pos.floor() as usize, pos - pos.floor());
-        if i + 1 < v.len() {
-            v[i] * (1.0 - f) + v[i + 1] * f
-        } else {
-            v[i]
-        }
-    };
-    // Metrics and resamples in parallel; each estimate is a sequential sum, so the result does not
-    // depend on the thread count.
-    (0..part.metrics.len())
-        .into_par_iter()
-        .map(|metric| {
-            let table = metric_table(part, metric);
-            let point = estimate(&table, k, &all);
-            let boots: Vec<Vec<(f64, f64)>> = resamples
-                .par_iter()
-                .map(|rows| estimate(&table, k, rows))
-                .collect();
-            (0..k)
-                .map(|i| {
-                    let (mut s1, mut st): (Vec<f64>, Vec<f64>) = boots.iter().map(|b| b[i]).unzip();
-                    let ci = |v: &mut Vec<f64>| {
-                        if v.is_empty() {
-                            [f64::NAN; 2]
-                        } else {
-                            [pct(v, lo), pct(v, 1.0 - lo)]
-                        }
-                    };
-                    SobolIndex {
-                        first_order: point[i].0,
-                        first_order_ci: ci(&mut s1),
-                        total: point[i].1,
-                        total_ci: ci(&mut st),
-                    }
-                })
-                .collect()
-        })
-        .collect()
+    Ok(estimator::indices(part, bootstrap, confidence))
 }

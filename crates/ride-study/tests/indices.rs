@@ -190,3 +190,54 @@ fn morris_recovers_linear_effects() {
     assert!(morris(&d, 1, 4, 5, f).is_err());
     assert!(morris(&d, 10, 3, 5, f).is_err());
 }
+
+#[test]
+fn indices_do_not_depend_on_the_thread_count() {
+    // 150 resamples (more than one block of draws), 1000 rows (not a whole number of tiles) and
+    // 40 metrics (more than one group of tables).
+    let d = SobolDesign::new(
+        (0..5).map(|i| format!("x{i}")).collect(),
+        uniform_pi(5),
+        1000,
+        21,
+    )
+    .unwrap();
+    let f = |x: &[f64]| -> Result<Vec<f64>, ()> {
+        Ok((0..40)
+            .map(|j| {
+                6.0 + ishigami(&x[j % 3..j % 3 + 3]).unwrap()[0] * (1.0 + x[4] / (1 + j) as f64)
+            })
+            .collect())
+    };
+    let names: Vec<String> = (0..40).map(|j| format!("m{j}")).collect();
+    let p = d.run(0..1000, names, "t".into(), f, || {}).unwrap();
+    let at = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| indices(&p, 150, 0.95).unwrap())
+    };
+    let one = at(1);
+    for threads in [2, 3, 4] {
+        let other = at(threads);
+        // Bit for bit (assert_eq! on f64 would let -0.0 == 0.0 pass; compare the bits).
+        let bits = |s: &Vec<Vec<ride_study::sobol::SobolIndex>>| -> Vec<u64> {
+            s.iter()
+                .flatten()
+                .flat_map(|x| {
+                    [
+                        x.first_order,
+                        x.first_order_ci[0],
+                        x.first_order_ci[1],
+                        x.total,
+                        x.total_ci[0],
+                        x.total_ci[1],
+                    ]
+                })
+                .map(f64::to_bits)
+                .collect()
+        };
+        assert_eq!(bits(&other), bits(&one), "{threads} threads");
+    }
+}

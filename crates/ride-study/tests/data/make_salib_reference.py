@@ -15,7 +15,8 @@ how often `S ± conf` covered the analytic index.
 
 Functions (the same as the Rust tests):
   ishigami: sin x1 + a sin^2 x2 + b x3^4 sin x1, a = 7, b = 0.1, x uniform on [-pi, pi]^3;
-  sobol_g:  prod (|4 x_i - 2| + a_i)/(1 + a_i), x uniform on [0, 1]^8, a = A_G below.
+  sobol_g6, sobol_g8: prod (|4 x_i - 2| + a_i)/(1 + a_i), x uniform on [0, 1]^k,
+            a = A_G6 (k = 6) and A_G8 (k = 8) below.
 """
 
 import json
@@ -35,7 +36,8 @@ N = 1024
 NUM_RESAMPLES = 100
 CONF_LEVEL = 0.95
 SEEDS = list(range(1, 51))
-A_G = [0.0, 1.0, 4.5, 9.0, 99.0, 99.0, 99.0, 99.0]
+A_G6 = [0.0, 1.0, 4.5, 9.0, 99.0, 99.0]
+A_G8 = [0.0, 1.0, 4.5, 9.0, 99.0, 99.0, 99.0, 99.0]
 
 
 def ishigami(x, a=7.0, b=0.1):
@@ -50,12 +52,12 @@ def ishigami_analytic(a=7.0, b=0.1):
     return [v1 / v, v2 / v, 0.0], [(v1 + v13) / v, v2 / v, v13 / v]
 
 
-def sobol_g(x, a=A_G):
+def sobol_g(x, a):
     a = np.asarray(a)
     return np.prod((np.abs(4 * x - 2) + a) / (1 + a), axis=1)
 
 
-def sobol_g_analytic(a=A_G):
+def sobol_g_analytic(a):
     vi = [1 / (3 * (1 + ai) ** 2) for ai in a]
     v = math.prod(1 + x for x in vi) - 1
     s1 = [x / v for x in vi]
@@ -95,7 +97,9 @@ def study(name, problem, f, analytic):
 
 def main():
     ish = {"num_vars": 3, "names": ["x1", "x2", "x3"], "bounds": [[-math.pi, math.pi]] * 3}
-    g = {"num_vars": len(A_G), "names": [f"x{i + 1}" for i in range(len(A_G))], "bounds": [[0.0, 1.0]] * len(A_G)}
+    def g(a):
+        return {"num_vars": len(a), "names": [f"x{i + 1}" for i in range(len(a))], "bounds": [[0.0, 1.0]] * len(a)}
+
     out = {
         "generator": "crates/ride-study/tests/data/make_salib_reference.py",
         "versions": {"SALib": version("SALib"), "numpy": version("numpy"), "scipy": version("scipy")},
@@ -106,7 +110,8 @@ def main():
         "conf_is": "half-width: Z * bootstrap standard deviation (SALib S1_conf, ST_conf)",
         "functions": {
             "ishigami": dict(study("ishigami", ish, ishigami, ishigami_analytic()), a=7.0, b=0.1),
-            "sobol_g": dict(study("sobol_g", g, sobol_g, sobol_g_analytic()), a=A_G),
+            "sobol_g6": dict(study("sobol_g6", g(A_G6), lambda x: sobol_g(x, A_G6), sobol_g_analytic(A_G6)), a=A_G6),
+            "sobol_g8": dict(study("sobol_g8", g(A_G8), lambda x: sobol_g(x, A_G8), sobol_g_analytic(A_G8)), a=A_G8),
         },
     }
     with open(OUT, "w") as fh:
