@@ -2,11 +2,14 @@
 //!
 //! Per metric, [`Terms`] tabulates the `3 + 3k` terms of every row once (see the parent module's
 //! "Computation"); a sample's estimates then need only the column sums of the table over the
-//! sample's rows. A bootstrap resample draws `N` rows with replacement; its sums are `N` additions
-//! of table rows, taken in ascending row order ([`WAYS`] interleaved partial sums, added up at the
-//! end). Additions only (no products with counts), each sum in an order fixed by the resample
-//! alone: the result is the same whatever the thread count, the grouping and tiling below or the
-//! SIMD width (each lane is an independent sum; no fused multiply-add is involved).
+//! sample's rows. A bootstrap resample draws `N` rows with replacement; as a row is drawn once on
+//! average, its sums are taken as the design's sums, plus the table rows of the rows drawn `w ≥ 2`
+//! times (`w − 1` times each), minus those of the rows not drawn: about `0.74 N` additions instead
+//! of `N`. Each of the two corrections is summed in ascending row order ([`WAYS`] interleaved
+//! partial sums, added up at the end), then `(design + extra) − missing`. Additions only (no
+//! products with counts), each sum in an order fixed by the resample alone: the result is the same
+//! whatever the thread count, the grouping and tiling below or the SIMD width (each lane is an
+//! independent sum; no fused multiply-add is involved).
 //!
 //! Layout for speed: the table is split into blocks of [`LANES`] terms stored block-major (all rows
 //! of block 0, then of block 1, …), so that the kernel keeps one block's sums in registers; rows are
@@ -38,13 +41,20 @@ const TABLE_BUDGET: usize = 4 << 20;
 /// Seeds the resample generators (xor the design seed and the resample index).
 const BOOTSTRAP_SEED: u64 = 0x5eed_0000_0000_0000;
 
+/// One row of a block of the table, aligned to a cache line (64 bytes).
+#[derive(Debug, Clone, Copy)]
+#[repr(align(64))]
+struct Line([f64; LANES]);
+
 /// The per-row terms of one metric: `a, b, a² + b²`, then `b d_i, d_i, d_i²` for each parameter,
 /// padded with zeros to whole blocks; block `c` of row `r` is `table[c n + r]`.
 struct Terms {
     n: usize,
     k: usize,
     blocks: usize,
-    table: Vec<[f64; LANES]>,
+    table: Vec<Line>,
+    /// The column sums over every row once, in row order.
+    full: Vec<f64>,
     /// Every `y_A` and `y_B` is the same: all indices are 0.
     constant: bool,
 }
@@ -79,16 +89,17 @@ impl Terms {
             k,
             blocks,
             table: Vec::new(),
+            full: Vec::new(),
             constant: false,
         });
         for (terms, constant) in reuse.iter_mut().zip(constant) {
             // Every entry is written below (the padding lanes with zeros).
-            terms.table.resize(blocks * n, [0.0; LANES]);
+            terms.table.resize(blocks * n, Line([0.0; LANES]));
             terms.constant = constant;
         }
         // slices[task][j * blocks + c]: rows of task `task` in block `c` of metric `j`'s table.
         let tasks = n.div_ceil(BUILD_ROWS);
-        let mut slices: Vec<Vec<&mut [[f64; LANES]]>> = (0..tasks)
+        let mut slices: Vec<Vec<&mut [Line]>> = (0..tasks)
             .map(|_| Vec::with_capacity(metrics.len() * blocks))
             .collect();
         for terms in reuse.iter_mut() {
@@ -104,8 +115,9 @@ impl Terms {
             .for_each(|(task, mut out)| {
                 let rows = &part.outputs[task * BUILD_ROWS..((task + 1) * BUILD_ROWS).min(n)];
                 let mut t = vec![0.0; blocks * LANES];
-                for (j, metric) in metrics.clone().enumerate() {
-                    for (r, row) in rows.iter().enumerate() {
+                // Rows outer, metrics inner: an output row is read front to back.
+                for (r, row) in rows.iter().enumerate() {
+                    for (j, metric) in metrics.clone().enumerate() {
                         let y = |point: usize| row[point * m + metric];
                         let (ya, yb) = (y(0), y(1));
                         let (a, b) = (ya - shifts[j], yb - shifts[j]);
@@ -119,30 +131,33 @@ impl Terms {
                             t[5 + 3 * i] = d * d;
                         }
                         for (c, lanes) in t.chunks_exact(LANES).enumerate() {
-                            out[j * blocks + c][r].copy_from_slice(lanes);
+                            out[j * blocks + c][r].0.copy_from_slice(lanes);
                         }
                     }
                 }
             });
+        reuse.par_iter_mut().for_each(|terms| {
+            terms.full = (0..blocks)
+                .flat_map(|c| {
+                    let mut acc = [0.0; LANES];
+                    for t in terms.block(c) {
+                        for l in 0..LANES {
+                            acc[l] += t.0[l];
+                        }
+                    }
+                    acc
+                })
+                .collect();
+        });
     }
 
-    fn block(&self, c: usize) -> &[[f64; LANES]] {
+    fn block(&self, c: usize) -> &[Line] {
         &self.table[c * self.n..(c + 1) * self.n]
     }
 
     /// `(S_i, S_Ti)` of the whole design: every row once, in row order.
     fn point(&self) -> Vec<(f64, f64)> {
-        let mut sums = vec![0.0; self.blocks * LANES];
-        for (c, out) in sums.chunks_exact_mut(LANES).enumerate() {
-            let mut acc = [0.0; LANES];
-            for t in self.block(c) {
-                for l in 0..LANES {
-                    acc[l] += t[l];
-                }
-            }
-            out.copy_from_slice(&acc);
-        }
-        self.estimates(&sums)
+        self.estimates(&self.full)
     }
 
     /// `(S_i, S_Ti)` of each resample in `draws`.
@@ -175,8 +190,8 @@ impl Terms {
 /// which compiles it for the CPU's SIMD level (additions only, so every level gives the same bits).
 ///
 /// Loops: tiles of [`TILE_ROWS`] rows, then blocks, then resamples, so that a block's tile is read
-/// from L1 once per resample; each (resample, block) sum carries its [`WAYS`] partial sums from tile
-/// to tile, so the tiling does not change the order of the additions.
+/// from L1 once per resample; each (resample, block, correction) sum carries its [`WAYS`] partial
+/// sums from tile to tile, so the tiling does not change the order of the additions.
 struct ResampledSums<'a> {
     terms: &'a Terms,
     draws: &'a [Resample],
@@ -188,44 +203,55 @@ impl pulp::WithSimd for ResampledSums<'_> {
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Vec<f64> {
         let Terms { n, blocks, .. } = *self.terms;
-        let mut acc = vec![[[0.0; LANES]; WAYS]; self.draws.len() * blocks];
+        // [extra, missing] partial sums per (resample, block).
+        let mut acc = vec![[[[0.0; LANES]; WAYS]; 2]; self.draws.len() * blocks];
         for tile in 0..n.div_ceil(TILE_ROWS) {
             for c in 0..blocks {
                 let block = self.terms.block(c);
                 for (s, draw) in self.draws.iter().enumerate() {
-                    let at = draw.tiles[tile] as usize..draw.tiles[tile + 1] as usize;
-                    add_rows(
-                        &mut acc[s * blocks + c],
-                        block,
-                        &draw.rows[at.clone()],
-                        at.start,
-                    );
+                    for (sums, rows) in acc[s * blocks + c].iter_mut().zip(draw.corrections()) {
+                        let at = rows.tiles[tile] as usize..rows.tiles[tile + 1] as usize;
+                        add_rows(sums, block, &rows.rows[at.clone()], at.start);
+                    }
                 }
             }
         }
-        acc.iter()
-            .flat_map(|ways| {
-                let mut sum = ways[0];
-                for w in &ways[1..] {
-                    for l in 0..LANES {
-                        sum[l] += w[l];
-                    }
-                }
-                sum
+        let full = &self.terms.full;
+        acc.chunks_exact(blocks)
+            .flat_map(|per_block| {
+                per_block
+                    .iter()
+                    .enumerate()
+                    .flat_map(|(c, [extra, missing])| {
+                        let (extra, missing) = (fold(extra), fold(missing));
+                        (0..LANES).map(move |l| (full[c * LANES + l] + extra[l]) - missing[l])
+                    })
             })
             .collect()
     }
+}
+
+/// The sum of [`WAYS`] partial sums, in order.
+#[inline(always)]
+fn fold(ways: &[[f64; LANES]; WAYS]) -> [f64; LANES] {
+    let mut sum = ways[0];
+    for w in &ways[1..] {
+        for l in 0..LANES {
+            sum[l] += w[l];
+        }
+    }
+    sum
 }
 
 /// Adds table rows `rows` (entries `first..` of a resample's list) into the partial sums `acc`:
 /// entry `p` of the list goes to partial sum `p % WAYS`, so that consecutive additions do not wait
 /// for each other.
 #[inline(always)]
-fn add_rows(sums: &mut [[f64; LANES]; WAYS], block: &[[f64; LANES]], rows: &[u32], first: usize) {
+fn add_rows(sums: &mut [[f64; LANES]; WAYS], block: &[Line], rows: &[u32], first: usize) {
     #[inline(always)]
-    fn add(acc: &mut [f64; LANES], t: &[f64; LANES]) {
+    fn add(acc: &mut [f64; LANES], t: &Line) {
         for l in 0..LANES {
-            acc[l] += t[l];
+            acc[l] += t.0[l];
         }
     }
     // A local copy, so that the partial sums live in registers.
@@ -246,16 +272,37 @@ fn add_rows(sums: &mut [[f64; LANES]; WAYS], block: &[[f64; LANES]], rows: &[u32
     *sums = acc;
 }
 
-/// The rows of one bootstrap resample.
-struct Resample {
-    /// `N` rows, ascending, a row drawn `w` times appearing `w` times.
+/// Rows of the design, ascending, with where each tile of [`TILE_ROWS`] rows starts among them.
+#[derive(Debug, Default)]
+struct Rows {
     rows: Vec<u32>,
-    /// Where each tile of [`TILE_ROWS`] rows starts in `rows` (and, last, `N`).
+    /// `tiles[t]` is the first entry of `rows` at or after row `t · TILE_ROWS`; last, `rows.len()`.
     tiles: Vec<u32>,
 }
 
-/// The rows of bootstrap resample `index`: `n` draws with replacement, uniform by the widening
-/// multiply `⌊u n / 2⁶⁴⌋` (bias below `n / 2⁶⁴`), sorted by counting.
+impl Rows {
+    fn push(&mut self, row: usize, times: usize) {
+        self.rows.extend(std::iter::repeat_n(row as u32, times));
+    }
+}
+
+/// One bootstrap resample, as its difference from the design (every row once).
+#[derive(Debug)]
+struct Resample {
+    /// Rows drawn `w ≥ 2` times, each `w − 1` times.
+    extra: Rows,
+    /// Rows not drawn.
+    missing: Rows,
+}
+
+impl Resample {
+    fn corrections(&self) -> [&Rows; 2] {
+        [&self.extra, &self.missing]
+    }
+}
+
+/// Bootstrap resample `index`: `n` draws with replacement, uniform by the widening multiply
+/// `⌊u n / 2⁶⁴⌋` (bias below `n / 2⁶⁴`), counted per row.
 fn resample(seed: u32, index: usize, n: usize, counts: &mut Vec<u32>) -> Resample {
     let mut rng =
         Xoshiro256PlusPlus::seed_from_u64(BOOTSTRAP_SEED ^ ((index as u64) << 32) ^ seed as u64);
@@ -264,16 +311,22 @@ fn resample(seed: u32, index: usize, n: usize, counts: &mut Vec<u32>) -> Resampl
     for _ in 0..n {
         counts[((rng.next_u64() as u128 * n as u128) >> 64) as usize] += 1;
     }
-    let mut rows = Vec::with_capacity(n);
-    let mut tiles = Vec::with_capacity(n.div_ceil(TILE_ROWS) + 1);
+    let (mut extra, mut missing) = (Rows::default(), Rows::default());
     for (r, &w) in counts.iter().enumerate() {
         if r % TILE_ROWS == 0 {
-            tiles.push(rows.len() as u32);
+            extra.tiles.push(extra.rows.len() as u32);
+            missing.tiles.push(missing.rows.len() as u32);
         }
-        rows.extend(std::iter::repeat_n(r as u32, w as usize));
+        match w {
+            0 => missing.push(r, 1),
+            1 => {}
+            w => extra.push(r, w as usize - 1),
+        }
     }
-    tiles.push(rows.len() as u32);
-    Resample { rows, tiles }
+    for rows in [&mut extra, &mut missing] {
+        rows.tiles.push(rows.rows.len() as u32);
+    }
+    Resample { extra, missing }
 }
 
 /// Linear interpolation between order statistics at `q ∈ [0, 1]` (sorts `v`).
@@ -485,26 +538,50 @@ mod tests {
             for (metric, terms) in tables.iter().enumerate() {
                 assert_close(&terms.point(), &naive(&part, metric, &all), "point");
                 for (r, est) in terms.resampled(&draws).iter().enumerate() {
-                    let rows: Vec<usize> = draws[r].rows.iter().map(|&x| x as usize).collect();
-                    assert_close(est, &naive(&part, metric, &rows), "resample");
+                    assert_close(est, &naive(&part, metric, &drawn(&draws[r], n)), "resample");
                 }
             }
         }
     }
 
+    /// The drawn rows of a resample, each as often as it was drawn.
+    fn drawn(r: &Resample, n: usize) -> Vec<usize> {
+        let mut count = vec![1; n];
+        r.extra.rows.iter().for_each(|&x| count[x as usize] += 1);
+        r.missing.rows.iter().for_each(|&x| count[x as usize] -= 1);
+        (0..n)
+            .flat_map(|x| std::iter::repeat_n(x, count[x]))
+            .collect()
+    }
+
     #[test]
-    fn resamples_are_sorted_draws_with_tile_starts() {
+    fn resamples_are_corrections_of_n_draws_with_tile_starts() {
         let r = resample(3, 7, 1000, &mut Vec::new());
-        assert_eq!(r.rows.len(), 1000);
-        assert!(r.rows.windows(2).all(|w| w[0] <= w[1]));
-        assert_eq!(r.tiles.len(), 1000usize.div_ceil(TILE_ROWS) + 1);
-        for (t, &at) in r.tiles.iter().enumerate() {
-            let first_row = (t * TILE_ROWS) as u32;
-            assert_eq!(at as usize, r.rows.partition_point(|&x| x < first_row));
+        assert_eq!(drawn(&r, 1000).len(), 1000);
+        // About 1/e of the rows are missing, as many extra.
+        assert!(
+            (300..440).contains(&r.missing.rows.len()),
+            "{}",
+            r.missing.rows.len()
+        );
+        for rows in r.corrections() {
+            assert!(rows.rows.windows(2).all(|w| w[0] <= w[1]));
+            assert_eq!(rows.tiles.len(), 1000usize.div_ceil(TILE_ROWS) + 1);
+            for (t, &at) in rows.tiles.iter().enumerate() {
+                let first_row = (t * TILE_ROWS) as u32;
+                assert_eq!(at as usize, rows.rows.partition_point(|&x| x < first_row));
+            }
         }
+        assert!(r.missing.rows.windows(2).all(|w| w[0] < w[1]));
         // Another index, another resample; the same index, the same one.
-        assert_ne!(r.rows, resample(3, 8, 1000, &mut Vec::new()).rows);
-        assert_eq!(r.rows, resample(3, 7, 1000, &mut Vec::new()).rows);
+        assert_ne!(
+            drawn(&r, 1000),
+            drawn(&resample(3, 8, 1000, &mut Vec::new()), 1000)
+        );
+        assert_eq!(
+            drawn(&r, 1000),
+            drawn(&resample(3, 7, 1000, &mut Vec::new()), 1000)
+        );
     }
 
     #[test]
