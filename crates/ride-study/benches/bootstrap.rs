@@ -6,6 +6,17 @@
 //! Run with `cargo bench -p ride-study --bench bootstrap` (optionally `-- --threads 1`).
 //! Prints the best of `REPEATS` runs, per thread count, and the time per
 //! (metric × parameter × resample).
+//!
+//! Results (2-vCPU Xeon VM shared with other builds, so ±30 % from run to run; best seen):
+//!
+//! | | 1 thread, with / without bootstrap | per (metric × parameter × resample) |
+//! |---|---|---|
+//! | uncentred estimator, index lists per resample (before issue 15) | 209 ms / 16 ms | 5.4 µs |
+//! | tabulated terms, corrections of the design's sums, AVX2 | 61 ms / 13 ms | 1.3 µs |
+//!
+//! After: of the 61 ms, ≈ 43 ms are the resample sums (≈ 1 ns per row and block of 8 terms), ≈ 13 ms
+//! tabulating the terms (reading the 13.7 MB of outputs once per group of metrics), ≈ 4 ms drawing
+//! the resamples, ≈ 1 ms the percentiles.
 use std::time::Instant;
 
 use ride_study::sobol::{indices, SobolDesign};
