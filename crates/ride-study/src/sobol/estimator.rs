@@ -386,7 +386,7 @@ fn indices_with(
     let seed = part.design.seed;
     let table_bytes = (3 + 3 * k).div_ceil(LANES) * LANES * n * size_of::<f64>();
     let group = (budget.tables / table_bytes).max(1);
-    let kept = (m > group && bootstrap * n * size_of::<u32>() <= budget.draws)
+    let kept = (m > group && bootstrap.saturating_mul(n * size_of::<u32>()) <= budget.draws)
         .then(|| draw(seed, n, 0..bootstrap));
     let mut tables = Vec::new();
     let mut out = Vec::with_capacity(m);
