@@ -603,7 +603,7 @@ fn sobol_output(part: &Partial, bootstrap: usize, format: StudyFormat) -> CliRes
                 "confidence": 0.95,
                 "parameters": names,
                 "distributions": part.design.distributions,
-                "estimators": "Saltelli 2010 (first order), Jansen 1999 (total); Owen-scrambled Sobol design",
+                "estimators": "Saltelli 2010 (first order, outputs centred by the mean of f(A) and f(B)), Jansen 1999 (total); Owen-scrambled Sobol design",
                 "analysis": part.signature,
                 "outputs": outputs,
             });
