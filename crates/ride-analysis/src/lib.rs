@@ -14,6 +14,7 @@
 //! - [`frf`]: `ride frf` (streamed rows, the transmissibility plot) and `ride weighting`'s rows.
 //! - [`modes`]: `ride modes`.
 //! - [`gradient`]: `ride gradient`: one gradient type with elasticities.
+//! - [`bench`]: `ride bench`, the kernels' throughput.
 //! - [`error`]: [`AnalysisError`], which names the config field and the value.
 //!
 //! ## Conventions
@@ -26,6 +27,7 @@
 //! `ride-time`; it compares the two domains (the cross-check) but neither depends on the other.
 #![deny(missing_docs)]
 
+pub mod bench;
 pub mod error;
 pub mod frf;
 pub mod gradient;

@@ -1,0 +1,296 @@
+//! `bench`: throughput of the numerical kernels, per unit of work (ns per frequency point, µs per
+//! spectral or exact evaluation, sets/s, ns per time step). Sizes live here, in one place. Each
+//! measurement is handed to the caller as one line of text as soon as it is made.
+use std::hint::black_box;
+use std::time::Instant;
+
+use num_complex::Complex64 as C64;
+use ride_freq::{Band, DirectSolver, ModalForm, SpectralOptions, SpectralPlan};
+use ride_iso::{RoadClass, RoadPsd};
+use ride_model::Model;
+
+use crate::error::AnalysisError;
+
+/// Frequency-grid sizes of the FRF kernels.
+pub const FRF_POINTS: [usize; 3] = [1_000, 10_000, 100_000];
+/// Repeats per measurement (best and median are reported).
+pub const REPEATS: usize = 7;
+
+fn time<F: FnMut()>(repeats: usize, mut f: F) -> (f64, f64) {
+    let mut t: Vec<f64> = (0..repeats)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    (t[0], t[t.len() / 2])
+}
+
+/// Times the kernels on `model` (`quick`: fewer repeats and sizes), handing every result line to
+/// `emit` as it is measured.
+pub fn run<E: From<AnalysisError>>(
+    model: &Model,
+    quick: bool,
+    mut emit: impl FnMut(&str) -> std::result::Result<(), E>,
+) -> std::result::Result<(), E> {
+    let fail = |e: String| AnalysisError::failed(e);
+    let n = model.len();
+    let repeats = if quick { 2 } else { REPEATS };
+    let sizes: &[usize] = if quick { &FRF_POINTS[..1] } else { &FRF_POINTS };
+    emit(&format!(
+        "ride bench: model {} ({n} DOFs), one thread, best / median of {repeats}",
+        model.name()
+    ))?;
+    let solver = DirectSolver::new(&model.assemble());
+    let modal = ModalForm::new(model).map_err(|e| fail(e.to_string()))?;
+    let (b, m) = time(repeats.max(20), || {
+        black_box(ModalForm::new(black_box(model)).ok());
+    });
+    emit(&format!(
+        "{:<44} {:>10.2} {:>10.2} µs",
+        "modal form: eigen + refinement (once)",
+        b * 1e6,
+        m * 1e6
+    ))?;
+    for &points in sizes {
+        let omegas: Vec<f64> = (0..points)
+            .map(|i| {
+                2.0 * std::f64::consts::PI * 0.1 * 1000f64.powf(i as f64 / (points - 1) as f64)
+            })
+            .collect();
+        let mut out = vec![C64::new(0.0, 0.0); n * points];
+        let mut scratch = solver.scratch();
+        let label = if solver.is_chain() {
+            "chain recursion"
+        } else {
+            "dense LU"
+        };
+        let (b, m) = time(repeats, || {
+            for (i, &w) in omegas.iter().enumerate() {
+                solver.solve_with(w, &mut out[i * n..(i + 1) * n], &mut scratch);
+            }
+            black_box(&out);
+        });
+        emit(&format!(
+            "{:<44} {:>10.2} {:>10.2} ns/point",
+            format!("FRF direct ({label}), one at a time, {points}"),
+            b / points as f64 * 1e9,
+            m / points as f64 * 1e9
+        ))?;
+        let (b, m) = time(repeats, || {
+            solver.solve_batch(&omegas, &mut out, &mut scratch);
+            black_box(&out);
+        });
+        emit(&format!(
+            "{:<44} {:>10.2} {:>10.2} ns/point",
+            format!("FRF direct ({label}), batched, {points}"),
+            b / points as f64 * 1e9,
+            m / points as f64 * 1e9
+        ))?;
+        let mut inv = vec![C64::new(0.0, 0.0); modal.poles().len()];
+        let (b, m) = time(repeats, || {
+            for (i, &w) in omegas.iter().enumerate() {
+                modal.evaluate_with(w, &mut out[i * n..(i + 1) * n], &mut inv);
+            }
+            black_box(&out);
+        });
+        emit(&format!(
+            "{:<44} {:>10.2} {:>10.2} ns/point",
+            format!("FRF modal, one at a time, {points}"),
+            b / points as f64 * 1e9,
+            m / points as f64 * 1e9
+        ))?;
+        let mut ms = modal.scratch();
+        let (b, m) = time(repeats, || {
+            modal.evaluate_batch(&omegas, &mut out, &mut ms);
+            black_box(&out);
+        });
+        emit(&format!(
+            "{:<44} {:>10.2} {:>10.2} ns/point",
+            format!("FRF modal, batched, {points}"),
+            b / points as f64 * 1e9,
+            m / points as f64 * 1e9
+        ))?;
+    }
+    let road = RoadPsd::from_class(RoadClass::E, 2.0)
+        .and_then(|r| r.at_speed(80.0 / 3.6))
+        .map_err(|e| fail(e.to_string()))?;
+    let mut plan = SpectralPlan::new(model).map_err(|e| fail(e.to_string()))?;
+    for (label, tol) in [("1e-6", 1e-6), ("1e-8", 1e-8)] {
+        let options = SpectralOptions {
+            band: Band::DEFAULT,
+            rel_tol: tol,
+            ..SpectralOptions::default()
+        };
+        let evals = plan
+            .evaluate(&road, &options)
+            .map(|r| r.evaluations)
+            .unwrap_or(0);
+        let (b, m) = time(repeats.max(50), || {
+            black_box(plan.evaluate(black_box(&road), &options).ok());
+        });
+        emit(&format!(
+            "{:<44} {:>10.2} {:>10.2} µs/eval ({evals} points)",
+            format!("spectral 0.5-80 Hz, class E, tol {label}"),
+            b * 1e6,
+            m * 1e6
+        ))?;
+    }
+    let options = SpectralOptions {
+        band: Band::Full,
+        ..SpectralOptions::default()
+    };
+    let (b, m) = time(repeats.max(50), || {
+        black_box(plan.evaluate(black_box(&road), &options).ok());
+    });
+    emit(&format!(
+        "{:<44} {:>10.2} {:>10.2} µs/eval",
+        "spectral full band, pole-residue closed form",
+        b * 1e6,
+        m * 1e6
+    ))?;
+    if let Ok(ev) = ride_freq::closed::ChainEvaluator::new(model, None) {
+        let p = ev.nominal().to_vec();
+        let (b, m) = time(repeats.max(200), || {
+            black_box(ev.evaluate(black_box(&p), &road).ok());
+        });
+        emit(&format!(
+            "{:<44} {:>10.2} {:>10.2} µs/eval",
+            "exact full band, chain polynomials + Hurwitz",
+            b * 1e6,
+            m * 1e6
+        ))?;
+        let (b, m) = time(repeats.max(20), || {
+            black_box(ev.gradient(black_box(&p), &road).ok());
+        });
+        emit(&format!(
+            "{:<44} {:>10.2} {:>10.2} µs/gradient ({} parameters)",
+            "exact full-band gradient, reverse mode",
+            b * 1e6,
+            m * 1e6,
+            p.len()
+        ))?;
+        let (b, m) = time(repeats.max(10), || {
+            black_box(ev.gradient_forward(black_box(&p), &road).ok());
+        });
+        emit(&format!(
+            "{:<44} {:>10.2} {:>10.2} µs/gradient (the oracle)",
+            "exact full-band gradient, forward mode",
+            b * 1e6,
+            m * 1e6
+        ))?;
+        // Throughput over many parameter sets (±20 % around nominal, fixed pattern), all threads.
+        let sets_n = if quick { 10_000 } else { 100_000 };
+        let mut state = 12345u64;
+        let mut sets = Vec::with_capacity(sets_n * p.len());
+        for _ in 0..sets_n {
+            for &v in &p {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                sets.push(v * (0.8 + 0.4 * u));
+            }
+        }
+        for threads in [1, rayon::current_num_threads()] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("thread pool");
+            let (b, m) = time(3, || {
+                black_box(pool.install(|| ev.evaluate_many(black_box(&sets), &road)));
+            });
+            emit(&format!(
+                "{:<44} {:>10.0} {:>10.0} sets/s ({sets_n} sets, {threads} thread{})",
+                "exact evaluations, batch",
+                sets_n as f64 / b,
+                sets_n as f64 / m,
+                if threads == 1 { "" } else { "s" }
+            ))?;
+        }
+    }
+    // Time domain: an hour at 200 Hz (ride-time's own timing helper, shared with `cargo bench`).
+    let duration = if quick {
+        60.0
+    } else {
+        ride_time::bench::DURATION_S
+    };
+    for (label, hold, consumer) in [
+        (
+            "time domain FOH, kernel only",
+            ride_time::Hold::Foh,
+            ride_time::bench::Consumer::Minimal,
+        ),
+        (
+            "time domain FOH, all outputs to metrics",
+            ride_time::Hold::Foh,
+            ride_time::bench::Consumer::Metrics,
+        ),
+        (
+            "time domain ZOH, all outputs to metrics",
+            ride_time::Hold::Zoh,
+            ride_time::bench::Consumer::Metrics,
+        ),
+    ] {
+        let t = ride_time::bench::time_steps(
+            model,
+            ride_time::bench::FS_HZ,
+            duration,
+            hold,
+            consumer,
+            repeats.min(5),
+        )
+        .map_err(|e| fail(e.to_string()))?;
+        emit(&format!(
+            "{:<44} {:>10.2} {:>10.2} ns/step ({} steps: {:.1} ms best)",
+            label,
+            t.best_ns_per_step,
+            t.median_ns_per_step,
+            t.steps,
+            t.best_s * 1e3
+        ))?;
+    }
+    for (label, k) in [
+        ("time domain FOH + 8 Wk filters, K = 1", 1),
+        ("time domain FOH + 8 Wk filters, K = 4", 4),
+    ] {
+        let t = ride_time::bench::time_weighted_steps(
+            model,
+            ride_time::bench::FS_HZ,
+            duration,
+            k,
+            Some(ride_iso::WeightingCurve::Wk),
+            repeats.min(3),
+        )
+        .map_err(|e| fail(e.to_string()))?;
+        emit(&format!(
+            "{:<44} {:>10.2} {:>10.2} ns/simulation step ({:.1} ms best)",
+            label,
+            t.best_ns_per_step,
+            t.median_ns_per_step,
+            t.best_s * 1e3
+        ))?;
+    }
+    let (b, m) = time(repeats.max(50), || {
+        let mut p = SpectralPlan::new(black_box(model)).expect("valid model");
+        black_box(
+            p.evaluate(
+                &road,
+                &SpectralOptions {
+                    rel_tol: 1e-6,
+                    ..SpectralOptions::default()
+                },
+            )
+            .ok(),
+        );
+    });
+    emit(&format!(
+        "{:<44} {:>10.2} {:>10.2} µs/eval",
+        "spectral incl. planning, tol 1e-6",
+        b * 1e6,
+        m * 1e6
+    ))?;
+    Ok(())
+}
