@@ -9,7 +9,6 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser};
-use num_complex::Complex64 as C64;
 use ride_freq::closed::ChainEvaluator;
 use ride_freq::{Band, FrequencyGrid, FrequencyResponse, Method, SpectralOptions, SpectralPlan};
 use ride_iso::{comfort_label, RoadClass, RoadPsd, WeightingCurve};
@@ -683,83 +682,22 @@ pub fn run(args: &PaperArgs) -> CliResult {
         .expect("valid");
     let mut plan_e = SpectralPlan::new(&model).map_err(|e| CliError::failure(e.to_string()))?;
     // (a) Eq. (4) erratum: c_ut in the lt-tp damping term of the tp equation.
-    let mats = model.assemble();
-    let (lt, tp) = (model.dof_index("lt"), model.dof_index("tp"));
-    let erratum = match (lt, tp, model.get("c_ut"), model.get("c_lt")) {
-        (Some(lt), Some(tp), Ok(c_ut), Ok(c_lt)) => {
-            let mut c = mats.damping.clone();
-            // Row tp, as printed: + c_ut (ẋ_lt − ẋ_tp) instead of + c_lt (ẋ_lt − ẋ_tp).
-            c[(tp, lt)] += c_lt - c_ut;
-            c[(tp, tp)] += c_ut - c_lt;
-            let n = model.len();
-            let solve = |cm: &ride_model::Matrix, w: f64| -> Vec<C64> {
-                let mut z: Vec<C64> = (0..n * n)
-                    .map(|k| {
-                        let (i, j) = (k / n, k % n);
-                        C64::new(
-                            mats.stiffness[(i, j)]
-                                - if i == j { w * w * mats.mass[i] } else { 0.0 },
-                            w * cm[(i, j)],
-                        )
-                    })
-                    .collect();
-                let mut x: Vec<C64> = (0..n)
-                    .map(|i| C64::new(mats.road_stiffness[i], w * mats.road_damping[i]))
-                    .collect();
-                ride_freq::linalg::lu_solve_in_place(n, &mut z, &mut x);
-                x
-            };
-            let g = FrequencyGrid::log(0.1, 100.0, 4000);
-            let (mut worst, mut at) = (0.0f64, 0.0);
-            let (mut ms_ok, mut ms_typo) = (0.0, 0.0);
-            let du = (100f64.ln() - 0.1f64.ln()) / (g.0.len() - 1) as f64;
-            for &f in &g.0 {
-                let w = 2.0 * std::f64::consts::PI * f;
-                let (a, b) = (solve(&mats.damping, w), solve(&c, w));
-                let r = (b[h].norm() - a[h].norm()).abs() / a[h].norm();
-                if r > worst {
-                    worst = r;
-                    at = f;
-                }
-                if (0.5..=80.0).contains(&f) {
-                    let psd = w.powi(4) * road_e.displacement_m2_hz(f) * f * du;
-                    ms_ok += psd * a[h].norm_sqr();
-                    ms_typo += psd * b[h].norm_sqr();
-                }
-            }
-            Some((worst, at, (ms_typo / ms_ok).sqrt() - 1.0, c.asymmetry()))
-        }
-        _ => None,
-    };
+    let erratum = ride_analysis::paper::erratum::eq4_erratum(&model, &road_e).map(|e| {
+        (
+            e.worst_relative_change,
+            e.at_hz,
+            e.head_rms_change,
+            e.asymmetry_n_s_m,
+        )
+    });
     // (b) Which sine frequencies give the paper's periodic head RMS (steady state).
-    let a_sine = 0.005;
-    let steady = |f: f64| -> (f64, f64, f64) {
-        let w = 2.0 * std::f64::consts::PI * f;
-        let r = FrequencyResponse::compute(&model, &FrequencyGrid(vec![f]), Method::Direct)
-            .expect("stable model");
-        let (hh, hs, hc) = (r.at(0, h).norm(), r.at(0, st).norm(), r.at(0, cf).norm());
-        (hh * w * w * a_sine / 2f64.sqrt(), hs / hc, hh / hs)
-    };
-    let target = 0.6805;
-    let fsweep = FrequencyGrid::log(0.2, 30.0, 3000);
-    let mut roots = Vec::new();
-    for w in fsweep.0.windows(2) {
-        let (a, b) = (steady(w[0]).0 - target, steady(w[1]).0 - target);
-        if a == 0.0 || a.signum() != b.signum() {
-            let (mut lo, mut hi) = (w[0], w[1]);
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                if (steady(mid).0 - target).signum() == (steady(lo).0 - target).signum() {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            let f = 0.5 * (lo + hi);
-            let (r, se, sh) = steady(f);
-            roots.push((f, r, se, sh));
-        }
-    }
+    let sine_search =
+        ride_analysis::paper::sine::sine_roots(&model, 0.005, 0.6805, (0.2, 30.0, 3000))?;
+    let roots: Vec<(f64, f64, f64, f64)> = sine_search
+        .roots
+        .iter()
+        .map(|r| (r.frequency_hz, r.head_rms_m_s2, r.seat, r.stht))
+        .collect();
     // (c) Ramp dependence of the bump and pothole maxima.
     let ramps: Vec<f64> = (0..=10).map(|i| 0.025 * i as f64).collect();
     let mut ramp_rows = Vec::new();
@@ -919,38 +857,15 @@ pub fn run(args: &PaperArgs) -> CliResult {
     );
 
     // (g) The region of (SEAT, STHT) pairs any input spectrum can produce.
-    let rg = FrequencyGrid::log(0.01, 1000.0, 4000);
-    let rr = FrequencyResponse::compute(&model, &rg, Method::Direct)
-        .map_err(|e| CliError::failure(e.to_string()))?;
-    let pts: Vec<(f64, f64)> = (0..rg.0.len())
-        .map(|i| {
-            let (hh, hs, hc) = (rr.at(i, h).norm(), rr.at(i, st).norm(), rr.at(i, cf).norm());
-            ((hc / hs).powi(2), (hh / hs).powi(2))
-        })
-        .collect();
-    let hull = convex_hull(&pts);
-    let mut bx = Vec::new();
-    let mut by = Vec::new();
-    for k in 0..hull.len() {
-        let (a, b) = (hull[k], hull[(k + 1) % hull.len()]);
-        for j in 0..40 {
-            let t = j as f64 / 40.0;
-            let (x, y) = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
-            bx.push(1.0 / x.sqrt());
-            by.push(y.sqrt());
-        }
-    }
-    if let (Some(&x0), Some(&y0)) = (bx.first(), by.first()) {
-        bx.push(x0);
-        by.push(y0);
-    }
+    let region = ride_analysis::paper::region::SeatSthtRegion::of(&model)?;
+    let (bx, by) = region.boundary.clone();
     let paper_pairs = [
         ("bump", 1.10, 1.05),
         ("pothole", 1.10, 1.05),
         ("periodic", 1.11, 0.93),
         ("grade_e", 0.76, 0.48),
     ];
-    let inside = |seat: f64, stht: f64| point_in_polygon((1.0 / (seat * seat), stht * stht), &hull);
+    let inside = |seat: f64, stht: f64| region.contains(seat, stht);
     let ride_pairs: Vec<(f64, f64)> = excitations
         .iter()
         .zip(&defaults)
@@ -1252,14 +1167,8 @@ pub fn run(args: &PaperArgs) -> CliResult {
         let matches = roots
             .iter()
             .any(|(_, _, se, sh)| (se - 1.11).abs() < 0.005 && (sh - 0.93).abs() < 0.005);
-        let above: Vec<f64> = fsweep
-            .0
-            .iter()
-            .copied()
-            .filter(|&f| steady(f).2 > 1.0)
-            .collect();
-        let band = match (above.first(), above.last()) {
-            (Some(a), Some(b)) => {
+        let band = match sine_search.stht_above_one_hz {
+            Some((a, b)) => {
                 format!("STHT exceeds 1 between {a:.2} and {b:.2} Hz in this model")
             }
             _ => "STHT stays below 1 in this model".to_string(),
@@ -1452,7 +1361,7 @@ pub fn run(args: &PaperArgs) -> CliResult {
     }
     let _ = writeln!(md, "\n![road psd](plots/road_psd.svg)\n");
     out.add("report.md", md.clone());
-    let html = markdown_to_html(&md, &out);
+    let html = ride_analysis::paper::html::markdown_to_html(&md, &out.files);
     out.add("report.html", html);
     out.commit(&args.out, args.force.force)?;
     if !args.quiet {
@@ -1467,141 +1376,4 @@ pub fn run(args: &PaperArgs) -> CliResult {
         crate::common::show_path(&args.out.join("report.md"))
     ))?;
     Ok(())
-}
-
-/// Andrew's monotone chain; counter-clockwise, no repeated end point.
-fn convex_hull(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
-    let mut p: Vec<(f64, f64)> = points
-        .iter()
-        .copied()
-        .filter(|q| q.0.is_finite() && q.1.is_finite())
-        .collect();
-    p.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
-    }
-    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
-        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-    };
-    let mut lower: Vec<(f64, f64)> = Vec::new();
-    for &q in &p {
-        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], q) <= 0.0 {
-            lower.pop();
-        }
-        lower.push(q);
-    }
-    let mut upper: Vec<(f64, f64)> = Vec::new();
-    for &q in p.iter().rev() {
-        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], q) <= 0.0 {
-            upper.pop();
-        }
-        upper.push(q);
-    }
-    lower.pop();
-    upper.pop();
-    lower.extend(upper);
-    lower
-}
-
-/// Whether `q` lies inside (or on) the convex counter-clockwise polygon `hull`.
-fn point_in_polygon(q: (f64, f64), hull: &[(f64, f64)]) -> bool {
-    if hull.len() < 3 {
-        return false;
-    }
-    let scale = hull
-        .iter()
-        .map(|p| p.0.abs().max(p.1.abs()))
-        .fold(0.0, f64::max);
-    (0..hull.len()).all(|k| {
-        let (a, b) = (hull[k], hull[(k + 1) % hull.len()]);
-        (b.0 - a.0) * (q.1 - a.1) - (b.1 - a.1) * (q.0 - a.0) >= -1e-12 * scale * scale
-    })
-}
-
-/// The report's Markdown subset (headings, paragraphs, tables, images) as one self-contained HTML
-/// page with the SVGs inline.
-fn markdown_to_html(md: &str, out: &Output) -> String {
-    let esc = |s: &str| {
-        s.replace('&', "&amp;")
-            .replace('<', "&lt;")
-            .replace('>', "&gt;")
-    };
-    let inline = |s: &str| {
-        let mut r = String::new();
-        let mut code = false;
-        let mut bold = false;
-        let chars: Vec<char> = esc(s).chars().collect();
-        let mut i = 0;
-        while i < chars.len() {
-            if chars[i] == '`' {
-                r.push_str(if code { "</code>" } else { "<code>" });
-                code = !code;
-            } else if chars[i] == '*' && i + 1 < chars.len() && chars[i + 1] == '*' {
-                r.push_str(if bold { "</b>" } else { "<b>" });
-                bold = !bold;
-                i += 1;
-            } else {
-                r.push(chars[i]);
-            }
-            i += 1;
-        }
-        r
-    };
-    let mut html = String::from("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ride paper report</title><style>body{font-family:sans-serif;max-width:1000px;margin:2em auto;line-height:1.45}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:3px 8px}code{background:#f4f4f4}svg{max-width:100%;height:auto}</style></head><body>\n");
-    let mut in_table = false;
-    let mut header_done = false;
-    for line in md.lines() {
-        let t = line.trim();
-        if t.starts_with('|') {
-            let cells: Vec<&str> = t.trim_matches('|').split('|').map(str::trim).collect();
-            if cells
-                .iter()
-                .all(|c| c.chars().all(|ch| ch == '-' || ch == ':') && !c.is_empty())
-            {
-                continue;
-            }
-            if !in_table {
-                html.push_str("<table>\n");
-                in_table = true;
-                header_done = false;
-            }
-            let tag = if header_done { "td" } else { "th" };
-            html.push_str("<tr>");
-            for c in cells {
-                let _ = write!(html, "<{tag}>{}</{tag}>", inline(c));
-            }
-            html.push_str("</tr>\n");
-            header_done = true;
-            continue;
-        }
-        if in_table {
-            html.push_str("</table>\n");
-            in_table = false;
-        }
-        if let Some(rest) = t.strip_prefix("### ") {
-            let _ = writeln!(html, "<h3>{}</h3>", inline(rest));
-        } else if let Some(rest) = t.strip_prefix("## ") {
-            let _ = writeln!(html, "<h2>{}</h2>", inline(rest));
-        } else if let Some(rest) = t.strip_prefix("# ") {
-            let _ = writeln!(html, "<h1>{}</h1>", inline(rest));
-        } else if t.starts_with("![") {
-            let path = t.rsplit('(').next().unwrap_or("").trim_end_matches(')');
-            match out.files.iter().find(|(n, _)| n == path) {
-                Some((_, svg)) => {
-                    let _ = writeln!(html, "<figure>{svg}</figure>");
-                }
-                None => {
-                    let _ = writeln!(html, "<p>[missing figure {}]</p>", esc(path));
-                }
-            }
-        } else if !t.is_empty() {
-            let _ = writeln!(html, "<p>{}</p>", inline(t));
-        }
-    }
-    if in_table {
-        html.push_str("</table>\n");
-    }
-    html.push_str("</body></html>\n");
-    html
 }

@@ -35,6 +35,7 @@ pub mod input;
 pub mod metrics;
 pub mod modes;
 pub mod number;
+pub mod paper;
 pub mod plot;
 pub mod road;
 pub mod spectral;
