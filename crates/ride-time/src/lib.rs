@@ -83,26 +83,39 @@
 
 pub mod bench;
 mod discrete;
+pub mod evaluate;
 mod excitation;
 mod expm;
 mod linalg;
 mod metrics;
 pub mod profile;
+pub mod recording;
 pub mod road;
 pub mod weighting;
 pub mod welch;
 
 pub use discrete::{Discretised, Hold, Sample};
+pub use evaluate::{
+    evaluate_recording, evaluate_series, Axis, ChannelEvaluation, ChannelSpec, EvaluateError,
+    Evaluation, EvaluationConfig, Evaluator, Exposure, ExposureBasis, Purpose, SeatEvaluation,
+    SeatPair, WeightingMethod,
+};
 pub use excitation::{Excitation, ExcitationError, HalfSine, Passage, Sine, Trapezoid};
 pub use expm::expm;
 pub use metrics::{Metrics, Summary};
 pub use profile::{Profile, ProfileError, ProfileErrorKind};
+pub use recording::{
+    Channel, ReadOptions, RecordingError, RecordingErrorKind, RecordingInfo, RecordingReader,
+    Sampling, Unit,
+};
 pub use road::{Amplitudes, Harmonic, RandomRoad, RoadError, RoadSpec};
 pub use weighting::{
     weight_fft, Extension, FilterBank, RunningRms, SimulationOptions, TimeWarning, WeightedMetrics,
     WeightedSimulation, WeightedSummary, WeightingFilter, MAX_OVERSAMPLE, MTVV_INTEGRATION_TIME_S,
 };
-pub use welch::{welch, Psd, Welch, WelchError};
+pub use welch::{
+    cross_welch, welch, CrossSpectrum, CrossWelch, Psd, Transmissibility, Welch, WelchError,
+};
 
 use std::fmt;
 
