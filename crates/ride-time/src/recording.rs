@@ -456,6 +456,9 @@ fn parse_cell(bytes: &[u8]) -> Result<f64, RecordingErrorKind> {
     if trimmed.is_empty() {
         return Err(RecordingErrorKind::EmptyCell);
     }
+    if let Some(v) = parse_simple_decimal(trimmed) {
+        return Ok(v);
+    }
     let text = std::str::from_utf8(trimmed).map_err(|_| RecordingErrorKind::NotANumber {
         text: String::from_utf8_lossy(trimmed).into_owned(),
     })?;
@@ -467,6 +470,188 @@ fn parse_cell(bytes: &[u8]) -> Result<f64, RecordingErrorKind> {
         Err(_) => Err(RecordingErrorKind::NotANumber {
             text: text.to_string(),
         }),
+    }
+}
+
+/// Exact powers of ten up to 10²² (every one is a double).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// The fast path of decimal parsing (Clinger 1990): `[+-]digits[.digits][(e|E)[+-]digits]` whose
+/// significant digits form an integer `m < 2⁵³` and whose decimal exponent `e` has `|e| ≤ 22` is
+/// `m·10^e` or `m/10^−e`, one correctly rounded IEEE operation on two exact doubles, so the result
+/// is the correctly rounded value, bit for bit what `str::parse::<f64>` gives (tested). `None`
+/// for anything else (more digits, larger exponents, `inf`, `nan`, malformed text), which the
+/// caller hands to the standard parser. It skips UTF-8 validation and the generic machinery:
+/// recordings are mostly short decimals, and parsing them is most of the reader's time.
+#[inline]
+fn parse_simple_decimal(s: &[u8]) -> Option<f64> {
+    let (negative, mut i) = match s.first()? {
+        b'-' => (true, 1),
+        b'+' => (false, 1),
+        _ => (false, 0),
+    };
+    let mut mantissa: u64 = 0;
+    let mut digits = 0u32;
+    let mut exponent: i32 = 0;
+    let mut any = false;
+    while let Some(&b) = s.get(i) {
+        let d = b.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        any = true;
+        if mantissa != 0 || d != 0 {
+            digits += 1;
+            if digits > 19 {
+                return None;
+            }
+        }
+        mantissa = mantissa * 10 + d as u64;
+        i += 1;
+    }
+    if s.get(i) == Some(&b'.') {
+        i += 1;
+        while let Some(&b) = s.get(i) {
+            let d = b.wrapping_sub(b'0');
+            if d > 9 {
+                break;
+            }
+            any = true;
+            if mantissa != 0 || d != 0 {
+                digits += 1;
+                if digits > 19 {
+                    return None;
+                }
+            }
+            mantissa = mantissa * 10 + d as u64;
+            exponent -= 1;
+            i += 1;
+        }
+    }
+    if !any {
+        return None;
+    }
+    if let Some(&(b'e' | b'E')) = s.get(i) {
+        i += 1;
+        let negative_exponent = match s.get(i) {
+            Some(b'-') => {
+                i += 1;
+                true
+            }
+            Some(b'+') => {
+                i += 1;
+                false
+            }
+            _ => false,
+        };
+        let mut e: i32 = 0;
+        let start = i;
+        while let Some(&b) = s.get(i) {
+            let d = b.wrapping_sub(b'0');
+            if d > 9 || e > 1000 {
+                break;
+            }
+            e = e * 10 + d as i32;
+            i += 1;
+        }
+        if i == start {
+            return None;
+        }
+        exponent += if negative_exponent { -e } else { e };
+    }
+    if i != s.len() || mantissa >= 1 << 53 || !(-22..=22).contains(&exponent) {
+        return None;
+    }
+    let m = mantissa as f64;
+    let v = if exponent >= 0 {
+        m * POW10[exponent as usize]
+    } else {
+        m / POW10[(-exponent) as usize]
+    };
+    Some(if negative { -v } else { v })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_simple_decimal;
+
+    /// The fast path equals the standard parser bit for bit, or declines.
+    #[test]
+    fn fast_path_is_the_standard_parse() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut taken = 0;
+        for i in 0..400_000 {
+            let r = next();
+            let v = f64::from_bits(r);
+            let text = match i % 5 {
+                0 if v.is_finite() => format!("{v}"),
+                1 if v.is_finite() => format!("{v:e}"),
+                2 => format!("{:.*}", (r % 12) as usize, (r >> 20) as f64 / 1e9 - 4000.0),
+                3 => format!("{}e{}", (r >> 30) as i64 - (1 << 33), (r % 61) as i64 - 30),
+                _ => format!("-{}.{:0>3}", r % 100_000, r % 1000),
+            };
+            let want: f64 = text.parse().unwrap();
+            if let Some(got) = parse_simple_decimal(text.as_bytes()) {
+                assert_eq!(got.to_bits(), want.to_bits(), "{text}");
+                taken += 1;
+            }
+        }
+        assert!(taken > 200_000, "the fast path took only {taken}");
+        for text in [
+            "0",
+            "-0",
+            "+1",
+            "1.",
+            ".5",
+            "-.5",
+            "1e5",
+            "1E-5",
+            "2.5e+3",
+            "0.000",
+            "123456789012345",
+            "9007199254740991",
+            "0.1",
+            "3599.999",
+            "-0.000123",
+        ] {
+            let want: f64 = text.parse().unwrap();
+            assert_eq!(
+                parse_simple_decimal(text.as_bytes()).map(f64::to_bits),
+                Some(want.to_bits()),
+                "{text}"
+            );
+        }
+        for text in [
+            "",
+            "-",
+            "+",
+            ".",
+            "e5",
+            "1e",
+            "1e+",
+            "1.2.3",
+            "1-",
+            "abc",
+            "nan",
+            "inf",
+            "1x",
+            "1e400",
+            "9007199254740993",
+            "1e23",
+            "0x10",
+            " 1",
+        ] {
+            assert_eq!(parse_simple_decimal(text.as_bytes()), None, "{text}");
+        }
     }
 }
 
