@@ -574,87 +574,6 @@ fn parse_simple_decimal(s: &[u8]) -> Option<f64> {
     Some(if negative { -v } else { v })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::parse_simple_decimal;
-
-    /// The fast path equals the standard parser bit for bit, or declines.
-    #[test]
-    fn fast_path_is_the_standard_parse() {
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
-        let mut taken = 0;
-        for i in 0..400_000 {
-            let r = next();
-            let v = f64::from_bits(r);
-            let text = match i % 5 {
-                0 if v.is_finite() => format!("{v}"),
-                1 if v.is_finite() => format!("{v:e}"),
-                2 => format!("{:.*}", (r % 12) as usize, (r >> 20) as f64 / 1e9 - 4000.0),
-                3 => format!("{}e{}", (r >> 30) as i64 - (1 << 33), (r % 61) as i64 - 30),
-                _ => format!("-{}.{:0>3}", r % 100_000, r % 1000),
-            };
-            let want: f64 = text.parse().unwrap();
-            if let Some(got) = parse_simple_decimal(text.as_bytes()) {
-                assert_eq!(got.to_bits(), want.to_bits(), "{text}");
-                taken += 1;
-            }
-        }
-        assert!(taken > 200_000, "the fast path took only {taken}");
-        for text in [
-            "0",
-            "-0",
-            "+1",
-            "1.",
-            ".5",
-            "-.5",
-            "1e5",
-            "1E-5",
-            "2.5e+3",
-            "0.000",
-            "123456789012345",
-            "9007199254740991",
-            "0.1",
-            "3599.999",
-            "-0.000123",
-        ] {
-            let want: f64 = text.parse().unwrap();
-            assert_eq!(
-                parse_simple_decimal(text.as_bytes()).map(f64::to_bits),
-                Some(want.to_bits()),
-                "{text}"
-            );
-        }
-        for text in [
-            "",
-            "-",
-            "+",
-            ".",
-            "e5",
-            "1e",
-            "1e+",
-            "1.2.3",
-            "1-",
-            "abc",
-            "nan",
-            "inf",
-            "1x",
-            "1e400",
-            "9007199254740993",
-            "1e23",
-            "0x10",
-            " 1",
-        ] {
-            assert_eq!(parse_simple_decimal(text.as_bytes()), None, "{text}");
-        }
-    }
-}
-
 /// The channel a header names, or what is wrong with it.
 fn parse_header(header: &str) -> Result<(String, Unit), RecordingErrorKind> {
     let lower = header.to_ascii_lowercase();
@@ -1103,5 +1022,86 @@ impl RecordingReader<std::fs::File> {
             },
         })?;
         RecordingReader::new(file, &source, options)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_simple_decimal;
+
+    /// The fast path equals the standard parser bit for bit, or declines.
+    #[test]
+    fn fast_path_is_the_standard_parse() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut taken = 0;
+        for i in 0..400_000 {
+            let r = next();
+            let v = f64::from_bits(r);
+            let text = match i % 5 {
+                0 if v.is_finite() => format!("{v}"),
+                1 if v.is_finite() => format!("{v:e}"),
+                2 => format!("{:.*}", (r % 12) as usize, (r >> 20) as f64 / 1e9 - 4000.0),
+                3 => format!("{}e{}", (r >> 30) as i64 - (1 << 33), (r % 61) as i64 - 30),
+                _ => format!("-{}.{:0>3}", r % 100_000, r % 1000),
+            };
+            let want: f64 = text.parse().unwrap();
+            if let Some(got) = parse_simple_decimal(text.as_bytes()) {
+                assert_eq!(got.to_bits(), want.to_bits(), "{text}");
+                taken += 1;
+            }
+        }
+        assert!(taken > 200_000, "the fast path took only {taken}");
+        for text in [
+            "0",
+            "-0",
+            "+1",
+            "1.",
+            ".5",
+            "-.5",
+            "1e5",
+            "1E-5",
+            "2.5e+3",
+            "0.000",
+            "123456789012345",
+            "9007199254740991",
+            "0.1",
+            "3599.999",
+            "-0.000123",
+        ] {
+            let want: f64 = text.parse().unwrap();
+            assert_eq!(
+                parse_simple_decimal(text.as_bytes()).map(f64::to_bits),
+                Some(want.to_bits()),
+                "{text}"
+            );
+        }
+        for text in [
+            "",
+            "-",
+            "+",
+            ".",
+            "e5",
+            "1e",
+            "1e+",
+            "1.2.3",
+            "1-",
+            "abc",
+            "nan",
+            "inf",
+            "1x",
+            "1e400",
+            "9007199254740993",
+            "1e23",
+            "0x10",
+            " 1",
+        ] {
+            assert_eq!(parse_simple_decimal(text.as_bytes()), None, "{text}");
+        }
     }
 }
