@@ -7,7 +7,8 @@ use std::io::Write;
 use std::time::Instant;
 
 use ride_time::{
-    evaluate_recording, Axis, ChannelSpec, EvaluationConfig, ReadOptions, RecordingReader, SeatPair,
+    evaluate_recording, Axis, ChannelSpec, EvaluationConfig, ReadOptions, RecordingReader,
+    SeatPair, WeightingMethod,
 };
 
 /// Sizes, in one place.
@@ -29,8 +30,9 @@ fn main() {
     );
     let options = ReadOptions::default();
     let mut best_read = f64::INFINITY;
+    let mut best_read_cpu = f64::INFINITY;
     for _ in 0..REPEATS {
-        let t = Instant::now();
+        let (t, cpu) = (Instant::now(), cpu_s());
         let mut r = RecordingReader::open(&path, &options).expect("readable");
         let mut sum = 0.0;
         while let Some(row) = r.next_row().expect("valid") {
@@ -38,11 +40,13 @@ fn main() {
         }
         r.finish().expect("valid");
         best_read = best_read.min(t.elapsed().as_secs_f64());
+        best_read_cpu = best_read_cpu.min(cpu_s() - cpu);
         std::hint::black_box(sum);
     }
     println!(
-        "read only:        best {:.3} s, {:.1} M samples/s",
+        "read only:        best {:.3} s wall ({:.2} s CPU), {:.1} M samples/s",
         best_read,
+        best_read_cpu,
         4.0 * rows as f64 / best_read / 1e6
     );
     let config = EvaluationConfig {
@@ -92,6 +96,27 @@ fn main() {
             "  SEAT% {:.2}, {} Welch segments",
             s.seat_percent.unwrap_or(f64::NAN),
             s.transmissibility.segments
+        );
+    }
+    // The fft method stores the record (once: it is the slow, memory-bound alternative).
+    let fft = EvaluationConfig {
+        method: WeightingMethod::Fft,
+        ..config
+    };
+    let (t, cpu) = (Instant::now(), cpu_s());
+    let r = RecordingReader::open(&path, &options).expect("readable");
+    let f = evaluate_recording(r, &fft).expect("evaluates");
+    println!(
+        "fft method:       {:.3} s wall ({:.2} s CPU); peak resident memory now {}",
+        t.elapsed().as_secs_f64(),
+        cpu_s() - cpu,
+        peak_rss().unwrap_or_else(|| "unknown".into())
+    );
+    for (a, b) in e.channels.iter().zip(&f.channels) {
+        println!(
+            "  {}: a_w filter/fft − 1 = {:+.2e}",
+            a.name,
+            a.a_w_m_s2 / b.a_w_m_s2 - 1.0
         );
     }
     let _ = std::fs::remove_file(&path);

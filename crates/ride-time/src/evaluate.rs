@@ -9,22 +9,22 @@
 //!
 //! ## Per channel (ISO 2631-1:1997, §6)
 //! Each channel has an axis `x | y | z` ([`Axis`]), a frequency weighting (default **Wk** for `z`,
-//! **Wd** for `x` and `y`, Table 1 of §6.4 and Annex A; any curve of [`WeightingCurve`] may be named,
-//! **Wf** for motion sickness, §9) and a multiplying factor `k` (§7.2.2 and §8.2.2: under
-//! [`Purpose::Health`], seated, `k = 1.4` for `x`, `y` and 1 for `z`; under [`Purpose::Comfort`] 1
-//! for all). From the weighted acceleration `a_w(t)` over the evaluated samples (`t ≥ settle`,
-//! duration `T = N/fs`, `Δt = 1/fs`):
-//! - `a_w = [(1/T) ∫ a_w² dt]^½`, the weighted RMS, §6.1 Eq. (1);
-//! - MTVV `= max_t0 a_w(t0)`, §6.3.1 Eq. (4), with the running RMS of Eq. (2)
-//!   `a_w(t0) = [(1/τ) ∫_{t0−τ}^{t0} a_w² dt]^½`, **linear (rectangular) integration**, `τ = 1 s`
-//!   (the exponential form, Eq. (3), is not used): [`crate::RunningRms`], the same code as
-//!   `ride simulate`; only whole windows count;
-//! - VDV `= (∫ a_w⁴ dt)^¼`, §6.3.2 Eq. (5), m/s^1.75;
-//! - peak `max|a_w|` and crest factor `peak/a_w` (§6.2.1);
-//! - `mtvv_ratio = MTVV/a_w` and `vdv_ratio = VDV/(a_w·T^¼)`, §6.3.3 Eqs. (7), (8); the **basic
-//!   method** (the RMS) is taken as insufficient (§6.2.1, §6.3.3) when the crest factor exceeds 9,
-//!   the MTVV ratio 1.5 or the VDV ratio 1.75, and each reason is listed ([`Insufficiency`]);
-//! - for Wf, the motion sickness dose value `MSDV = (∫ a_w² dt)^½`, §9.2.2, m/s^1.5.
+//! **Wd** for `x` and `y`, §6.4 and Annex A; any curve of [`WeightingCurve`] may be named, **Wf** for
+//! motion sickness, §9) and a multiplying factor `k` (under [`Purpose::Health`], seated, `k = 1.4`
+//! for `x`, `y` and 1 for `z`, §7.2; under [`Purpose::Comfort`] 1 for all, §8.2). From the
+//! weighted acceleration `a_w(t)` over the evaluated samples (`t ≥ settle`, duration `T = N/fs`,
+//! `Δt = 1/fs`):
+//! - `a_w = [(1/T) ∫ a_w² dt]^½`, the weighted RMS of the basic method, §6.1;
+//! - MTVV, the largest value of the running RMS of §6.3.1,
+//!   `a_w(t0) = [(1/τ) ∫_{t0−τ}^{t0} a_w² dt]^½` with **linear (rectangular) integration** (the
+//!   standard's eq. (2); its exponential form is not used), `τ = 1 s`: [`crate::RunningRms`], the
+//!   code of `ride simulate`; only whole windows count;
+//! - VDV `= (∫ a_w⁴ dt)^¼`, §6.3.2, m/s^1.75;
+//! - peak `max|a_w|` and crest factor `peak/a_w`, §6.2;
+//! - `mtvv_ratio = MTVV/a_w` and `vdv_ratio = VDV/(a_w·T^¼)`, §6.3.3. The **basic method** (the
+//!   RMS) is taken as insufficient when the crest factor exceeds 9 (§6.2.1), the MTVV ratio 1.5 or
+//!   the VDV ratio 1.75 (§6.3.3); each reason is listed ([`Insufficiency`]);
+//! - for Wf, the motion sickness dose value `MSDV = (∫ a_w² dt)^½ = a_w·T^½`, §9, m/s^1.5.
 //!
 //! Ratios are 0 where `a_w = 0`.
 //!
@@ -47,23 +47,24 @@
 //!
 //! ## Several axes and the daily exposure
 //! Two ways to combine channels, both reported ([`Exposure`], [`ExposureBasis`]):
-//! - [`ExposureBasis::VectorSum`], the vibration total value of ISO 2631-1 §6.5 Eq. (10),
-//!   `a_v = (Σ (k·a_w)²)^½` over the named channels (default all), and for the dose the fourth-power
-//!   sum `VDV_v = (Σ (k·VDV)⁴)^¼`: the combination of doses of §6.3.2 Eq. (6) (`VDV_total =
-//!   (Σ VDV_i⁴)^¼`, stated there for successive periods), applied across axes as BS 6841:1987 does
-//!   for its total VDV. ISO 2631-1 itself gives no axis combination for the VDV; it asks health
-//!   assessments to take the highest axis (§7.2.3) unless axes are comparable.
-//! - [`ExposureBasis::HighestAxis`], the daily exposure of Directive 2002/44/EC (Annex, B.1): the
-//!   highest of the `k·a_w` (A(8)) and of the `k·VDV` (VDV) of the channels, i.e.
+//! - [`ExposureBasis::VectorSum`]: the vibration total value of ISO 2631-1 §6.5,
+//!   `a_v = (Σ (k·a_w)²)^½`, over the named channels (default all), and for the dose the
+//!   fourth-power sum `VDV_v = (Σ (k·VDV)⁴)^¼`. ISO 2631-1 combines doses this way for successive
+//!   periods of exposure (§6.3.2: the fourth root of the sum of the fourth powers of the periods'
+//!   VDVs); it gives no rule for combining the VDVs of axes, and asks health assessments to use the
+//!   highest axis unless axes are comparable (§7.2). ride combines axes with the same fourth-power
+//!   sum, as BS 6841:1987 does for its total VDV.
+//! - [`ExposureBasis::HighestAxis`]: the daily exposure of Directive 2002/44/EC (Annex, part B,
+//!   point 1): the highest of the `k·a_w` for A(8), the highest of the `k·VDV` for the VDV, i.e. of
 //!   `1.4a_wx, 1.4a_wy, a_wz` seated.
 //!
-//! Both are never below the highest axis, so the vector sum errs on the safe side. With `T_exp` the
-//! daily exposure (given hours, or the recording's duration `T`):
-//! `A(8) = a·√(T_exp / 8 h)` (Directive, Annex B.1) and `VDV_exp = VDV·(T_exp/T)^¼` (Eq. (6) for
+//! Neither is below the highest axis, so the vector sum errs on the safe side. With `T_exp` the
+//! daily exposure (given hours, or the evaluated duration `T`): `A(8) = a·√(T_exp / 8 h)`
+//! (Directive, Annex B.1) and `VDV_exp = VDV·(T_exp/T)^¼` (the fourth-power sum of §6.3.2 over
 //! `T_exp/T` repetitions of the measured period). The Directive's values (Article 3(2)): exposure
 //! action value 0.5 m/s² (A(8)) or 9.1 m/s^1.75 (VDV), exposure limit value 1.15 m/s² or
-//! 21 m/s^1.75 ([`EAV_A8_M_S2`] …); "exceeds" means strictly above. The exposure time at which a
-//! value would be reached: `8 h·(value/a)²` for A(8), `T·(value/VDV)⁴` for the VDV ([`LimitCheck`]).
+//! 21 m/s^1.75 ([`EAV_A8_M_S2`] …); "exceeds" means strictly above. The daily exposure at which a
+//! value would be reached ([`LimitCheck`]): `8 h·(value/a)²` for A(8), `T·(value/VDV)⁴` for the VDV.
 //!
 //! ## SEAT from a measured pair (ISO 10326-1)
 //! With a [`SeatPair`], `SEAT% = 100·a_w,surface / a_w,base`, each channel with its own weighting
@@ -93,9 +94,9 @@ pub const MAX_STORED_SAMPLES: usize = 1 << 25;
 
 /// Crest factor above which the basic method may not suffice (ISO 2631-1 §6.2.1).
 pub const CREST_FACTOR_LIMIT: f64 = 9.0;
-/// `MTVV/a_w` above which the additional methods apply (ISO 2631-1 §6.3.3 Eq. (7)).
+/// `MTVV/a_w` above which the additional methods apply (ISO 2631-1 §6.3.3).
 pub const MTVV_RATIO_LIMIT: f64 = 1.5;
-/// `VDV/(a_w T^¼)` above which the additional methods apply (ISO 2631-1 §6.3.3 Eq. (8)).
+/// `VDV/(a_w T^¼)` above which the additional methods apply (ISO 2631-1 §6.3.3).
 pub const VDV_RATIO_LIMIT: f64 = 1.75;
 
 /// Daily exposure action value for A(8), m/s² (Directive 2002/44/EC Article 3(2)(b)).
@@ -132,7 +133,7 @@ impl Axis {
         }
     }
 
-    /// The default weighting: Wk for `z`, Wd for `x` and `y` (ISO 2631-1 Table 1, seated).
+    /// The default weighting: Wk for `z`, Wd for `x` and `y` (ISO 2631-1 §6.4, seat surface).
     pub fn default_weighting(self) -> WeightingCurve {
         match self {
             Axis::Z => WeightingCurve::Wk,
@@ -141,7 +142,7 @@ impl Axis {
     }
 
     /// The default multiplying factor `k`: 1.4 for `x`, `y` and 1 for `z` under health (seated,
-    /// §7.2.2), 1 under comfort (§8.2.2, seat surface).
+    /// ISO 2631-1 §7.2), 1 under comfort (§8.2, seat surface).
     pub fn default_k(self, purpose: Purpose) -> f64 {
         match (purpose, self) {
             (Purpose::Health, Axis::X | Axis::Y) => 1.4,
@@ -585,7 +586,7 @@ pub struct Dose {
 /// How channels combine into an exposure (see the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ExposureBasis {
-    /// `a_v = (Σ (k a_w)²)^½`, `VDV = (Σ (k VDV)⁴)^¼` (ISO 2631-1 §6.5, §6.3.2).
+    /// `a_v = (Σ (k a_w)²)^½` (ISO 2631-1 §6.5), `VDV = (Σ (k VDV)⁴)^¼` (§6.3.2's sum of doses).
     VectorSum,
     /// The highest `k a_w` and the highest `k VDV` (Directive 2002/44/EC, Annex B.1).
     HighestAxis,

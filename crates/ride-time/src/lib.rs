@@ -2,8 +2,9 @@
 //!
 //! Exact discretisation of a [`ride_model::Model`] (matrix exponential, ZOH and FOH), road
 //! excitations (bumps, potholes, sines, ISO 8608 random roads, measured profiles), simulation in
-//! constant memory, time metrics and Welch PSD estimates. It is an independent check of the
-//! frequency domain: **it never depends on `ride-freq`**.
+//! constant memory, time metrics and Welch PSD estimates, and the ISO 2631-1 evaluation of measured
+//! recordings. It is an independent check of the frequency domain: **it never depends on
+//! `ride-freq`**.
 //!
 //! ## Conventions
 //! - SI units: time in s, road displacement in m, accelerations in m/s², sampling rate in Hz, PSDs
@@ -36,6 +37,17 @@
 //!   per DOF by a [`FilterBank`]; [`WeightedSimulation`] (model and filters at `K·fs`, outputs at
 //!   `fs`: oversampling); [`weight_fft`] (frequency-domain weighting of a record); [`WeightedMetrics`]
 //!   → [`WeightedSummary`] (weighted RMS, VDV, MTVV by [`RunningRms`], crest factor, SEAT%).
+//! - [`mod@recording`], measured accelerations from CSV (`time_s`, `NAME_m_s2` / `NAME_g` columns):
+//!   [`RecordingReader`] hands out one row at a time in m/s², checks uniform sampling and names the
+//!   line and column of every [`RecordingError`].
+//! - [`mod@evaluate`], ISO 2631-1 evaluation of a recording: an [`Evaluator`] planned from an
+//!   [`EvaluationConfig`] (channels with axis, weighting and `k`; purpose; `filter` or `fft`
+//!   [`WeightingMethod`]; a [`SeatPair`]) is fed row by row and gives an [`Evaluation`]: per
+//!   channel a_w, VDV, MTVV, peak, crest factor and the basic method's sufficiency
+//!   ([`ChannelEvaluation`]), the vector sum and the Directive's highest axis with A(8), VDV and the
+//!   action and limit values ([`Exposure`]), SEAT% and the floor-to-seat H1 and coherence
+//!   ([`SeatEvaluation`], by [`CrossWelch`]). [`evaluate_recording`] reads and evaluates a file in
+//!   one pass: an hour of four channels at 1 kHz in about a second, in constant memory.
 //! - [`mod@bench`]: ns per time step, for `ride bench`.
 //!
 //! ```
@@ -78,6 +90,27 @@
 //! let mtvv = s.mtvv_m_s2.as_ref().unwrap()[st];
 //! assert!((mtvv / s.rms_m_s2[st] - 1.0).abs() < 1e-6);
 //! assert!((s.crest_factor[st] - 2f64.sqrt()).abs() < 2e-3);
+//! ```
+//!
+//! The evaluation of a recording (a 4 Hz sine of 1 m/s² on the seat, read from CSV text):
+//!
+//! ```
+//! use ride_time::{evaluate_recording, Axis, ChannelSpec, EvaluationConfig, ReadOptions,
+//!     RecordingReader};
+//! let mut csv = String::from("time_s,seat_z_m_s2\n");
+//! for k in 0..40_000 {
+//!     let t = k as f64 / 1000.0;
+//!     csv.push_str(&format!("{t},{}\n", (2.0 * std::f64::consts::PI * 4.0 * t).sin()));
+//! }
+//! let reader = RecordingReader::new(csv.as_bytes(), "seat.csv", &ReadOptions::default()).unwrap();
+//! let config = EvaluationConfig {
+//!     settle_s: 20.0, // let the Wk filter settle before evaluating
+//!     ..EvaluationConfig::new(vec![ChannelSpec::new("seat_z", Axis::Z)])
+//! };
+//! let e = evaluate_recording(reader, &config).unwrap();
+//! let wk = ride_iso::Weighting::new(ride_iso::WeightingCurve::Wk).magnitude(4.0);
+//! assert!((e.channels[0].a_w_m_s2 / (wk / 2f64.sqrt()) - 1.0).abs() < 1e-3);
+//! assert!(e.channels[0].basic_method_sufficient);
 //! ```
 #![deny(missing_docs)]
 

@@ -810,3 +810,37 @@ fn refusals() {
         }
     );
 }
+
+#[test]
+fn oversampling_a_recording_joined_by_straight_lines_changes_nothing() {
+    // Why the filter method does not oversample a recording: the FOH filter at fs and the FOH
+    // filter at 4·fs fed the same samples joined by straight lines are the exact response to one
+    // piecewise-linear input, so they agree at the samples to rounding (and both carry sinc²).
+    let fs = 200.0;
+    let k = 4;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(4);
+    let x: Vec<f64> = (0..4000).map(|_| uniform(&mut rng) - 0.5).collect();
+    let mut coarse = WeightingFilter::new(WeightingCurve::Wk, fs, Hold::Foh)
+        .unwrap()
+        .bank(1);
+    let mut fine = WeightingFilter::new(WeightingCurve::Wk, k as f64 * fs, Hold::Foh)
+        .unwrap()
+        .bank(1);
+    let (mut yc, mut yf) = ([0.0], [0.0]);
+    let mut worst: f64 = 0.0;
+    let mut scale: f64 = 0.0;
+    for i in 0..x.len() {
+        coarse.process(&[x[i]], &mut yc);
+        if i == 0 {
+            fine.process(&[x[0]], &mut yf);
+        } else {
+            for j in 1..=k {
+                let u = x[i - 1] + (x[i] - x[i - 1]) * j as f64 / k as f64;
+                fine.process(&[u], &mut yf);
+            }
+        }
+        worst = worst.max((yc[0] - yf[0]).abs());
+        scale = scale.max(yc[0].abs());
+    }
+    assert!(worst <= 1e-11 * scale, "{worst:e} of {scale:e}");
+}
