@@ -29,8 +29,8 @@
 //! Ratios are 0 where `a_w = 0`.
 //!
 //! ## Two weighting methods ([`WeightingMethod`])
-//! - `filter`: the exact FOH discretisation of the weighting ([`crate::WeightingFilter`], one
-//!   [`crate::FilterBank`] per curve), causal, streaming. A sampled sine of frequency `f` comes out
+//! - `filter`: the exact FOH discretisation of the weighting ([`crate::WeightingFilter`], one per
+//!   curve, stepped for every channel by one [`crate::MixedFilterBank`]), causal, streaming. A sampled sine of frequency `f` comes out
 //!   scaled by `|H_d(f)| ≈ |W(f)|·sinc²(f/fs)` (the hold joins samples by straight lines): 0.99967 at
 //!   10 Hz and 0.967 at 100 Hz for 1 kHz. When `fs ≤ 2·f2` (200 Hz for every curve but Wf) the
 //!   evaluation carries [`TimeWarning::WeightingAboveNyquist`]. The remedy of the simulation,
@@ -82,7 +82,7 @@ use ride_model::Roles;
 
 use crate::recording::{RecordingError, RecordingInfo, RecordingReader};
 use crate::weighting::{
-    weight_fft, Extension, FilterBank, TimeWarning, WeightedMetrics, WeightingFilter,
+    weight_fft, Extension, MixedFilterBank, TimeWarning, WeightedMetrics, WeightingFilter,
     MTVV_INTEGRATION_TIME_S,
 };
 use crate::welch::{CrossWelch, Transmissibility, WelchError};
@@ -756,18 +756,10 @@ struct Resolved {
     k: f64,
 }
 
-/// One filter bank for the channels of one curve.
-#[derive(Debug, Clone)]
-struct Group {
-    bank: FilterBank,
-    members: Vec<usize>,
-    input: Vec<f64>,
-    output: Vec<f64>,
-}
-
 #[derive(Debug, Clone)]
 enum Weigher {
-    Filter(Vec<Group>),
+    /// One filter per channel in one bank (four channels per block step, whatever their curves).
+    Filter(MixedFilterBank),
     Fft(Vec<Vec<f64>>),
 }
 
@@ -889,26 +881,26 @@ impl Evaluator {
         let mut warnings = Vec::new();
         let weigher = match config.method {
             WeightingMethod::Filter => {
-                let mut groups: Vec<(WeightingCurve, Vec<usize>)> = Vec::new();
-                for (i, c) in channels.iter().enumerate() {
-                    match groups.iter_mut().find(|(curve, _)| *curve == c.weighting) {
-                        Some((_, members)) => members.push(i),
-                        None => groups.push((c.weighting, vec![i])),
+                // One discretisation per curve, one warning per curve.
+                let mut plans: Vec<WeightingFilter> = Vec::new();
+                for c in &channels {
+                    if !plans.iter().any(|f| f.curve() == c.weighting) {
+                        let filter = WeightingFilter::new(c.weighting, fs_hz, Hold::Foh)
+                            .map_err(EvaluateError::Discretisation)?;
+                        warnings.extend_from_slice(filter.warnings());
+                        plans.push(filter);
                     }
                 }
-                let mut banks = Vec::with_capacity(groups.len());
-                for (curve, members) in groups {
-                    let filter = WeightingFilter::new(curve, fs_hz, Hold::Foh)
-                        .map_err(EvaluateError::Discretisation)?;
-                    warnings.extend_from_slice(filter.warnings());
-                    banks.push(Group {
-                        bank: filter.bank(members.len()),
-                        input: vec![0.0; members.len()],
-                        output: vec![0.0; members.len()],
-                        members,
-                    });
-                }
-                Weigher::Filter(banks)
+                let per_channel: Vec<&WeightingFilter> = channels
+                    .iter()
+                    .map(|c| {
+                        plans
+                            .iter()
+                            .find(|f| f.curve() == c.weighting)
+                            .expect("planned above")
+                    })
+                    .collect();
+                Weigher::Filter(MixedFilterBank::new(&per_channel))
             }
             WeightingMethod::Fft => Weigher::Fft(vec![Vec::new(); channels.len()]),
         };
@@ -966,16 +958,8 @@ impl Evaluator {
         let n = self.channels.len();
         assert_eq!(row_m_s2.len(), n, "one value per channel");
         match &mut self.weigher {
-            Weigher::Filter(groups) => {
-                for g in groups.iter_mut() {
-                    for (x, &c) in g.input.iter_mut().zip(&g.members) {
-                        *x = row_m_s2[c];
-                    }
-                    g.bank.process(&g.input, &mut g.output);
-                    for (&y, &c) in g.output.iter().zip(&g.members) {
-                        self.weighted[c] = y;
-                    }
-                }
+            Weigher::Filter(bank) => {
+                bank.process(row_m_s2, &mut self.weighted);
                 self.metrics.observe(self.index, &self.weighted);
             }
             Weigher::Fft(stored) => {

@@ -143,8 +143,9 @@ pub use recording::{
 };
 pub use road::{Amplitudes, Harmonic, RandomRoad, RoadError, RoadSpec};
 pub use weighting::{
-    weight_fft, Extension, FilterBank, RunningRms, SimulationOptions, TimeWarning, WeightedMetrics,
-    WeightedSimulation, WeightedSummary, WeightingFilter, MAX_OVERSAMPLE, MTVV_INTEGRATION_TIME_S,
+    weight_fft, Extension, FilterBank, MixedFilterBank, RunningRms, SimulationOptions, TimeWarning,
+    WeightedMetrics, WeightedSimulation, WeightedSummary, WeightingFilter, MAX_OVERSAMPLE,
+    MTVV_INTEGRATION_TIME_S,
 };
 pub use welch::{
     cross_welch, welch, CrossSpectrum, CrossWelch, Psd, Transmissibility, Welch, WelchError,

@@ -369,17 +369,24 @@ struct TimeStats {
     first_step: f64,
     min_step: (f64, usize),
     max_step: (f64, usize),
-    // Welford co-moments of (i, t_i − t_0).
-    n: f64,
-    mean_i: f64,
-    mean_t: f64,
-    c_it: f64,
-    m2_i: f64,
+    /// The early check's bound on `|Δt_i − Δt_1|`, s.
+    early_limit: f64,
+    /// Samples seen.
+    n: usize,
+    /// `Σ r_i` and `Σ i·r_i` of the residuals `r_i = (t_i − t_0) − i·Δt_1` (small: the fit is then
+    /// well conditioned, and no division is needed per row).
+    sum_r: f64,
+    sum_ir: f64,
 }
 
 impl TimeStats {
+    /// The least-squares slope of `t_i = t_0 + i·Δt̂`: `Δt_1 + Σ (i − ī) r_i / Σ (i − ī)²`, with
+    /// `ī = (n − 1)/2` and `Σ (i − ī)² = n(n² − 1)/12`.
     fn fitted_step(&self) -> f64 {
-        self.c_it / self.m2_i
+        let n = self.n as f64;
+        let mean_i = 0.5 * (n - 1.0);
+        let m2 = n * (n * n - 1.0) / 12.0;
+        self.first_step + (self.sum_ir - mean_i * self.sum_r) / m2
     }
 }
 
@@ -860,6 +867,9 @@ impl<R: Read> RecordingReader<R> {
                 s.first_step = step;
                 s.min_step = (step, line);
                 s.max_step = (step, line);
+                let tolerance = 2.0 * self.tolerance / (1.0 - self.tolerance);
+                // A hair of slack for the rounding of the relative bound itself.
+                s.early_limit = tolerance * (1.0 + 1e-9) * step;
             } else {
                 if step < s.min_step.0 {
                     s.min_step = (step, line);
@@ -868,36 +878,31 @@ impl<R: Read> RecordingReader<R> {
                     s.max_step = (step, line);
                 }
             }
-            if self.uniform {
-                let tolerance = 2.0 * self.tolerance / (1.0 - self.tolerance);
-                let deviation = (step - s.first_step).abs() / s.first_step;
-                // A hair of slack for the rounding of the subtraction itself.
-                if deviation > tolerance * (1.0 + 1e-9) + 4.0 * f64::EPSILON * t.abs() / step {
-                    let reference_step_s = s.first_step;
-                    return Err(self.error(
-                        line,
-                        column,
-                        RecordingErrorKind::NonUniformTime {
-                            step_s: step,
-                            reference_step_s,
-                            reference: StepReference::FirstStep,
-                            relative_deviation: deviation,
-                            tolerance,
-                        },
-                    ));
-                }
+            // While reading, against the first step: no division per row. The slack covers the
+            // rounding of the subtraction `t_i − t_{i−1}` (an ulp of `t` on either side).
+            if self.uniform
+                && (step - s.first_step).abs() > s.early_limit + 8.0 * f64::EPSILON * t.abs()
+            {
+                let reference_step_s = s.first_step;
+                return Err(self.error(
+                    line,
+                    column,
+                    RecordingErrorKind::NonUniformTime {
+                        step_s: step,
+                        reference_step_s,
+                        reference: StepReference::FirstStep,
+                        relative_deviation: (step - reference_step_s).abs() / reference_step_s,
+                        tolerance: 2.0 * self.tolerance / (1.0 - self.tolerance),
+                    },
+                ));
             }
         }
         s.previous = t;
-        // Welford's co-moments of (i, t − t0).
         let x = i as f64;
-        let y = t - s.t0;
-        s.n += 1.0;
-        let dx = x - s.mean_i;
-        s.mean_i += dx / s.n;
-        s.mean_t += (y - s.mean_t) / s.n;
-        s.c_it += dx * (y - s.mean_t);
-        s.m2_i += dx * (x - s.mean_i);
+        let r = (t - s.t0) - x * s.first_step;
+        s.sum_r += r;
+        s.sum_ir += x * r;
+        s.n = i + 1;
         Ok(())
     }
 

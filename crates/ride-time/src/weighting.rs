@@ -472,6 +472,196 @@ impl FilterBank {
     }
 }
 
+/// Per-lane coefficients of a block of [`LANES`] channels, each with its own filter (zero-padded
+/// to [`FIXED_STATES`] states; unused lanes are zero).
+#[derive(Debug, Clone)]
+struct LaneFilters {
+    phi_cols: [[[f64; LANES]; FIXED_STATES]; FIXED_STATES],
+    g0: [[f64; LANES]; FIXED_STATES],
+    g1: [[f64; LANES]; FIXED_STATES],
+    c: [[f64; LANES]; FIXED_STATES],
+    d: [f64; LANES],
+}
+
+impl LaneFilters {
+    fn new(filters: &[&FixedFilter]) -> Self {
+        let mut k = LaneFilters {
+            phi_cols: [[[0.0; LANES]; FIXED_STATES]; FIXED_STATES],
+            g0: [[0.0; LANES]; FIXED_STATES],
+            g1: [[0.0; LANES]; FIXED_STATES],
+            c: [[0.0; LANES]; FIXED_STATES],
+            d: [0.0; LANES],
+        };
+        for (l, f) in filters.iter().enumerate() {
+            for j in 0..FIXED_STATES {
+                for i in 0..FIXED_STATES {
+                    k.phi_cols[j][i][l] = f.phi_cols[j][i];
+                }
+                k.g0[j][l] = f.g0[j];
+                k.g1[j][l] = f.g1[j];
+                k.c[j][l] = f.c[j];
+            }
+            k.d[l] = f.d;
+        }
+        k
+    }
+
+    /// As [`FixedFilter::step`], lane by lane with the lane's own coefficients, in the same order
+    /// of operations (so each lane is bit for bit its [`FilterBank`]).
+    #[inline(always)]
+    fn step(
+        &self,
+        x: &mut [[f64; LANES]; FIXED_STATES],
+        previous: &[f64; LANES],
+        u: &[f64; LANES],
+        advance: bool,
+    ) -> [f64; LANES] {
+        if advance {
+            let mut next = [[0.0; LANES]; FIXED_STATES];
+            for i in 0..FIXED_STATES {
+                for l in 0..LANES {
+                    next[i][l] = self.g0[i][l] * previous[l] + self.g1[i][l] * u[l];
+                }
+            }
+            for j in 0..FIXED_STATES {
+                let xj = x[j];
+                for i in 0..FIXED_STATES {
+                    let p = &self.phi_cols[j][i];
+                    for l in 0..LANES {
+                        next[i][l] += p[l] * xj[l];
+                    }
+                }
+            }
+            *x = next;
+        }
+        let mut out = [0.0; LANES];
+        for l in 0..LANES {
+            out[l] = self.d[l] * u[l];
+        }
+        for j in 0..FIXED_STATES {
+            for l in 0..LANES {
+                out[l] += self.c[j][l] * x[j][l];
+            }
+        }
+        out
+    }
+}
+
+/// One step of every block of a [`MixedFilterBank`], for [`pulp::Arch::dispatch`].
+struct MixedStep<'a> {
+    kernels: &'a [LaneFilters],
+    x: &'a mut [[[f64; LANES]; FIXED_STATES]],
+    previous: &'a mut [[f64; LANES]],
+    input: &'a [f64],
+    output: &'a mut [f64],
+    advance: bool,
+}
+
+impl pulp::WithSimd for MixedStep<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<Simd: pulp::Simd>(self, _simd: Simd) {
+        let p = self.input.len();
+        for (b, ((xb, prev), kernel)) in self
+            .x
+            .iter_mut()
+            .zip(self.previous.iter_mut())
+            .zip(self.kernels)
+            .enumerate()
+        {
+            let lo = b * LANES;
+            let hi = (lo + LANES).min(p);
+            let mut u = [0.0; LANES];
+            u[..hi - lo].copy_from_slice(&self.input[lo..hi]);
+            let out = kernel.step(xb, prev, &u, self.advance);
+            self.output[lo..hi].copy_from_slice(&out[..hi - lo]);
+            *prev = u;
+        }
+    }
+}
+
+/// One filter per channel, the filters possibly of different curves (Wd on `x`, `y` and Wk on
+/// `z`, say), stepped together in blocks of four channels with per-lane coefficients: a recording
+/// of four channels is one block step per sample whatever its curves. Each channel's output is bit
+/// for bit that of a [`FilterBank`] of its own filter.
+#[derive(Debug, Clone)]
+pub struct MixedFilterBank {
+    kernels: Vec<LaneFilters>,
+    channels: usize,
+    x: Vec<[[f64; LANES]; FIXED_STATES]>,
+    previous: Vec<[f64; LANES]>,
+    started: bool,
+    arch: pulp::Arch,
+}
+
+impl MixedFilterBank {
+    /// A bank with one channel per filter, at rest.
+    ///
+    /// # Panics
+    /// If the filters do not all run at one rate (a programming error: channels of one recording
+    /// share its rate).
+    pub fn new(filters: &[&WeightingFilter]) -> MixedFilterBank {
+        if let Some(first) = filters.first() {
+            assert!(
+                filters.iter().all(|f| f.fs_hz() == first.fs_hz()),
+                "the filters of a bank run at one rate"
+            );
+        }
+        let fixed: Vec<FixedFilter> = filters.iter().map(|f| FixedFilter::new(f)).collect();
+        let kernels: Vec<LaneFilters> = fixed
+            .chunks(LANES)
+            .map(|chunk| LaneFilters::new(&chunk.iter().collect::<Vec<_>>()))
+            .collect();
+        let blocks = kernels.len();
+        MixedFilterBank {
+            kernels,
+            channels: filters.len(),
+            x: vec![[[0.0; LANES]; FIXED_STATES]; blocks],
+            previous: vec![[0.0; LANES]; blocks],
+            started: false,
+            arch: pulp::Arch::new(),
+        }
+    }
+
+    /// Number of channels.
+    pub fn channels(&self) -> usize {
+        self.channels
+    }
+
+    /// Takes the input samples `a_k` of every channel and writes the weighted `a_w,k`. The first call
+    /// is sample 0 with the filters at rest (`x_0 = 0`).
+    ///
+    /// # Panics
+    /// If `input` or `output` does not have [`MixedFilterBank::channels`] entries.
+    #[inline]
+    pub fn process(&mut self, input: &[f64], output: &mut [f64]) {
+        let p = self.channels;
+        assert!(
+            input.len() == p && output.len() == p,
+            "filter bank of {p} channels"
+        );
+        let advance = self.started;
+        self.started = true;
+        self.arch.dispatch(MixedStep {
+            kernels: &self.kernels,
+            x: &mut self.x,
+            previous: &mut self.previous,
+            input,
+            output,
+            advance,
+        });
+    }
+
+    /// Back to rest: the next call of [`MixedFilterBank::process`] is sample 0 again.
+    pub fn reset(&mut self) {
+        self.x
+            .iter_mut()
+            .for_each(|b| *b = [[0.0; LANES]; FIXED_STATES]);
+        self.started = false;
+    }
+}
+
 /// The ISO 2631-1 running RMS with the linear (rectangular) integration window of eq. (2),
 /// `a_w(t0) = [ (1/τ) ∫_{t0−τ}^{t0} a_w² dt ]^½`, over the last `window` samples, and its maximum.
 ///

@@ -662,3 +662,51 @@ fn filter_and_fft_weighting_match_the_iso_8041_annex_b_tables() {
         }
     }
 }
+
+#[test]
+fn a_mixed_bank_is_each_channel_s_own_bank_bit_for_bit() {
+    // Five channels of four curves (two blocks, the second with one lane used) at 500 Hz.
+    let fs = 500.0;
+    let curves = [
+        WeightingCurve::Wd,
+        WeightingCurve::Wk,
+        WeightingCurve::Wf,
+        WeightingCurve::Wb,
+        WeightingCurve::Wk,
+    ];
+    let filters: Vec<WeightingFilter> = curves
+        .iter()
+        .map(|&c| WeightingFilter::new(c, fs, Hold::Foh).unwrap())
+        .collect();
+    let refs: Vec<&WeightingFilter> = filters.iter().collect();
+    let mut mixed = ride_time::MixedFilterBank::new(&refs);
+    assert_eq!(mixed.channels(), 5);
+    let mut own: Vec<_> = filters.iter().map(|f| f.bank(1)).collect();
+    let inputs: Vec<Vec<f64>> = (0..5)
+        .map(|c| {
+            sine(
+                1.0 + c as f64,
+                0.7 + 3.1 * c as f64,
+                0.2 * c as f64,
+                fs,
+                3000,
+            )
+        })
+        .collect();
+    for round in 0..2 {
+        let mut out = vec![0.0; 5];
+        for k in 0..3000 {
+            let row: Vec<f64> = inputs.iter().map(|x| x[k]).collect();
+            mixed.process(&row, &mut out);
+            for c in 0..5 {
+                let mut y = [0.0];
+                own[c].process(&[row[c]], &mut y);
+                assert_eq!(out[c].to_bits(), y[0].to_bits(), "channel {c}, sample {k}");
+            }
+        }
+        if round == 0 {
+            mixed.reset();
+            own.iter_mut().for_each(|b| b.reset());
+        }
+    }
+}
