@@ -349,6 +349,8 @@ pub enum EvaluateError {
     Recording(RecordingError),
     /// No channel to evaluate.
     NoChannel,
+    /// A vector sum over an empty list of channels.
+    EmptyVectorSum,
     /// A name that the recording (or the configuration) does not have.
     UnknownChannel {
         /// What named it (`channel`, `vector sum`, `seat surface`, `seat base`).
@@ -425,6 +427,10 @@ impl fmt::Display for EvaluateError {
         match self {
             EvaluateError::Recording(e) => write!(f, "{e}"),
             EvaluateError::NoChannel => write!(f, "no channel to evaluate"),
+            EvaluateError::EmptyVectorSum => write!(
+                f,
+                "the vector sum names no channel; name at least one (or none for all)"
+            ),
             EvaluateError::UnknownChannel {
                 context,
                 name,
@@ -842,6 +848,9 @@ impl Evaluator {
         let vector_sum = match &config.vector_sum {
             None => (0..channels.len()).collect(),
             Some(list) => {
+                if list.is_empty() {
+                    return Err(EvaluateError::EmptyVectorSum);
+                }
                 let mut v = Vec::with_capacity(list.len());
                 for name in list {
                     let i = find("vector sum", name)?;

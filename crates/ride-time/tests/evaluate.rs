@@ -710,6 +710,11 @@ fn refusals() {
         ));
     }
     let cfg = EvaluationConfig {
+        vector_sum: Some(vec![]),
+        ..base.clone()
+    };
+    assert_eq!(ok(&cfg).unwrap_err(), EvaluateError::EmptyVectorSum);
+    let cfg = EvaluationConfig {
         vector_sum: Some(vec!["nope".into()]),
         ..base.clone()
     };
