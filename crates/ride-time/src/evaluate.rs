@@ -30,9 +30,10 @@
 //!
 //! ## Two weighting methods ([`WeightingMethod`])
 //! - `filter`: the exact FOH discretisation of the weighting ([`crate::WeightingFilter`], one per
-//!   curve, stepped for every channel by one [`crate::MixedFilterBank`]), causal, streaming. A sampled sine of frequency `f` comes out
-//!   scaled by `|H_d(f)| ≈ |W(f)|·sinc²(f/fs)` (the hold joins samples by straight lines): 0.99967 at
-//!   10 Hz and 0.967 at 100 Hz for 1 kHz. When `fs ≤ 2·f2` (200 Hz for every curve but Wf) the
+//!   curve, every channel stepped by one [`crate::MixedFilterBank`]), causal, streaming. A sampled
+//!   sine of frequency `f` comes out scaled by `|H_d(f)| ≈ |W(f)|·sinc²(f/fs)` (the hold joins
+//!   samples by straight lines): 0.99967 at 10 Hz and 0.967 at 100 Hz for 1 kHz. When `fs ≤ 2·f2`
+//!   (200 Hz for every curve but Wf) the
 //!   evaluation carries [`TimeWarning::WeightingAboveNyquist`]. The remedy of the simulation,
 //!   oversampling, does not apply to a recording: running the FOH filter at `K·fs` on the
 //!   recording joined by straight lines is the same filter on the same input, exactly (FOH is exact

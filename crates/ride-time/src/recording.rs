@@ -2,9 +2,9 @@
 //!
 //! ## Format
 //! - A **header** row naming every column, then one row per sample, comma-separated. Lines starting
-//!   with `#` are comments (skipped anywhere, the header included); blank lines are skipped; a UTF-8
-//!   byte-order mark, double quotes around fields (the `csv` crate's quoting) and spaces around
-//!   fields are accepted.
+//!   with `#` are comments (before the header too); blank lines are skipped; a UTF-8 byte-order
+//!   mark, CRLF line ends, double quotes around fields (the `csv` crate's quoting) and spaces around
+//!   fields are accepted. Line numbers in errors count every line, comments and blank ones included.
 //! - A **time column** `time_s` (seconds), unless the sampling rate is given
 //!   ([`Sampling::Rate`]).
 //! - One column per **channel**, named `NAME_m_s2` (m/s²) or `NAME_g` (standard gravity, converted to
