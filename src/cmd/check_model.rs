@@ -2,7 +2,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use ride_freq::ModalForm;
+use ride_freq::{ModalForm, LIGHT_DAMPING_RATIO};
 use ride_model::{Model, Node, ParameterKind};
 use serde_json::{json, Value};
 
@@ -43,6 +43,33 @@ fn connections(model: &Model) -> Vec<Vec<String>> {
         out[e.parameter] = vec![names[e.dof].to_string(), other];
     }
     out
+}
+
+/// The note on a lightly damped mode (damping ratio below [`LIGHT_DAMPING_RATIO`]; `i` indexes
+/// the oscillatory modes).
+fn lightly_damped_note(i: usize, x: &ride_freq::Mode) -> String {
+    let head = format!(
+        "mode {} ({:.6} Hz) has damping ratio {:.1e} < {LIGHT_DAMPING_RATIO:.0e} (lightly damped",
+        i + 1,
+        x.frequency_hz,
+        x.damping_ratio
+    );
+    if -x.eigenvalue.re < f64::MIN_POSITIVE {
+        format!(
+            "{head}; Re(pole) = {:.1e} 1/s is below the normal range of f64): spectral, gradient, \
+             crosscheck and studies refuse results that involve its resonance; give the links that \
+             move in this mode some damping",
+            x.eigenvalue.re
+        )
+    } else {
+        format!(
+            "{head}): its resonance is {:.1e} Hz wide and spectral RMS values near it scale like \
+             1/damping; spectral resolves it from the pole or refuses (a band edge inside it, a \
+             result beyond the f64 range); band gradients with respect to masses and stiffnesses \
+             are refused below damping ratios of about 1e-9 (--band full is exact)",
+            -x.eigenvalue.re / std::f64::consts::PI
+        )
+    }
 }
 
 pub fn run(args: &CheckModelArgs) -> CliResult {
@@ -93,6 +120,11 @@ pub fn run(args: &CheckModelArgs) -> CliResult {
                 f.join(", ")
             }
         ));
+    }
+    if let Some((m, true)) = &modes {
+        for (i, x) in m.lightly_damped(LIGHT_DAMPING_RATIO) {
+            warnings.push(lightly_damped_note(i, x));
+        }
     }
     if !chain {
         warnings.push(
@@ -226,13 +258,18 @@ pub fn run(args: &CheckModelArgs) -> CliResult {
                     "mode", "f_n [Hz]", "f_d [Hz]", "zeta"
                 );
                 for (i, x) in m.oscillatory.iter().enumerate() {
+                    // A damping ratio that five decimals would show as 0 is shown in exponent form.
+                    let zeta = if x.damping_ratio < 1e-4 {
+                        format!("{:>10.2e}", x.damping_ratio)
+                    } else {
+                        format!("{:>10.5}", x.damping_ratio)
+                    };
                     let _ = writeln!(
                         t,
-                        "{:>4} {:>12.5} {:>12.5} {:>10.5}",
+                        "{:>4} {:>12.5} {:>12.5} {zeta}",
                         i + 1,
                         x.frequency_hz,
                         x.damped_frequency_hz,
-                        x.damping_ratio
                     );
                 }
                 if !m.real_poles_per_s.is_empty() {

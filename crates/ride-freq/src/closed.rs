@@ -25,7 +25,12 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
 use ride_model::{ElementKind, Model, Node, ParameterKind};
 
-use crate::FreqError;
+use crate::{ClosedRoute, FreqError};
+
+/// Largest estimated relative error of a mean square the chain closed form returns; beyond it
+/// ([`FreqError::IllConditioned`]) a mode is far less damped than the others (the bound grows like
+/// the ratio of their damping ratios) and another route is needed.
+pub const CHAIN_MAX_REL_ERROR: f64 = 1e-8;
 
 /// Arithmetic the evaluator runs on: `f64` for values, [`Dual`] for derivatives.
 pub trait Scalar:
@@ -200,6 +205,7 @@ pub struct ChainEvaluator {
     weighting: Option<(Vec<f64>, Vec<f64>)>,
     roles: ride_model::Roles,
     names: Vec<String>,
+    dof_names: Vec<String>,
 }
 
 impl ChainEvaluator {
@@ -246,6 +252,7 @@ impl ChainEvaluator {
             weighting,
             roles: model.roles(),
             names: model.parameter_names(),
+            dof_names: model.dof_names().iter().map(|d| d.to_string()).collect(),
         })
     }
 
@@ -597,6 +604,8 @@ impl ChainEvaluator {
             d: buf(),
             h: Vec::with_capacity(cap * cap),
             u: buf(),
+            piv: Vec::with_capacity(cap),
+            y: Vec::with_capacity(cap),
             out: Vec::with_capacity(n),
         }
     }
@@ -718,7 +727,8 @@ impl ChainEvaluator {
         // Descending coefficients d_k of s^(deg−k).
         s.d.clear();
         s.d.extend(s.den.iter().rev().copied());
-        hurwitz_first_column(&s.d, &mut s.h, &mut s.u)?;
+        hurwitz_first_column(&s.d, &mut s.h, &mut s.u, &mut s.piv)?;
+        condition_probe(&s.d, &s.h, &s.piv, &s.u, &mut s.y);
         s.out.clear();
         for i in 0..n {
             let num = &s.nums[i];
@@ -739,8 +749,10 @@ impl ChainEvaluator {
                 s.out.push(T::constant(f64::INFINITY));
                 continue;
             }
-            // e_m: coefficient of s^(2m) in N(s)N(−s), dotted with the Hurwitz solution.
+            // e_m: coefficient of s^(2m) in N(s)N(−s), dotted with the Hurwitz solution (and, for
+            // the error bound, with the probes and in absolute value).
             let mut acc = zero;
+            let (mut probe, mut abs) = (0.0f64, 0.0f64);
             for j in 0..deg {
                 let mm = deg - 1 - j;
                 if 2 * mm > 2 * (top - 1) {
@@ -754,9 +766,33 @@ impl ChainEvaluator {
                     e = if b % 2 == 0 { e + t } else { e - t };
                 }
                 acc = acc + e * s.u[j];
+                let ev = e.value();
+                probe += ev * s.y[j];
+                abs += (ev * s.u[j].value()).abs();
+            }
+            // Relative error bound of this DOF's mean square (GEPP, then the dot product).
+            let bound = 2.0 * deg as f64 * f64::EPSILON * (probe.abs() + abs) / acc.value().abs();
+            // (A NaN bound, from an overflow on the way, is refused too.)
+            if bound.is_nan() || bound > CHAIN_MAX_REL_ERROR {
+                return Err(if acc.value().is_finite() && bound.is_finite() {
+                    FreqError::IllConditioned {
+                        route: ClosedRoute::ChainPolynomial,
+                        error_bound: bound,
+                        limit: CHAIN_MAX_REL_ERROR,
+                    }
+                } else {
+                    FreqError::Overflow {
+                        dof: self.dof_names[i].clone(),
+                    }
+                });
             }
             let integral = -(T::constant(PI) / s.d[0]) * acc;
             let ms = integral * T::constant(level / (4.0 * PI));
+            if !ms.value().is_finite() {
+                return Err(FreqError::Overflow {
+                    dof: self.dof_names[i].clone(),
+                });
+            }
             s.out.push(if derivative_diverges {
                 ms.with_infinite_derivative()
             } else {
@@ -784,6 +820,8 @@ pub struct ChainScratch<T> {
     d: Vec<T>,
     h: Vec<T>,
     u: Vec<T>,
+    piv: Vec<usize>,
+    y: Vec<f64>,
     out: Vec<T>,
 }
 
@@ -837,11 +875,14 @@ fn hurwitz_matrix<T: Scalar>(d: &[T], h: &mut Vec<T>) {
 }
 
 /// Solves `H u = e_0` for the Hurwitz matrix `H_{rc} = d_{2c+1−r}` of the descending coefficients `d`
-/// (LU with partial pivoting on the values). Fails if `D` is not stable enough to pivot.
+/// (LU with partial pivoting on the values). Fails if `D` is not stable enough to pivot. The
+/// factors stay in `h` (unit-lower multipliers below the diagonal, rows interchanged as a whole)
+/// and the interchanges in `piv`, for [`solve_factored`].
 fn hurwitz_first_column<T: Scalar>(
     d: &[T],
     h: &mut Vec<T>,
     rhs: &mut Vec<T>,
+    piv: &mut Vec<usize>,
 ) -> Result<(), FreqError> {
     let n = d.len() - 1;
     let zero = T::constant(0.0);
@@ -849,6 +890,7 @@ fn hurwitz_first_column<T: Scalar>(
     rhs.clear();
     rhs.resize(n, zero);
     rhs[0] = T::constant(1.0);
+    piv.clear();
     for k in 0..n {
         let mut p = k;
         for i in k + 1..n {
@@ -859,15 +901,16 @@ fn hurwitz_first_column<T: Scalar>(
         if h[p * n + k].value() == 0.0 {
             return Err(FreqError::Defective);
         }
+        piv.push(p);
         if p != k {
             for j in 0..n {
                 h.swap(k * n + j, p * n + j);
             }
             rhs.swap(k, p);
         }
-        let piv = h[k * n + k];
+        let pivot = h[k * n + k];
         for i in k + 1..n {
-            let f = h[i * n + k] / piv;
+            let f = h[i * n + k] / pivot;
             if f.value() == 0.0 {
                 continue;
             }
@@ -875,6 +918,7 @@ fn hurwitz_first_column<T: Scalar>(
                 h[i * n + j] = h[i * n + j] - f * h[k * n + j];
             }
             rhs[i] = rhs[i] - f * rhs[k];
+            h[i * n + k] = f;
         }
     }
     for k in (0..n).rev() {
@@ -885,6 +929,52 @@ fn hurwitz_first_column<T: Scalar>(
         rhs[k] = s / h[k * n + k];
     }
     Ok(())
+}
+
+/// `H x = b` with the factors of [`hurwitz_first_column`] (values only), in place.
+fn solve_factored<T: Scalar>(h: &[T], piv: &[usize], x: &mut [f64]) {
+    let n = x.len();
+    for (k, &p) in piv.iter().enumerate() {
+        x.swap(k, p);
+    }
+    for i in 0..n {
+        let mut acc = x[i];
+        for (k, l) in h[i * n..i * n + i].iter().enumerate() {
+            acc -= l.value() * x[k];
+        }
+        x[i] = acc;
+    }
+    for k in (0..n).rev() {
+        let row = &h[k * n..(k + 1) * n];
+        let mut acc = x[k];
+        for j in k + 1..n {
+            acc -= row[j].value() * x[j];
+        }
+        x[k] = acc / row[k].value();
+    }
+}
+
+/// The probe of the Hurwitz solve's conditioning: `y = H⁻¹ (σ ∘ |H||u|)` with alternating signs
+/// `σ_i = (−1)^i`. For a result `J = ẽᵀu`, GEPP's backward error `|δH| ≲ n ε |H|` moves it by
+/// `δJ = −wᵀ δH u`, `w = H⁻ᵀ ẽ`, at most `n ε |w|ᵀ|H||u|`; and `ẽᵀ y = Σ_i w_i (|H||u|)_i σ_i` is that
+/// bound whenever the terms alternate in sign, which the Hurwitz matrix's alternation of odd and
+/// even coefficients makes them do (checked against the exact bound for the presets, weighted and
+/// not, and lightly damped chains: equal, or smaller only where the bound is far above the actual
+/// error). One solve instead of one per DOF (a small-sample estimate, Kenney–Laub).
+fn condition_probe<T: Scalar>(d: &[T], h: &[T], piv: &[usize], u: &[T], y: &mut Vec<f64>) {
+    let n = d.len() - 1;
+    y.clear();
+    for r in 0..n {
+        // H_rc = d_{2c+1−r} for 0 ≤ 2c + 1 − r ≤ n.
+        let c0 = r.saturating_sub(1).div_ceil(2);
+        let c1 = ((n + r - 1) / 2).min(n - 1);
+        let mut acc = 0.0;
+        for c in c0..=c1 {
+            acc += d[2 * c + 1 - r].value().abs() * u[c].value().abs();
+        }
+        y.push(if r % 2 == 0 { acc } else { -acc });
+    }
+    solve_factored(h, piv, y);
 }
 
 /// `c = a * b` (convolution).

@@ -6,14 +6,29 @@
 //! of the parameter's element stamp. The mean square's derivative
 //! `∂J_d/∂p = ∫ 2 Re(conj(H_d) ∂H_d/∂p)·(2πf)⁴ G_y |W|² df` is integrated with the Gauss–Kronrod
 //! 15-point rule on the partition on which the values converged (the derivatives' integrands have the
-//! same resonances); their error is not estimated separately.
+//! same resonances); their error is not estimated separately for well-damped models.
+//!
+//! ## Lightly damped resonances
+//! Inside the windows of [`crate::spectral`] (damping ratio below [`crate::spectral::RESONANCE_ZETA`])
+//! `H`, `Z⁻¹` and the derivatives come from the modal form with `x = jω − λ` exact, as the values
+//! do, and every derivative gets an error estimate: `|K15 − G7|` summed over the log-frequency pieces
+//! and, signed, over each window (its mirrored pieces carry the integrand's odd part, whose errors
+//! cancel as its values do), plus the rounding of the sum, `16 ε Σ|w·g|`. With respect to a damper the integrand is as benign as the value's
+//! (the elasticity of the RMS tends to −1/2 with the damping ratio); with respect to a mass or a
+//! stiffness the resonance shifts by far more than its width, the odd part of the integrand
+//! cancels, and the estimate grows like `ε/ζ`. A derivative whose elasticity is not known to
+//! [`MAX_ELASTICITY_ERROR`] is refused ([`FreqError::UnresolvedDerivative`]).
 use num_complex::Complex64 as C64;
 use ride_iso::{TemporalRoadPsd, Weighting};
 use ride_model::{ElementKind, Model, Node};
 
 use crate::linalg::lu_solve_in_place;
-use crate::spectral::{SpectralPlan, SpectralResult, WGK, XGK};
+use crate::spectral::{Coordinate, SpectralPlan, SpectralResult, WGK, XGK};
 use crate::{Band, FreqError, SpectralOptions};
+
+/// Largest estimated error of an elasticity `(p/RMS)·∂RMS/∂p` (or relative error of a derivative
+/// with respect to a zero parameter) that the band gradient of a lightly damped model returns.
+pub const MAX_ELASTICITY_ERROR: f64 = 1e-6;
 
 /// Band-limited metrics and their derivatives.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,59 +82,110 @@ pub fn band_gradient(
     let mut inv = vec![C64::new(0.0, 0.0); n * n];
     let mut col = vec![C64::new(0.0, 0.0); n];
     let mut h = vec![C64::new(0.0, 0.0); n];
-    for (ua, ub) in plan.last_partition() {
-        let half = 0.5 * (ub - ua);
-        let mid = 0.5 * (ua + ub);
-        for j in 0..15 {
-            let (idx, sign) = if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
-            let f = (mid + sign * half * XGK[idx]).exp();
-            let omega = two_pi * f;
-            let mut scale = WGK[idx] * half * two_pi.powi(4) * coef * f.powf(5.0 - w);
-            if let Some(wt) = &weighting {
-                scale *= wt.magnitude_squared(f);
-            }
-            // Z⁻¹ column by column (Z is small), then H = Z⁻¹ F.
-            for k in 0..n {
-                fill_z(&mats, omega, &mut z);
-                col.iter_mut().for_each(|c| *c = C64::new(0.0, 0.0));
-                col[k] = C64::new(1.0, 0.0);
-                if !lu_solve_in_place(n, &mut z, &mut col) {
-                    return Err(FreqError::Singular { frequency_hz: f });
-                }
-                for r in 0..n {
-                    inv[r * n + k] = col[r];
-                }
-            }
-            for r in 0..n {
-                h[r] = (0..n)
-                    .map(|k| {
-                        inv[r * n + k]
-                            * C64::new(mats.road_stiffness[k], omega * mats.road_damping[k])
-                    })
-                    .sum();
-            }
-            for (p, stamp) in stamps.iter().enumerate() {
-                for d in 0..n {
-                    // ∂H_d/∂p = Σ_i (Z⁻¹)_{d,i} g_p[i]
-                    let dh = match *stamp {
-                        Stamp::Mass(i) => inv[d * n + i] * (omega * omega) * h[i],
-                        Stamp::Element(kind, a, other) => {
-                            let factor = match kind {
-                                ElementKind::Spring => C64::new(1.0, 0.0),
-                                ElementKind::Damper => C64::new(0.0, omega),
-                            };
-                            match other {
-                                Node::Dof(b) => {
-                                    -factor * (h[a] - h[b]) * (inv[d * n + a] - inv[d * n + b])
-                                }
-                                Node::Road => factor * (C64::new(1.0, 0.0) - h[a]) * inv[d * n + a],
+    let pieces = plan.last_partition();
+    let windowed = pieces
+        .iter()
+        .any(|p| matches!(p.coordinate, Coordinate::Window { .. }));
+    // Windowed models: per-piece Kronrod and Gauss sums, and the absolute sum, of every derivative.
+    let mut piece_k = vec![vec![0.0; n]; np];
+    let mut piece_g = vec![vec![0.0; n]; np];
+    let mut err = vec![vec![0.0; n]; np];
+    let mut abs_sum = vec![vec![0.0; n]; np];
+    // Signed sums of K − G over each resonance window: its mirrored pieces carry the odd part of
+    // the integrand (a resonance shifting with a mass or a stiffness), whose quadrature errors
+    // cancel between them as its values do.
+    let resonance_count = plan.resonances().len();
+    let mut window_err = vec![vec![vec![0.0; n]; np]; resonance_count];
+    let mut g_mat = vec![C64::new(0.0, 0.0); 2 * n];
+    let mut hx = vec![C64::new(0.0, 0.0); n];
+    for piece in &pieces {
+        if windowed {
+            piece_k.iter_mut().for_each(|v| v.fill(0.0));
+            piece_g.iter_mut().for_each(|v| v.fill(0.0));
+        }
+        match piece.coordinate {
+            Coordinate::LogFrequency => {
+                let (ua, ub) = (piece.lo, piece.hi);
+                if windowed {
+                    log_piece_with_errors(
+                        &mats,
+                        &stamps,
+                        road,
+                        weighting.as_ref(),
+                        (ua, ub),
+                        &mut piece_k,
+                        &mut piece_g,
+                        &mut abs_sum,
+                    )?;
+                } else {
+                    let half = 0.5 * (ub - ua);
+                    let mid = 0.5 * (ua + ub);
+                    for j in 0..15 {
+                        let (idx, sign) = if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
+                        let f = (mid + sign * half * XGK[idx]).exp();
+                        let omega = two_pi * f;
+                        let mut scale = WGK[idx] * half * two_pi.powi(4) * coef * f.powf(5.0 - w);
+                        if let Some(wt) = &weighting {
+                            scale *= wt.magnitude_squared(f);
+                        }
+                        inverse_and_response(&mats, omega, &mut z, &mut inv, &mut col, &mut h)
+                            .map_err(|()| FreqError::Singular { frequency_hz: f })?;
+                        for (p, stamp) in stamps.iter().enumerate() {
+                            for d in 0..n {
+                                let dh = derivative(*stamp, omega, &h, &inv, d, n);
+                                d_ms[p][d] += scale * 2.0 * (h[d].conj() * dh).re;
                             }
                         }
-                    };
-                    d_ms[p][d] += scale * 2.0 * (h[d].conj() * dh).re;
+                    }
+                }
+            }
+            Coordinate::Window { .. } => {
+                for node in plan.nodes(piece) {
+                    let (pole, x) = node.resonant.expect("a window node");
+                    let omega = node.omega;
+                    let f = omega / two_pi;
+                    let modal = plan.modal();
+                    modal.evaluate_times_pole(omega, pole, x, &mut hx, &mut g_mat);
+                    modal.inverse_times_pole(omega, pole, x, &mut inv, &mut g_mat);
+                    let mut sc = omega.powi(4) * (coef * f.powf(-w)) / two_pi;
+                    if let Some(wt) = &weighting {
+                        sc *= wt.magnitude_squared(f);
+                    }
+                    for (p, stamp) in stamps.iter().enumerate() {
+                        for d in 0..n {
+                            // ∂H_d/∂p·x² from H·x and Z⁻¹·x; the integrand 2 Re(H̄_d ∂H_d)·S·|x|².
+                            let dhx2 = derivative_scaled(*stamp, omega, x, &hx, &inv, d, n);
+                            let v = sc * 2.0 * (hx[d].conj() * (dhx2 / x)).re;
+                            piece_k[p][d] += node.kronrod * v;
+                            piece_g[p][d] += node.gauss * v;
+                            abs_sum[p][d] += (node.kronrod * v).abs();
+                        }
+                    }
                 }
             }
         }
+        if windowed {
+            for p in 0..np {
+                for d in 0..n {
+                    d_ms[p][d] += piece_k[p][d];
+                    let diff = piece_k[p][d] - piece_g[p][d];
+                    match piece.coordinate {
+                        Coordinate::LogFrequency => err[p][d] += diff.abs(),
+                        Coordinate::Window { resonance, .. } => window_err[resonance][p][d] += diff,
+                    }
+                }
+            }
+        }
+    }
+    if windowed {
+        for w in &window_err {
+            for p in 0..np {
+                for d in 0..n {
+                    err[p][d] += w[p][d].abs();
+                }
+            }
+        }
+        check_derivatives(model, &plan, &result, &d_ms, &err, &abs_sum)?;
     }
     let rms = &result.rms_m_s2;
     let d_rms: Vec<Vec<f64>> = d_ms
@@ -147,4 +213,183 @@ fn fill_z(m: &ride_model::Matrices, omega: f64, z: &mut [C64]) {
             );
         }
     }
+}
+
+/// The derivative integrands of one log-frequency piece by Gauss–Kronrod, with the Gauss sums
+/// and the absolute sums (windowed models: every piece gets an error estimate).
+#[allow(clippy::too_many_arguments)]
+fn log_piece_with_errors(
+    mats: &ride_model::Matrices,
+    stamps: &[Stamp],
+    road: &TemporalRoadPsd,
+    weighting: Option<&Weighting>,
+    (ua, ub): (f64, f64),
+    piece_k: &mut [Vec<f64>],
+    piece_g: &mut [Vec<f64>],
+    abs_sum: &mut [Vec<f64>],
+) -> Result<(), FreqError> {
+    let n = mats.len();
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let coef = road.displacement_coefficient();
+    let w = road.road().waviness();
+    let half = 0.5 * (ub - ua);
+    let mid = 0.5 * (ua + ub);
+    let mut z = vec![C64::new(0.0, 0.0); n * n];
+    let mut inv = vec![C64::new(0.0, 0.0); n * n];
+    let mut col = vec![C64::new(0.0, 0.0); n];
+    let mut h = vec![C64::new(0.0, 0.0); n];
+    for j in 0..15 {
+        let (idx, sign) = if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
+        let wg = if idx % 2 == 1 {
+            crate::spectral::WG[idx / 2]
+        } else {
+            0.0
+        };
+        let f = (mid + sign * half * XGK[idx]).exp();
+        let omega = two_pi * f;
+        let mut scale = half * two_pi.powi(4) * coef * f.powf(5.0 - w);
+        if let Some(wt) = weighting {
+            scale *= wt.magnitude_squared(f);
+        }
+        inverse_and_response(mats, omega, &mut z, &mut inv, &mut col, &mut h)
+            .map_err(|()| FreqError::Singular { frequency_hz: f })?;
+        for (p, stamp) in stamps.iter().enumerate() {
+            for d in 0..n {
+                let dh = derivative(*stamp, omega, &h, &inv, d, n);
+                let v = scale * 2.0 * (h[d].conj() * dh).re;
+                piece_k[p][d] += WGK[idx] * v;
+                piece_g[p][d] += wg * v;
+                abs_sum[p][d] += (WGK[idx] * v).abs();
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `Z(ω)⁻¹` column by column (Z is small) into `inv`, then `H = Z⁻¹ F` into `h`.
+fn inverse_and_response(
+    mats: &ride_model::Matrices,
+    omega: f64,
+    z: &mut [C64],
+    inv: &mut [C64],
+    col: &mut [C64],
+    h: &mut [C64],
+) -> Result<(), ()> {
+    let n = mats.len();
+    for k in 0..n {
+        fill_z(mats, omega, z);
+        col.iter_mut().for_each(|c| *c = C64::new(0.0, 0.0));
+        col[k] = C64::new(1.0, 0.0);
+        if !lu_solve_in_place(n, z, col) {
+            return Err(());
+        }
+        for r in 0..n {
+            inv[r * n + k] = col[r];
+        }
+    }
+    for r in 0..n {
+        h[r] = (0..n)
+            .map(|k| {
+                inv[r * n + k] * C64::new(mats.road_stiffness[k], omega * mats.road_damping[k])
+            })
+            .sum();
+    }
+    Ok(())
+}
+
+/// `∂H_d/∂p·x²` from `H·x` and `Z⁻¹·x` (inside a window, `x = jω − λ` of the resonant pole):
+/// [`derivative`] with every factor scaled so that nothing divides by the tiny `x`.
+#[inline]
+fn derivative_scaled(
+    stamp: Stamp,
+    omega: f64,
+    x: C64,
+    hx: &[C64],
+    zx: &[C64],
+    d: usize,
+    n: usize,
+) -> C64 {
+    match stamp {
+        Stamp::Mass(i) => zx[d * n + i] * (omega * omega) * hx[i],
+        Stamp::Element(kind, a, other) => {
+            let factor = match kind {
+                ElementKind::Spring => C64::new(1.0, 0.0),
+                ElementKind::Damper => C64::new(0.0, omega),
+            };
+            match other {
+                Node::Dof(b) => -factor * (hx[a] - hx[b]) * (zx[d * n + a] - zx[d * n + b]),
+                Node::Road => factor * (x - hx[a]) * zx[d * n + a],
+            }
+        }
+    }
+}
+
+/// `∂H_d/∂p = Σ_i (Z⁻¹)_{d,i} g_p[i]` for the parameter's stamp.
+#[inline]
+fn derivative(stamp: Stamp, omega: f64, h: &[C64], inv: &[C64], d: usize, n: usize) -> C64 {
+    match stamp {
+        Stamp::Mass(i) => inv[d * n + i] * (omega * omega) * h[i],
+        Stamp::Element(kind, a, other) => {
+            let factor = match kind {
+                ElementKind::Spring => C64::new(1.0, 0.0),
+                ElementKind::Damper => C64::new(0.0, omega),
+            };
+            match other {
+                Node::Dof(b) => -factor * (h[a] - h[b]) * (inv[d * n + a] - inv[d * n + b]),
+                Node::Road => factor * (C64::new(1.0, 0.0) - h[a]) * inv[d * n + a],
+            }
+        }
+    }
+}
+
+/// Relative rounding error assumed of each node's derivative integrand inside a window (`H·x` and
+/// `Z⁻¹·x` from 2n modal terms, a few products): the rounding term of the error estimate is this
+/// times `Σ|w·g|`. Against mpmath the estimate exceeds the actual error 15–60-fold.
+const ROUNDING: f64 = 16.0 * f64::EPSILON;
+
+/// Refuses the gradient of a lightly damped model when an elasticity is not known to
+/// [`MAX_ELASTICITY_ERROR`] (quadrature estimate plus the rounding of the sum).
+fn check_derivatives(
+    model: &Model,
+    plan: &SpectralPlan,
+    result: &SpectralResult,
+    d_ms: &[Vec<f64>],
+    err: &[Vec<f64>],
+    abs_sum: &[Vec<f64>],
+) -> Result<(), FreqError> {
+    let mut worst: Option<(f64, usize, usize)> = None;
+    for (p, param) in model.parameters().iter().enumerate() {
+        for (d, rms) in result.rms_m_s2.iter().enumerate() {
+            let ms = rms * rms;
+            // Error of ∂J/∂p: the quadrature's and the rounding of the sum over the nodes.
+            let e = err[p][d] + ROUNDING * abs_sum[p][d];
+            // Of the elasticity of the RMS, (p/2J)·∂J/∂p; of the derivative itself when p = 0.
+            let rel = if param.value != 0.0 {
+                param.value.abs() * e / (2.0 * ms)
+            } else if d_ms[p][d] != 0.0 {
+                e / d_ms[p][d].abs()
+            } else {
+                0.0
+            };
+            let unresolved = rel.is_nan() || rel > MAX_ELASTICITY_ERROR;
+            if unresolved && worst.is_none_or(|w| rel > w.0 || rel.is_nan()) {
+                worst = Some((rel, p, d));
+            }
+        }
+    }
+    if let Some((rel, p, d)) = worst {
+        let (_, frequency_hz, damping_ratio) = plan
+            .resonances()
+            .into_iter()
+            .min_by(|a, b| a.2.total_cmp(&b.2))
+            .unwrap_or((0, 0.0, 0.0));
+        return Err(FreqError::UnresolvedDerivative {
+            parameter: model.parameters()[p].name.clone(),
+            dof: model.dof_names()[d].to_string(),
+            relative_error: rel,
+            frequency_hz,
+            damping_ratio,
+        });
+    }
+    Ok(())
 }

@@ -37,7 +37,7 @@ pub mod response;
 pub mod spectral;
 
 pub use direct::{DirectScratch, DirectSolver};
-pub use modal::{ModalForm, ModalScratch, Mode, Modes};
+pub use modal::{ModalForm, ModalScratch, Mode, Modes, LIGHT_DAMPING_RATIO};
 pub use response::{FrequencyGrid, FrequencyResponse, Method, ResponsePlan};
 pub use spectral::{spectral, Band, Integration, SpectralOptions, SpectralPlan, SpectralResult};
 
@@ -91,6 +91,87 @@ pub enum FreqError {
         /// The DOF whose integral diverges.
         dof: String,
     },
+    /// A mode so lightly damped that f64 cannot give the requested result near its resonance.
+    LightlyDamped {
+        /// Damped natural frequency `Im λ/2π` of the mode, Hz.
+        frequency_hz: f64,
+        /// Its damping ratio `−Re λ/|λ|` (may have underflowed to 0).
+        damping_ratio: f64,
+        /// `Re λ`, 1/s.
+        pole_re: f64,
+        /// What cannot be done.
+        limit: DampingLimit,
+    },
+    /// A closed form would lose its digits: the chain polynomials' Hurwitz solve is nearly
+    /// singular when a mode is far less damped than the others; the pole–residue sum cancels.
+    IllConditioned {
+        /// Which closed form.
+        route: ClosedRoute,
+        /// Estimated relative error of the mean squares.
+        error_bound: f64,
+        /// Largest estimated error the closed form accepts.
+        limit: f64,
+    },
+    /// A mean square, or a derivative of one, beyond the f64 range (about 1.8e308).
+    Overflow {
+        /// The DOF.
+        dof: String,
+    },
+    /// A band-limited derivative whose rounding or quadrature error exceeds what is reported: with
+    /// respect to a mass or a stiffness, a lightly damped resonance shifts by far more than its
+    /// width and the integral of the shift cancels to about `ε/ζ`.
+    UnresolvedDerivative {
+        /// The parameter.
+        parameter: String,
+        /// The DOF whose RMS it is.
+        dof: String,
+        /// Estimated relative error of the elasticity (or of the derivative when the parameter
+        /// is 0).
+        relative_error: f64,
+        /// The least damped resonance in the band, Hz.
+        frequency_hz: f64,
+        /// Its damping ratio.
+        damping_ratio: f64,
+    },
+}
+
+/// The two full-band closed forms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ClosedRoute {
+    /// The pole–residue sum ([`exact`]).
+    PoleResidue,
+    /// The chain polynomials and one Hurwitz solve ([`closed`]).
+    ChainPolynomial,
+}
+
+/// What f64 cannot do near a lightly damped resonance ([`FreqError::LightlyDamped`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum DampingLimit {
+    /// `−Re λ` is below the normal range of f64 (`f64::MIN_POSITIVE` ≈ 2.2e-308): the damping
+    /// itself has lost bits, and so would every result that scales like `1/ζ`.
+    Subnormal,
+    /// The mean square of this DOF (which scales like `1/ζ`) exceeds the f64 range.
+    Overflow {
+        /// The DOF.
+        dof: String,
+    },
+    /// A band edge cuts through the resonance: the result depends on where the edge lies
+    /// relative to the pole to within `ε·f`, which is not small next to the half-width `ζ·f`.
+    BandEdge {
+        /// The band edge, Hz.
+        edge_hz: f64,
+        /// Best relative error of the mean square f64 allows there.
+        achievable: f64,
+        /// Requested relative tolerance.
+        requested: f64,
+    },
+    /// The requested tolerance is tighter than the modal form resolves the resonance.
+    Tolerance {
+        /// Best relative error of the mean square near the resonance.
+        achievable: f64,
+        /// Requested relative tolerance.
+        requested: f64,
+    },
 }
 
 impl fmt::Display for FreqError {
@@ -128,6 +209,94 @@ impl fmt::Display for FreqError {
             FreqError::Divergent { dof } => write!(
                 f,
                 "the full-band RMS of DOF {dof} diverges: give a finite band"
+            ),
+            FreqError::LightlyDamped {
+                frequency_hz,
+                damping_ratio,
+                pole_re,
+                limit,
+            } => {
+                write!(
+                    f,
+                    "the mode at {frequency_hz:.6} Hz is lightly damped (damping ratio {damping_ratio:.3e}, \
+                     Re(pole) = {pole_re:.3e} 1/s): "
+                )?;
+                match limit {
+                    DampingLimit::Subnormal => write!(
+                        f,
+                        "its damping is below the normal range of f64 (|Re(pole)| < 2.2e-308 1/s), so it \
+                         and every spectral result that scales like 1/damping have lost their digits; \
+                         increase its damping (a damper across the link that moves in this mode)"
+                    ),
+                    DampingLimit::Overflow { dof } => write!(
+                        f,
+                        "the mean-square acceleration of DOF {dof} scales like 1/damping and exceeds the \
+                         f64 range (1.8e308); increase the damping, or choose a band without the resonance"
+                    ),
+                    DampingLimit::BandEdge {
+                        edge_hz,
+                        achievable,
+                        requested,
+                    } => write!(
+                        f,
+                        "the band edge {edge_hz} Hz cuts through its resonance (half-width {:.3e} Hz), and \
+                         f64 places the edge relative to the pole only to about 1e-16 of the frequency: \
+                         the mean square is uncertain to {achievable:.1e} relative, more than the \
+                         tolerance {requested:.1e}; move the edge off the resonance, loosen the tolerance, \
+                         or add damping",
+                        -pole_re / (2.0 * std::f64::consts::PI)
+                    ),
+                    DampingLimit::Tolerance {
+                        achievable,
+                        requested,
+                    } => write!(
+                        f,
+                        "near its resonance the modal form gives the mean square to about \
+                         {achievable:.1e} relative, more than the tolerance {requested:.1e}; loosen the \
+                         tolerance"
+                    ),
+                }
+            }
+            FreqError::IllConditioned {
+                route: ClosedRoute::ChainPolynomial,
+                error_bound,
+                limit,
+            } => write!(
+                f,
+                "the chain polynomial closed form would lose its digits (estimated relative error \
+                 {error_bound:.1e} > {limit:.0e}): a mode is far less damped than the others, which makes \
+                 the Hurwitz solve nearly singular; use a finite band (quadrature resolves the \
+                 resonance) or, unweighted, the pole-residue closed form"
+            ),
+            FreqError::IllConditioned {
+                route: ClosedRoute::PoleResidue,
+                error_bound,
+                limit,
+            } => write!(
+                f,
+                "the pole-residue closed form would lose its digits to cancellation (estimated relative \
+                 error {error_bound:.1e} > {limit:.0e}); use a finite band (quadrature)"
+            ),
+            FreqError::Overflow { dof } => write!(
+                f,
+                "the full-band result of DOF {dof} exceeds the f64 range (1.8e308): a mode is so \
+                 lightly damped that its mean square (or the derivative of it) overflows; increase \
+                 the damping"
+            ),
+            FreqError::UnresolvedDerivative {
+                parameter,
+                dof,
+                relative_error,
+                frequency_hz,
+                damping_ratio,
+            } => write!(
+                f,
+                "the band derivative of RMS {dof} with respect to {parameter} cannot be resolved in f64: \
+                 the resonance at {frequency_hz:.6} Hz (damping ratio {damping_ratio:.3e}) makes its \
+                 estimated relative error {relative_error:.1e} > 1e-6 (a mass or a stiffness shifts the \
+                 resonance by far more than its width, and the shift's integral cancels to about \
+                 1e-16/damping ratio); the exact full-band gradient (--band full, waviness 2, a chain) \
+                 has no such cancellation, or add damping"
             ),
         }
     }

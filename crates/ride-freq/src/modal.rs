@@ -21,6 +21,21 @@ pub struct Mode {
     pub shape: Vec<C64>,
 }
 
+impl Mode {
+    /// True when the damping ratio is below `threshold`, decided on the eigenvalue
+    /// (`−Re λ < threshold·|λ|`) so that a ratio that underflows to 0 (a subnormal damper) still
+    /// counts.
+    pub fn is_lightly_damped(&self, threshold: f64) -> bool {
+        -self.eigenvalue.re < threshold * self.eigenvalue.norm()
+    }
+}
+
+/// The damping ratio below which `ride check-model` notes a mode as lightly damped: its resonance
+/// is then narrower than a millionth of its frequency, spectral results scale like `1/ζ` near it,
+/// and they are only as good as the damping that sets `ζ` (see [`crate::spectral`] for what is
+/// resolved and what is refused).
+pub const LIGHT_DAMPING_RATIO: f64 = 1e-6;
+
 /// The modes of a model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Modes {
@@ -30,6 +45,18 @@ pub struct Modes {
     pub real_poles_per_s: Vec<f64>,
     /// Undamped natural frequencies from `K φ = ω² M φ`, Hz, ascending.
     pub undamped_hz: Vec<f64>,
+}
+
+impl Modes {
+    /// The oscillatory modes whose damping ratio is below `threshold` (e.g.
+    /// [`LIGHT_DAMPING_RATIO`]), with their index in [`Modes::oscillatory`], in that order.
+    pub fn lightly_damped(&self, threshold: f64) -> Vec<(usize, &Mode)> {
+        self.oscillatory
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| m.is_lightly_damped(threshold))
+            .collect()
+    }
 }
 
 /// `H_d(s) = Σ_k R_dk/(s − λ_k)`: the displacement transmissibility of every DOF as a sum over the
@@ -50,6 +77,8 @@ pub struct ModalForm {
     /// Residues, DOF-major: `residues[d * 2n + k]`.
     residues: Vec<C64>,
     shapes: Vec<C64>,
+    /// `φ_kᵀ Z'(λ_k) φ_k` per pole: `Z(s)⁻¹ = Σ_k φ_k φ_kᵀ / (n_k (s − λ_k))`.
+    pole_norms: Vec<C64>,
     /// Per DOF: the deflated residues `R_dk λ_k^m` for m = 0..=m_max, and the ω above which each m
     /// is used.
     deflated: Vec<Deflation>,
@@ -90,6 +119,7 @@ impl ModalForm {
         let mut poles: Vec<C64> = Vec::with_capacity(ns);
         let mut shapes = vec![C64::new(0.0, 0.0); n * ns];
         let mut residues = vec![C64::new(0.0, 0.0); n * ns];
+        let mut pole_norms = Vec::with_capacity(ns);
         let mut z = vec![C64::new(0.0, 0.0); n * n];
         let mut phi = vec![C64::new(0.0, 0.0); n];
         let mut y = vec![C64::new(0.0, 0.0); n];
@@ -129,6 +159,7 @@ impl ModalForm {
                 residues[d * ns + k] = phi[d] * force / den;
             }
             poles.push(lambda);
+            pole_norms.push(den);
         }
         let degrees = relative_degrees(ss);
         let deflated = (0..n)
@@ -139,6 +170,7 @@ impl ModalForm {
             poles,
             residues,
             shapes,
+            pole_norms,
             deflated,
         })
     }
@@ -239,6 +271,66 @@ impl ModalForm {
                         }
                         os[l * n + d] = acc * inverse_power(w[l], m);
                     }
+                }
+            }
+        }
+    }
+
+    /// `H(jω)·x` of every DOF into `out` (length n), where `x = jω − λ_k` is given exactly for the
+    /// pole `k` (`x = −Re λ_k + jδ` with `ω = Im λ_k + δ`), with `g` (length 2n) as scratch.
+    ///
+    /// This is how a resonance far narrower than the spacing of doubles near its frequency is still
+    /// evaluated to full relative precision: the resonant term contributes its residue (`R_dk·1`),
+    /// every other term `R_dl·x/(jω − λ_l)`, so nothing divides by the tiny `x` and the offset `δ`
+    /// from the pole is never rounded into `ω`. `ω` itself only enters the smooth terms.
+    pub fn evaluate_times_pole(
+        &self,
+        omega: f64,
+        k: usize,
+        x: C64,
+        out: &mut [C64],
+        g: &mut [C64],
+    ) {
+        let s = C64::new(0.0, omega);
+        for (l, (gl, &p)) in g.iter_mut().zip(&self.poles).enumerate() {
+            *gl = if l == k {
+                C64::new(1.0, 0.0)
+            } else {
+                x / (s - p)
+            };
+        }
+        for (o, defl) in out.iter_mut().zip(&self.deflated) {
+            let m = defl.order_at(omega);
+            let mut acc = C64::new(0.0, 0.0);
+            for (rk, gk) in defl.residues[m].iter().zip(g.iter()) {
+                acc += rk * gk;
+            }
+            *o = acc * inverse_power(omega, m);
+        }
+    }
+
+    /// `Z(jω)⁻¹·x` (row-major n × n into `out`) from the modal expansion
+    /// `Z(s)⁻¹ = Σ_l φ_l φ_lᵀ / (n_l (s − λ_l))`, `n_l = φ_lᵀ Z'(λ_l) φ_l`, with `x = jω − λ_k` given
+    /// exactly as in [`ModalForm::evaluate_times_pole`]; `g` (length 2n) is scratch. The plain sum:
+    /// accurate near a resonance (where its term dominates), not far above every mode.
+    pub fn inverse_times_pole(&self, omega: f64, k: usize, x: C64, out: &mut [C64], g: &mut [C64]) {
+        let n = self.n;
+        let ns = self.poles.len();
+        let s = C64::new(0.0, omega);
+        for (l, (gl, &p)) in g.iter_mut().zip(&self.poles).enumerate() {
+            let r = if l == k {
+                C64::new(1.0, 0.0)
+            } else {
+                x / (s - p)
+            };
+            *gl = r / self.pole_norms[l];
+        }
+        out.fill(C64::new(0.0, 0.0));
+        for (l, gl) in g.iter().enumerate() {
+            for d in 0..n {
+                let a = self.shapes[d * ns + l] * gl;
+                for i in 0..n {
+                    out[d * n + i] += a * self.shapes[i * ns + l];
                 }
             }
         }

@@ -18,7 +18,7 @@ use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
 use ride_model::{Model, Roles};
 
 use crate::closed::ChainEvaluator;
-use crate::{exact, DirectScratch, DirectSolver, FreqError, ModalForm};
+use crate::{exact, DampingLimit, DirectScratch, DirectSolver, FreqError, ModalForm};
 
 /// A frequency band.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -118,12 +118,146 @@ pub(crate) const WGK: [f64; 8] = [
     0.209_482_141_084_727_8,
 ];
 // Gauss 7-point weights for XGK[1], XGK[3], XGK[5], XGK[7].
-const WG: [f64; 4] = [
+pub(crate) const WG: [f64; 4] = [
     0.129_484_966_168_869_7,
     0.279_705_391_489_276_7,
     0.381_830_050_505_118_9,
     0.417_959_183_673_469_4,
 ];
+
+/// Damping ratio below which a pole's resonance is integrated in a window of its own (narrower
+/// resonances than this are where the log-frequency partition stops resolving them).
+pub const RESONANCE_ZETA: f64 = 1e-2;
+
+/// Half-width of a resonance window, relative to the pole's damped angular frequency (clipped to
+/// half the distance to a neighbouring window). Outside it the direct solve's rounding near the
+/// resonance, `≈ ε·ω/|ω − Im λ|`, is below 1e-14.
+pub const WINDOW_REL: f64 = 0.05;
+
+/// Relative accuracy assumed of the modal form's values inside a window, where the resonant term
+/// dominates (residue and `Re λ` to a few ε, 2n terms): the error floor of every window piece.
+pub const MODAL_REL_ACCURACY: f64 = 1e-12;
+
+/// Relative accuracy assumed of a pole's damped frequency `Im λ`: a band edge inside a window is
+/// placed relative to the pole only to `POLE_REL_ACCURACY·ω`, an error floor of the result.
+pub const POLE_REL_ACCURACY: f64 = 16.0 * f64::EPSILON;
+
+/// A lightly damped pole `λ = −a + jω` (Im > 0) and its window `|jω' − jω| ≤ half`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Resonance {
+    pole: usize,
+    omega: f64,
+    a: f64,
+    half: f64,
+}
+
+impl Resonance {
+    /// The windows of every oscillatory pole with damping ratio below [`RESONANCE_ZETA`], each
+    /// `WINDOW_REL·ω` wide on either side, clipped halfway to a neighbour.
+    fn plan(poles: &[C64]) -> Vec<Resonance> {
+        let mut out: Vec<Resonance> = poles
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.im > 0.0 && -p.re < RESONANCE_ZETA * p.norm())
+            .map(|(k, p)| Resonance {
+                pole: k,
+                omega: p.im,
+                a: -p.re,
+                half: WINDOW_REL * p.im,
+            })
+            .collect();
+        out.sort_by(|x, y| x.omega.total_cmp(&y.omega));
+        for i in 0..out.len() {
+            for j in 0..out.len() {
+                if i != j {
+                    let gap = 0.5 * (out[i].omega - out[j].omega).abs();
+                    out[i].half = out[i].half.min(gap);
+                }
+            }
+        }
+        out
+    }
+
+    fn frequency_hz(&self) -> f64 {
+        self.omega / (2.0 * std::f64::consts::PI)
+    }
+
+    fn damping_ratio(&self) -> f64 {
+        self.a / self.omega.hypot(self.a)
+    }
+
+    fn pole(&self) -> C64 {
+        C64::new(-self.a, self.omega)
+    }
+}
+
+/// The three coordinates of a resonance window `ω = Im λ + δ`, `a = −Re λ`, each flattening the
+/// Lorentzian `1/(a² + δ²)` where it lives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    /// The core `|δ| ≤ a`: `δ = a·y`, `y ∈ [−1, 1]`.
+    Center,
+    /// Above the pole, `a ≤ δ ≤ half`: `δ = a·e^v`, `v ∈ [0, ln(half/a)]` (the tail `∝ e^(−v)` and
+    /// the background `∝ e^v` are both smooth in `v`, whatever `ζ`).
+    Upper,
+    /// Below the pole, `δ = −a·e^v`.
+    Lower,
+}
+
+impl Part {
+    /// `δ(t)` and the weight `|dδ/dt|/|x|²`, `x = a + jδ`, without forming `|x|²`.
+    #[inline]
+    fn map(self, a: f64, t: f64) -> (f64, f64) {
+        match self {
+            Part::Center => (a * t, 1.0 / (a * (1.0 + t * t))),
+            Part::Upper | Part::Lower => {
+                let d = a * t.exp();
+                let r = a / d;
+                let delta = if self == Part::Upper { d } else { -d };
+                (delta, 1.0 / (d * (1.0 + r * r)))
+            }
+        }
+    }
+}
+
+/// The coordinate of one quadrature interval.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Coordinate {
+    /// `u = ln f`, f in Hz.
+    LogFrequency,
+    /// A part of the window of resonance `resonance` (an index into
+    /// [`SpectralPlan::resonances`]).
+    Window {
+        /// Which resonance.
+        resonance: usize,
+        /// Which part of its window.
+        part: Part,
+    },
+}
+
+/// One interval `[lo, hi]` of the quadrature partition, in its coordinate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    /// The coordinate.
+    pub coordinate: Coordinate,
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+}
+
+/// A quadrature node of a [`Piece`] (see [`SpectralPlan::nodes`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Node {
+    /// Angular frequency, rad/s (rounded: only for the smooth factors inside a window).
+    pub omega: f64,
+    /// Kronrod weight (15 points).
+    pub kronrod: f64,
+    /// Gauss weight (7 points; 0 at the Kronrod-only nodes).
+    pub gauss: f64,
+    /// Inside a window: the pole index and `x = jω − λ`, exact.
+    pub resonant: Option<(usize, C64)>,
+}
 
 /// A spectral evaluator planned once for a model and reused for any road and band.
 #[derive(Debug, Clone)]
@@ -133,16 +267,26 @@ pub struct SpectralPlan {
     modal: ModalForm,
     roles: Roles,
     dof_names: Vec<String>,
-    /// Damped modal frequencies, Hz, ascending: the breakpoints of the quadrature.
+    /// Damped modal frequencies, Hz, ascending.
     breaks_hz: Vec<f64>,
+    /// The damped frequencies of the modes without a resonance window: the breakpoints of the
+    /// log-frequency quadrature.
+    log_breaks_hz: Vec<f64>,
+    /// The lightly damped poles, each integrated in its own window.
+    resonances: Vec<Resonance>,
     scratch: DirectScratch,
     h: Vec<C64>,
     /// The 15 Kronrod nodes' ω and `H` there (15 × n), for one batched solve per interval.
     nodes_omega: [f64; 15],
     nodes_h: Vec<C64>,
-    // Interval pool: a, b, then n values and n errors each.
+    // Interval pool: a, b, then n values and n errors each; the coordinate of each interval; the
+    // error floor of each (n values; window pieces only).
     segs: Vec<f64>,
+    kinds: Vec<Coordinate>,
+    floors: Vec<f64>,
     tmp: Vec<f64>,
+    /// Scratch of the modal evaluations inside windows (2n).
+    modal_g: Vec<C64>,
     /// The model, when the polynomial closed form applies to it (a chain with the road at its end).
     chain_closed: Option<Model>,
 }
@@ -165,6 +309,15 @@ impl SpectralPlan {
             .map(|p| p.im / (2.0 * std::f64::consts::PI))
             .collect();
         breaks_hz.sort_by(f64::total_cmp);
+        let resonances = Resonance::plan(modal.poles());
+        let mut log_breaks_hz: Vec<f64> = modal
+            .poles()
+            .iter()
+            .enumerate()
+            .filter(|(k, p)| p.im > 0.0 && !resonances.iter().any(|r| r.pole == *k))
+            .map(|(_, p)| p.im / (2.0 * std::f64::consts::PI))
+            .collect();
+        log_breaks_hz.sort_by(f64::total_cmp);
         let solver = DirectSolver::new(&model.assemble());
         let n = model.len();
         Ok(SpectralPlan {
@@ -175,22 +328,72 @@ impl SpectralPlan {
             roles: model.roles(),
             dof_names: model.dof_names().iter().map(|s| s.to_string()).collect(),
             breaks_hz,
+            log_breaks_hz,
+            resonances,
             h: vec![C64::new(0.0, 0.0); n],
             nodes_omega: [0.0; 15],
             nodes_h: vec![C64::new(0.0, 0.0); 15 * n],
             segs: Vec::new(),
+            kinds: Vec::new(),
+            floors: Vec::new(),
             tmp: vec![0.0; 2 * n],
+            modal_g: vec![C64::new(0.0, 0.0); 2 * n],
             chain_closed: ChainEvaluator::new(model, None).ok().map(|_| model.clone()),
         })
     }
 
-    /// The intervals `(ln f_a, ln f_b)` of the last quadrature, in pool order (for integrating other
-    /// quantities, e.g. derivatives, on the partition the values converged on).
-    pub fn last_partition(&self) -> Vec<(f64, f64)> {
+    /// The pieces of the last quadrature, in pool order (for integrating other quantities, e.g.
+    /// derivatives, on the partition the values converged on).
+    pub fn last_partition(&self) -> Vec<Piece> {
         let stride = 2 + 2 * self.n;
         self.segs
             .chunks_exact(stride)
-            .map(|s| (s[0], s[1]))
+            .zip(&self.kinds)
+            .map(|(s, &coordinate)| Piece {
+                coordinate,
+                lo: s[0],
+                hi: s[1],
+            })
+            .collect()
+    }
+
+    /// The 15 Gauss–Kronrod nodes of `piece`: per node its angular frequency, and its Kronrod and
+    /// Gauss weights for an integrand per unit angular frequency, `∫ g(ω) dω ≈ Σ w g(ω)`; inside a
+    /// resonance window also the pole and `x = jω − λ` exactly, with the weights for `g·|x|²`
+    /// instead (`Σ w_K (g |x|²)` approximates `∫ g dω`, so that no node divides by a tiny `|x|²`).
+    pub fn nodes(&self, piece: &Piece) -> [Node; 15] {
+        let half = 0.5 * (piece.hi - piece.lo);
+        let mid = 0.5 * (piece.hi + piece.lo);
+        std::array::from_fn(|j| {
+            let (idx, sign) = if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
+            let t = mid + sign * half * XGK[idx];
+            let wg = if idx % 2 == 1 { WG[idx / 2] } else { 0.0 };
+            let (omega, jac, resonant) = match piece.coordinate {
+                Coordinate::LogFrequency => {
+                    let omega = 2.0 * std::f64::consts::PI * t.exp();
+                    (omega, omega, None)
+                }
+                Coordinate::Window { resonance, part } => {
+                    let r = &self.resonances[resonance];
+                    let (delta, jac) = part.map(r.a, t);
+                    (r.omega + delta, jac, Some((r.pole, C64::new(r.a, delta))))
+                }
+            };
+            Node {
+                omega,
+                kronrod: WGK[idx] * half * jac,
+                gauss: wg * half * jac,
+                resonant,
+            }
+        })
+    }
+
+    /// The lightly damped poles (damping ratio below [`RESONANCE_ZETA`]) the quadrature resolves
+    /// in windows of their own, with their damped frequency (Hz) and damping ratio.
+    pub fn resonances(&self) -> Vec<(usize, f64, f64)> {
+        self.resonances
+            .iter()
+            .map(|r| (r.pole, r.frequency_hz(), r.damping_ratio()))
             .collect()
     }
 
@@ -230,9 +433,18 @@ impl SpectralPlan {
                     self.chain_closed.as_ref().expect("checked"),
                     options.weighting,
                 )?;
-                let m = ev.evaluate(ev.nominal(), road)?;
-                let ms: Vec<f64> = m.rms_m_s2.iter().map(|r| r * r).collect();
-                self.finish(&ms, vec![0.0; self.n], Integration::ClosedForm, 0, 0, true)
+                match ev.evaluate(ev.nominal(), road) {
+                    Ok(m) => {
+                        let ms: Vec<f64> = m.rms_m_s2.iter().map(|r| r * r).collect();
+                        self.finish(&ms, vec![0.0; self.n], Integration::ClosedForm, 0, 0, true)
+                    }
+                    // A mode far less damped than the weighting's poles: the Hurwitz solve would
+                    // lose digits, the quadrature resolves the resonance.
+                    Err(FreqError::IllConditioned { .. } | FreqError::Overflow { .. }) => {
+                        self.full_band_quadrature(road, options, weighting.as_ref())?
+                    }
+                    Err(e) => return Err(e),
+                }
             }
             Band::Full => self.full_band_quadrature(road, options, weighting.as_ref())?,
             Band::Hz { f1_hz, f2_hz } => {
@@ -378,6 +590,103 @@ impl SpectralPlan {
         }
     }
 
+    /// Gauss–Kronrod on a window piece of resonance `i`: the integrand `PSD(f)/2π` per unit ω,
+    /// times `|x|²` (folded into the weights), from `H·x` of the modal form; values and errors to
+    /// `out`.
+    #[allow(clippy::too_many_arguments)]
+    fn kronrod_window(
+        &mut self,
+        road: &TemporalRoadPsd,
+        resonance: usize,
+        part: Part,
+        lo: f64,
+        hi: f64,
+        weighting: Option<&Weighting>,
+        out: &mut [f64],
+    ) {
+        let n = self.n;
+        let nodes = self.nodes(&Piece {
+            coordinate: Coordinate::Window { resonance, part },
+            lo,
+            hi,
+        });
+        let (k, g) = out.split_at_mut(n);
+        k.fill(0.0);
+        g.fill(0.0);
+        let coef = road.displacement_coefficient();
+        let w = road.road().waviness();
+        let two_pi = 2.0 * std::f64::consts::PI;
+        for node in &nodes {
+            let (pole, x) = node.resonant.expect("a window node");
+            self.modal
+                .evaluate_times_pole(node.omega, pole, x, &mut self.h, &mut self.modal_g);
+            let f = node.omega / two_pi;
+            // (2πf)⁴ G f^(−w) per Hz, /2π per rad/s
+            let mut sc = node.omega.powi(4) * (coef * f.powf(-w)) / two_pi;
+            if let Some(wt) = weighting {
+                sc *= wt.magnitude_squared(f);
+            }
+            for d in 0..n {
+                let v = sc * self.h[d].norm_sqr();
+                k[d] += node.kronrod * v;
+                g[d] += node.gauss * v;
+            }
+        }
+        for d in 0..n {
+            g[d] = (k[d] - g[d]).abs();
+        }
+    }
+
+    /// Kronrod values and errors of one piece into `out`.
+    fn integrate_piece(
+        &mut self,
+        road: &TemporalRoadPsd,
+        piece: Piece,
+        weighting: Option<&Weighting>,
+        out: &mut [f64],
+    ) {
+        match piece.coordinate {
+            Coordinate::LogFrequency => self.kronrod(road, piece.lo, piece.hi, weighting, out),
+            Coordinate::Window { resonance, part } => {
+                self.kronrod_window(road, resonance, part, piece.lo, piece.hi, weighting, out)
+            }
+        }
+    }
+
+    /// The error floor of the mean squares from a band edge at `δ` inside the window of resonance
+    /// `i`: the PSD there times the uncertainty of the edge's offset from the pole, into `out`.
+    fn edge_floor(
+        &mut self,
+        road: &TemporalRoadPsd,
+        i: usize,
+        delta: f64,
+        weighting: Option<&Weighting>,
+        out: &mut [f64],
+    ) {
+        let r = self.resonances[i];
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let omega = r.omega + delta;
+        let x = C64::new(r.a, delta);
+        self.modal
+            .evaluate_times_pole(omega, r.pole, x, &mut self.h, &mut self.modal_g);
+        let f = omega / two_pi;
+        let mut sc = omega.powi(4)
+            * (road.displacement_coefficient() * f.powf(-road.road().waviness()))
+            / two_pi;
+        if let Some(wt) = weighting {
+            sc *= wt.magnitude_squared(f);
+        }
+        // Uncertainty of δ: the pole's Im λ and the edge's rounding into ω.
+        let dd = POLE_REL_ACCURACY * r.omega + 2.0 * f64::EPSILON * omega.abs();
+        // dd/|x|² without forming |x|² (which under- or overflows with a tiny a).
+        let m = r.a.max(delta.abs());
+        let q = r.a.min(delta.abs()) / m;
+        let ratio = (dd / m) / (m * (1.0 + q * q));
+        for (o, h) in out.iter_mut().zip(&self.h) {
+            *o += sc * h.norm_sqr() * ratio;
+        }
+    }
+
     #[allow(clippy::type_complexity)]
     fn quadrature(
         &mut self,
@@ -389,41 +698,131 @@ impl SpectralPlan {
     ) -> Result<(Vec<f64>, Vec<f64>, usize, usize, bool), FreqError> {
         let n = self.n;
         let stride = 2 + 2 * n;
+        let two_pi = 2.0 * std::f64::consts::PI;
         let (u1, u2) = (f1.ln(), f2.ln());
-        // Initial breakpoints: the band edges, the modal frequencies inside, at most one e-fold apart.
-        let mut cuts = vec![u1];
+        let (w1, w2) = (two_pi * f1, two_pi * f2);
+        // The windows of the lightly damped resonances that meet the band: (index, δ_lo, δ_hi).
+        let mut windows: Vec<(usize, f64, f64)> = Vec::new();
+        for (i, r) in self.resonances.iter().enumerate() {
+            let lo = (-r.half).max(w1 - r.omega);
+            let hi = r.half.min(w2 - r.omega);
+            if lo < hi {
+                if r.a < f64::MIN_POSITIVE {
+                    return Err(exact::lightly_damped(r.pole(), DampingLimit::Subnormal));
+                }
+                windows.push((i, lo, hi));
+            }
+        }
+        let windowed = !windows.is_empty();
+        // The log-frequency sub-bands: the band without the windows.
+        let mut sub = Vec::with_capacity(windows.len() + 1);
+        let mut cursor = u1;
+        for &(i, lo, hi) in &windows {
+            let r = &self.resonances[i];
+            let a = if lo > -r.half {
+                u1
+            } else {
+                ((r.omega + lo) / two_pi).ln()
+            };
+            let b = if hi < r.half {
+                u2
+            } else {
+                ((r.omega + hi) / two_pi).ln()
+            };
+            if a > cursor {
+                sub.push((cursor, a));
+            }
+            cursor = cursor.max(b);
+        }
+        if cursor < u2 {
+            sub.push((cursor, u2));
+        }
+        // Initial breakpoints of each sub-band: its edges, the modal frequencies and weighting
+        // corners inside, at most one e-fold apart.
         let corners = weighting
             .map(|w| w.corner_frequencies_hz())
             .unwrap_or_default();
-        let mut inside: Vec<f64> = self.breaks_hz.iter().chain(&corners).copied().collect();
+        let mut inside: Vec<f64> = self.log_breaks_hz.iter().chain(&corners).copied().collect();
         inside.sort_by(f64::total_cmp);
-        for &fb in &inside {
-            let ub = fb.ln();
-            if ub > u1 && ub < u2 {
-                cuts.push(ub);
+        let mut pieces: Vec<Piece> = Vec::new();
+        for &(sa, sb) in &sub {
+            let mut cuts = vec![sa];
+            for &fb in &inside {
+                let ub = fb.ln();
+                if ub > sa && ub < sb {
+                    cuts.push(ub);
+                }
+            }
+            cuts.push(sb);
+            let mut breaks = Vec::with_capacity(cuts.len() * 2);
+            for w in cuts.windows(2) {
+                let parts = ((w[1] - w[0]) / 1.0).ceil().max(1.0) as usize;
+                for p in 0..parts {
+                    breaks.push(w[0] + (w[1] - w[0]) * p as f64 / parts as f64);
+                }
+            }
+            breaks.push(sb);
+            for w in breaks.windows(2) {
+                pieces.push(Piece {
+                    coordinate: Coordinate::LogFrequency,
+                    lo: w[0],
+                    hi: w[1],
+                });
             }
         }
-        cuts.push(u2);
-        let mut breaks = Vec::with_capacity(cuts.len() * 2);
-        for w in cuts.windows(2) {
-            let parts = ((w[1] - w[0]) / 1.0).ceil().max(1.0) as usize;
-            for p in 0..parts {
-                breaks.push(w[0] + (w[1] - w[0]) * p as f64 / parts as f64);
+        // Each window: the core in y = δ/a, the tails in v = ln(|δ|/a), graded from both ends.
+        let mut edge_floor = vec![0.0; n];
+        let mut edges: Vec<(f64, usize)> = Vec::new();
+        for &(i, lo, hi) in &windows {
+            let r = self.resonances[i];
+            let window = |part: Part, lo: f64, hi: f64| Piece {
+                coordinate: Coordinate::Window { resonance: i, part },
+                lo,
+                hi,
+            };
+            let (ylo, yhi) = ((lo / r.a).max(-1.0), (hi / r.a).min(1.0));
+            if ylo < yhi {
+                if ylo < 0.0 && yhi > 0.0 {
+                    pieces.push(window(Part::Center, ylo, 0.0));
+                    pieces.push(window(Part::Center, 0.0, yhi));
+                } else {
+                    pieces.push(window(Part::Center, ylo, yhi));
+                }
+            }
+            if hi > r.a {
+                let cuts = graded((lo.max(r.a) / r.a).ln(), (hi / r.a).ln());
+                for c in cuts.windows(2).filter(|c| c[0] < c[1]) {
+                    pieces.push(window(Part::Upper, c[0], c[1]));
+                }
+            }
+            if lo < -r.a {
+                let cuts = graded(((-hi).max(r.a) / r.a).ln(), (-lo / r.a).ln());
+                for c in cuts.windows(2).filter(|c| c[0] < c[1]) {
+                    pieces.push(window(Part::Lower, c[0], c[1]));
+                }
+            }
+            if lo > -r.half {
+                self.edge_floor(road, i, lo, weighting, &mut edge_floor);
+                edges.push((f1, i));
+            }
+            if hi < r.half {
+                self.edge_floor(road, i, hi, weighting, &mut edge_floor);
+                edges.push((f2, i));
             }
         }
-        breaks.push(u2);
         self.segs.clear();
+        self.kinds.clear();
+        self.floors.clear();
         let mut evals = 0;
         let mut tmp = std::mem::take(&mut self.tmp);
-        for w in breaks.windows(2) {
-            self.kronrod(road, w[0], w[1], weighting, &mut tmp);
+        for piece in pieces {
+            self.integrate_piece(road, piece, weighting, &mut tmp);
             evals += 15;
-            self.segs.push(w[0]);
-            self.segs.push(w[1]);
-            self.segs.extend_from_slice(&tmp);
+            self.push_piece(piece, &tmp, windowed);
         }
         let mut total = vec![0.0; n];
         let mut total_err = vec![0.0; n];
+        let mut total_floor = edge_floor.clone();
         let sum = |segs: &[f64], total: &mut [f64], total_err: &mut [f64]| {
             total.fill(0.0);
             total_err.fill(0.0);
@@ -434,11 +833,35 @@ impl SpectralPlan {
                 }
             }
         };
+        let sum_floors = |floors: &[f64], out: &mut [f64]| {
+            out.copy_from_slice(&edge_floor);
+            for f in floors.chunks_exact(n) {
+                for d in 0..n {
+                    out[d] += f[d];
+                }
+            }
+        };
         sum(&self.segs, &mut total, &mut total_err);
+        if windowed {
+            sum_floors(&self.floors, &mut total_floor);
+            self.check_finite(&total, &windows)?;
+        }
         let mut converged = false;
         loop {
-            if (0..n).all(|d| total_err[d] <= options.rel_tol * total[d]) {
+            if (0..n).all(|d| total_err[d] <= options.rel_tol * total[d])
+                && (!windowed
+                    || (0..n).all(|d| total_err[d] + total_floor[d] <= options.rel_tol * total[d]))
+            {
                 converged = true;
+                break;
+            }
+            if windowed
+                && (0..n).any(|d| {
+                    total_err[d] <= options.rel_tol * total[d]
+                        && total_floor[d] > options.rel_tol * total[d]
+                })
+            {
+                // Only the floor is left: bisection cannot help.
                 break;
             }
             let count = self.segs.len() / stride;
@@ -462,19 +885,159 @@ impl SpectralPlan {
             }
             let (a, b) = (self.segs[worst * stride], self.segs[worst * stride + 1]);
             let m = 0.5 * (a + b);
-            self.kronrod(road, a, m, weighting, &mut tmp);
+            let coordinate = self.kinds[worst];
+            let left = Piece {
+                coordinate,
+                lo: a,
+                hi: m,
+            };
+            self.integrate_piece(road, left, weighting, &mut tmp);
             self.segs[worst * stride..(worst + 1) * stride][..2].copy_from_slice(&[a, m]);
             self.segs[worst * stride + 2..(worst + 1) * stride].copy_from_slice(&tmp);
-            self.kronrod(road, m, b, weighting, &mut tmp);
-            self.segs.push(m);
-            self.segs.push(b);
-            self.segs.extend_from_slice(&tmp);
+            if windowed {
+                let floor = self.piece_floor(coordinate, &tmp);
+                self.floors[worst * n..(worst + 1) * n].copy_from_slice(&floor);
+            }
+            let right = Piece {
+                coordinate,
+                lo: m,
+                hi: b,
+            };
+            self.integrate_piece(road, right, weighting, &mut tmp);
+            self.push_piece(right, &tmp, windowed);
             evals += 30;
             sum(&self.segs, &mut total, &mut total_err);
+            if windowed {
+                sum_floors(&self.floors, &mut total_floor);
+            }
         }
         self.tmp = tmp;
+        if windowed {
+            self.check_finite(&total, &windows)?;
+            if !converged {
+                self.refuse_floor(&total, &total_floor, &edge_floor, &edges, options)?;
+            }
+            for d in 0..n {
+                total_err[d] += total_floor[d];
+            }
+        }
         Ok((total, total_err, evals, self.segs.len() / stride, converged))
     }
+
+    /// Appends a piece and its values/errors (and, in a windowed quadrature, its floor).
+    fn push_piece(&mut self, piece: Piece, values: &[f64], windowed: bool) {
+        self.segs.push(piece.lo);
+        self.segs.push(piece.hi);
+        self.segs.extend_from_slice(values);
+        self.kinds.push(piece.coordinate);
+        if windowed {
+            let floor = self.piece_floor(piece.coordinate, values);
+            self.floors.extend_from_slice(&floor);
+        }
+    }
+
+    /// The error floor of one piece: [`MODAL_REL_ACCURACY`] of its value inside a window, 0 else.
+    fn piece_floor(&self, coordinate: Coordinate, values: &[f64]) -> Vec<f64> {
+        match coordinate {
+            Coordinate::LogFrequency => vec![0.0; self.n],
+            Coordinate::Window { .. } => values[..self.n]
+                .iter()
+                .map(|v| MODAL_REL_ACCURACY * v.abs())
+                .collect(),
+        }
+    }
+
+    /// Refuses a non-finite mean square (it scales like 1/ζ of the least damped window).
+    fn check_finite(&self, total: &[f64], windows: &[(usize, f64, f64)]) -> Result<(), FreqError> {
+        if let Some(d) = total.iter().position(|t| !t.is_finite()) {
+            let r = windows
+                .iter()
+                .map(|w| self.resonances[w.0])
+                .min_by(|x, y| x.damping_ratio().total_cmp(&y.damping_ratio()))
+                .expect("a window");
+            return Err(exact::lightly_damped(
+                r.pole(),
+                DampingLimit::Overflow {
+                    dof: self.dof_names[d].clone(),
+                },
+            ));
+        }
+        Ok(())
+    }
+
+    /// After a quadrature that did not converge: refuses it when the error floor alone (a band
+    /// edge inside a resonance, or the modal form's accuracy there) exceeds the tolerance.
+    fn refuse_floor(
+        &self,
+        total: &[f64],
+        total_floor: &[f64],
+        edge_floor: &[f64],
+        edges: &[(f64, usize)],
+        options: &SpectralOptions,
+    ) -> Result<(), FreqError> {
+        let tol = options.rel_tol;
+        let Some(d) = (0..self.n)
+            .filter(|&d| total_floor[d] > tol * total[d])
+            .max_by(|&a, &b| (total_floor[a] / total[a]).total_cmp(&(total_floor[b] / total[b])))
+        else {
+            return Ok(());
+        };
+        let achievable = total_floor[d] / total[d];
+        if edge_floor[d] > 0.5 * total_floor[d] {
+            if let Some(&(edge_hz, i)) = edges.first() {
+                return Err(exact::lightly_damped(
+                    self.resonances[i].pole(),
+                    DampingLimit::BandEdge {
+                        edge_hz,
+                        achievable,
+                        requested: tol,
+                    },
+                ));
+            }
+        }
+        let r = self
+            .resonances
+            .iter()
+            .min_by(|x, y| x.damping_ratio().total_cmp(&y.damping_ratio()))
+            .expect("a window");
+        Err(exact::lightly_damped(
+            r.pole(),
+            DampingLimit::Tolerance {
+                achievable,
+                requested: tol,
+            },
+        ))
+    }
+}
+
+/// Cuts of `[lo, hi]`: at most one unit apart when it is short, else graded from both ends
+/// (`lo + 1, lo + 2, lo + 4, …` and `hi − 1, hi − 2, …`), so that a tail of any length in `v` gets
+/// `O(log length)` pieces.
+fn graded(lo: f64, hi: f64) -> Vec<f64> {
+    let len = hi - lo;
+    if len <= 2.0 {
+        let parts = len.ceil().max(1.0) as usize;
+        return (0..=parts)
+            .map(|p| {
+                if p == parts {
+                    hi
+                } else {
+                    lo + len * p as f64 / parts as f64
+                }
+            })
+            .collect();
+    }
+    let mut left = vec![lo];
+    let mut right = vec![hi];
+    let mut step = 1.0;
+    while step < 0.5 * len {
+        left.push(lo + step);
+        right.push(hi - step);
+        step *= 2.0;
+    }
+    right.reverse();
+    left.extend(right);
+    left
 }
 
 /// One-shot spectral evaluation of `model` on `road`.
