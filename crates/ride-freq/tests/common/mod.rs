@@ -29,7 +29,18 @@ pub fn assert_rel(what: &str, a: f64, b: f64, tol: f64) {
 /// Reads a reference CSV from `tests/data/` at the repository root: `#` comment lines, a header row,
 /// numeric rows. Returns the header and the rows.
 pub fn reference(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let path = format!("{}/../../tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    read_csv(&format!(
+        "{}/../../tests/data/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+}
+
+/// As [`reference`], from this crate's own `tests/data/` (`inf` reads as infinity).
+pub fn crate_reference(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    read_csv(&format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR")))
+}
+
+fn read_csv(path: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let mut lines = text
         .lines()
