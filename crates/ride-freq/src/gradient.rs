@@ -9,7 +9,7 @@
 //! same resonances); their error is not estimated separately for well-damped models.
 //!
 //! ## Lightly damped resonances
-//! Inside the windows of [`crate::spectral`] (damping ratio below [`crate::spectral::RESONANCE_ZETA`])
+//! Inside the windows of [`spectral`](mod@crate::spectral) (damping ratio below [`crate::spectral::RESONANCE_ZETA`])
 //! `H`, `Z⁻¹` and the derivatives come from the modal form with `x = jω − λ` exact, as the values
 //! do, and every derivative gets an error estimate: `|K15 − G7|` summed over the log-frequency pieces
 //! and, signed, over each window (its mirrored pieces carry the integrand's odd part, whose errors

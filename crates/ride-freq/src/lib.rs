@@ -24,6 +24,30 @@
 //! - [`spectral`](mod@spectral): band RMS by adaptive Gauss–Kronrod quadrature in log-frequency, split at the modal
 //!   frequencies, with an error estimate; [`exact`]: the same integral in closed form from the
 //!   pole–residue form when the road velocity is white (waviness 2).
+//!
+//! ## Lightly damped modes: right or refused
+//! A mode with damping ratio `ζ` has a resonance `2ζ f_n` wide and contributes `∝ 1/ζ` to every
+//! mean square; at `ζ = 1e-16` it is narrower than the spacing of doubles near `f_n`. ride never
+//! returns a silently wrong number for it:
+//! - **Notes.** A mode with `ζ <` [`LIGHT_DAMPING_RATIO`] (1e-6) is *lightly damped*
+//!   ([`Modes::lightly_damped`], [`Mode::is_lightly_damped`], decided on the eigenvalue so that a
+//!   ratio that underflows to 0 still counts); `ride check-model` notes it.
+//! - **Quadrature.** Every pole with `ζ <` [`spectral::RESONANCE_ZETA`] (1e-2) is integrated in a
+//!   window of its own, in coordinates that flatten its Lorentzian, from `H·(jω − λ)` of the modal
+//!   form with the offset from the pole exact: right to the requested tolerance down to any normal
+//!   damping (tested to `ζ = 2e-304` against mpmath), with an error estimate that bounds the true
+//!   error. Refused ([`FreqError::LightlyDamped`]): a subnormal `Re λ`, a result beyond the f64
+//!   range, a band edge inside a resonance that f64 cannot place relative to the pole, a tolerance
+//!   below the modal form's accuracy ([`DampingLimit`]).
+//! - **Closed forms.** The pole–residue sum stays exact to rounding down to `c_s = 1e-300` (power-of-two
+//!   scaling, Smith's division); the chain polynomials estimate the Hurwitz solve's error and
+//!   refuse above [`closed::CHAIN_MAX_REL_ERROR`] ([`FreqError::IllConditioned`]), which a mode far
+//!   less damped than the others (or than a weighting's poles) causes; then [`SpectralPlan`] falls
+//!   back to the quadrature.
+//! - **Gradients.** Band gradients are computed in the same windows, with an error estimate, and
+//!   refused when an elasticity is not known to [`gradient::MAX_ELASTICITY_ERROR`] (1e-6)
+//!   ([`FreqError::UnresolvedDerivative`]: with respect to a mass or a stiffness below `ζ ≈ 1e-9`);
+//!   the exact full-band gradient of a chain has no such limit.
 #![deny(missing_docs)]
 
 pub mod closed;

@@ -32,7 +32,7 @@ impl Mode {
 
 /// The damping ratio below which `ride check-model` notes a mode as lightly damped: its resonance
 /// is then narrower than a millionth of its frequency, spectral results scale like `1/ζ` near it,
-/// and they are only as good as the damping that sets `ζ` (see [`crate::spectral`] for what is
+/// and they are only as good as the damping that sets `ζ` (see [`spectral`](mod@crate::spectral) for what is
 /// resolved and what is refused).
 pub const LIGHT_DAMPING_RATIO: f64 = 1e-6;
 

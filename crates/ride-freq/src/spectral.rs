@@ -6,11 +6,37 @@
 //! bisects the interval with the largest error estimate until every DOF meets the relative tolerance.
 //! The error estimate `|K15 − G7|` is conservative for these smooth integrands.
 //!
+//! ## Lightly damped resonances
+//! A pole `λ = −a + jω_d` with damping ratio below [`RESONANCE_ZETA`] has a resonance of half-width
+//! `a` (rad/s), `≈ ζ` in `ln f`: far narrower than the log-frequency intervals, whose nodes would step
+//! over it while `|K15 − G7|` stayed small (the quarter car at `c_s = 1e-12`, `ζ = 1.8e-16`, came out
+//! 6× low, "converged"). Such a pole gets a **window** `|ω − ω_d| ≤ `[`WINDOW_REL`]`·ω_d` (clipped
+//! halfway to a neighbouring window and to the band), cut out of the log-frequency partition and
+//! integrated in `δ = ω − ω_d` by three coordinates that each flatten the Lorentzian
+//! `1/(a² + δ²)`: the core `δ = a·y`, `|y| ≤ 1`, and the tails `δ = ±a·e^v`, `0 ≤ v ≤ ln(half/a)`,
+//! cut from both ends at `1, 2, 4, …` so that any `ζ` costs `O(log log(1/ζ))` pieces ([`Part`]).
+//! The integrand comes from the modal form as `H·x`, `x = jω − λ = a + jδ` with `δ` exact
+//! ([`ModalForm::evaluate_times_pole`]): nothing divides by the tiny `x`, and the offset from the
+//! pole is never rounded into `ω` (only the smooth factors see the rounded `ω`). So the window is
+//! resolved to full precision however narrow it is, and `|K15 − G7|` measures the error again.
+//!
+//! Two error sources bisection cannot reduce are added to the estimate ("floors"): the modal
+//! form's accuracy in a window, [`MODAL_REL_ACCURACY`] of its value, and a band edge inside a
+//! window, whose position relative to the pole f64 knows only to [`POLE_REL_ACCURACY`]`·ω_d`
+//! (the PSD there times that). The adaptive loop converges when estimate plus floors meet the
+//! tolerance; when the floors alone exceed it the evaluation is refused
+//! ([`DampingLimit::BandEdge`], [`DampingLimit::Tolerance`]), as is a window whose `Re λ` is
+//! subnormal ([`DampingLimit::Subnormal`]) and a mean square beyond the f64 range
+//! ([`DampingLimit::Overflow`]). Against mpmath (`tests/light_damping.rs`, 83 cases, `ζ` from 0.4
+//! down to 1.8e-16) the estimate exceeds the true error in every case, by 100× or more. Models
+//! without such a pole take exactly the old path.
+//!
 //! With an ISO 2631-1 weighting ([`SpectralOptions::weighting`]) the PSD is multiplied by `|W(j2πf)|²`
 //! and the weighting's corner frequencies join the breakpoints.
 //!
 //! `Band::Full` means `(0, ∞)`: with waviness 2 it is computed in closed form, unweighted by the
-//! pole–residue sum ([`crate::exact`]) and weighted, for a chain, by [`crate::closed`];
+//! pole–residue sum ([`crate::exact`]) and weighted, for a chain, by [`crate::closed`] (or by the
+//! quadrature below when that refuses a mode far less damped than the weighting's poles);
 //! otherwise by quadrature over `[f_lo, f_hi]` = `[10⁻³, 10⁴] ×` the modal frequency range, plus the
 //! low-frequency tail in closed form (`H → 1`) and the high-frequency tail of the fitted power law.
 use num_complex::Complex64 as C64;
