@@ -19,11 +19,21 @@
 //! transposed Hurwitz solve and a backward sweep through the polynomial recursions), with
 //! forward-mode dual numbers `v + ε·dv/dp` ([`ChainEvaluator::gradient_forward`], one pass per
 //! parameter) kept as their oracle; both are exact to rounding (no step size).
+//!
+//! ## Responses
+//! A response ([`ChainEvaluator::with_responses`]) `R = Σ gain·s^order·(x_a − x_b)` per metre of
+//! road has the numerator `N_R = Σ gain·s^order·(Ñ_a − Ñ_b)` over the same `P_{n−1}`, with
+//! `Ñ_i = f Q_i P_{i−1}` and `Ñ_road = P_{n−1}`; per unit road velocity it is `N_R/s`, a polynomial
+//! when `R(0) = 0` (the constant terms of `Ñ_a − Ñ_b` vanish: `H(0) = 1`, and are dropped). So one
+//! Hurwitz solve serves the responses too. A weighting multiplies acceleration responses by `W`;
+//! the others by `W`'s denominator, which cancels against the weighted `D`. Gradients: the same
+//! backward sweep from the adjoints of every `Ñ_i` the response reads, plus the gains' own terms
+//! (`∂N_R/∂k = s^order·(Ñ_a − Ñ_b)` for a force's spring or damper).
 use std::f64::consts::PI;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
-use ride_model::{ElementKind, Model, Node, ParameterKind};
+use ride_model::{ElementKind, Model, Node, ParameterKind, Response, Term};
 
 use crate::{ClosedRoute, FreqError};
 
@@ -170,11 +180,13 @@ enum Slot {
 }
 
 /// All metrics of one evaluation. A DOF whose full-band RMS diverges (an unweighted DOF with a
-/// damper to the road) has `f64::INFINITY`.
+/// damper to the road) has `f64::INFINITY`, as has a response that diverges.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExactMetrics {
     /// RMS acceleration per DOF (m/s²), weighted when the evaluator has a weighting.
     pub rms_m_s2: Vec<f64>,
+    /// RMS of every response of the evaluator, in its unit (acceleration responses weighted).
+    pub response_rms: Vec<f64>,
     /// SEAT (seat surface / seat base), if the model has both roles.
     pub seat: Option<f64>,
     /// STHT (head / seat surface), if the model has both roles.
@@ -192,6 +204,17 @@ pub struct ExactGradient {
     pub d_seat: Option<Vec<f64>>,
     /// ∂STHT/∂p per parameter.
     pub d_stht: Option<Vec<f64>>,
+    /// `d_response_rms[p][r]` = ∂RMS_r/∂p_p of every response.
+    pub d_response_rms: Vec<Vec<f64>>,
+}
+
+/// A response in the evaluator's form.
+#[derive(Debug, Clone)]
+struct ChainResponse {
+    terms: Vec<Term>,
+    weighted: bool,
+    zero_static_gain: bool,
+    label: String,
 }
 
 /// Exact full-band evaluator for a chain model, planned once and evaluated for any parameter vector.
@@ -206,12 +229,23 @@ pub struct ChainEvaluator {
     roles: ride_model::Roles,
     names: Vec<String>,
     dof_names: Vec<String>,
+    responses: Vec<ChainResponse>,
 }
 
 impl ChainEvaluator {
     /// Plans the evaluator. Needs a chain (`K`, `C` tridiagonal in DOF order) whose only road
     /// coupling is at the last DOF, as the seed paper's model.
     pub fn new(model: &Model, weighting: Option<WeightingCurve>) -> Result<Self, FreqError> {
+        ChainEvaluator::with_responses(model, weighting, &[])
+    }
+
+    /// Plans the evaluator for the accelerations and the `responses` (resolved on `model`; see
+    /// the module documentation). The weighting applies to acceleration responses only.
+    pub fn with_responses(
+        model: &Model,
+        weighting: Option<WeightingCurve>,
+        responses: &[Response],
+    ) -> Result<Self, FreqError> {
         let n = model.len();
         let mut slots = vec![Vec::new(); model.parameters().len()];
         for (i, d) in model.dofs().iter().enumerate() {
@@ -253,7 +287,21 @@ impl ChainEvaluator {
             roles: model.roles(),
             names: model.parameter_names(),
             dof_names: model.dof_names().iter().map(|d| d.to_string()).collect(),
+            responses: responses
+                .iter()
+                .map(|r| ChainResponse {
+                    terms: r.terms().to_vec(),
+                    weighted: r.is_acceleration(),
+                    zero_static_gain: r.zero_static_gain(),
+                    label: r.label().to_string(),
+                })
+                .collect(),
         })
+    }
+
+    /// Number of responses.
+    pub fn response_count(&self) -> usize {
+        self.responses.len()
     }
 
     /// The model's parameter values (the nominal point).
@@ -270,9 +318,9 @@ impl ChainEvaluator {
     pub fn evaluate(&self, p: &[f64], road: &TemporalRoadPsd) -> Result<ExactMetrics, FreqError> {
         let level = white_level(road)?;
         self.check(p)?;
-        let x: Vec<f64> = p.to_vec();
-        let ms = self.mean_squares::<f64>(&x, level)?;
-        Ok(self.metrics(&ms))
+        let mut s = self.scratch::<f64>();
+        self.mean_squares_into(p, level, &mut s)?;
+        Ok(self.metrics(&s.out, &s.rout))
     }
 
     /// Metrics for many parameter sets (`sets` holds one parameter vector after another), in
@@ -292,6 +340,7 @@ impl ChainEvaluator {
                     let (seat, stht) = self.evaluate_with(p, road, s, rms)?;
                     Ok(ExactMetrics {
                         rms_m_s2: rms.clone(),
+                        response_rms: s.response_rms(),
                         seat,
                         stht,
                     })
@@ -312,7 +361,7 @@ impl ChainEvaluator {
         let mut s = self.scratch::<f64>();
         self.mean_squares_into(p, level, &mut s)?;
         let ms = s.out.clone();
-        let metrics = self.metrics(&ms);
+        let metrics = self.metrics(&ms, &s.rout);
         let c = level / (4.0 * PI);
         // Forward intermediates the scratch does not keep: Q_i and the unweighted numerators.
         let mut qs: Vec<Vec<f64>> = vec![vec![1.0]; n];
@@ -335,21 +384,9 @@ impl ChainEvaluator {
         });
         let np = p.len();
         let mut d_ms = vec![vec![0.0; n]; np];
-        // Buffers reused across DOFs (the backward sweep allocates nothing per DOF).
-        let mut v = vec![0.0; deg];
-        let mut w = vec![0.0; deg];
-        let mut work: Vec<f64> = Vec::with_capacity(deg);
-        let mut nw_bar: Vec<f64> = Vec::with_capacity(deg + 1);
-        let mut dw_bar = vec![0.0; deg + 1];
-        let mut den_bar: Vec<f64> = Vec::with_capacity(deg + 1);
-        let mut num_bar: Vec<f64> = Vec::with_capacity(deg + 1);
-        let mut a_bar: Vec<f64> = Vec::with_capacity(deg + 1);
-        let mut a_poly: Vec<f64> = Vec::with_capacity(deg + 1);
-        let mut minors_bar: Vec<Vec<f64>> = s.minors.iter().map(|m| vec![0.0; m.len()]).collect();
-        let mut q_bar: Vec<Vec<f64>> = qs.iter().map(|q| vec![0.0; q.len()]).collect();
-        let mut lk_bar = vec![0.0; n.saturating_sub(1)];
-        let mut lc_bar = vec![0.0; n.saturating_sub(1)];
-        let mut z_bar = vec![[0.0; 3]; n];
+        let mut adj = Adjoint::new(deg, s.minors.len());
+        let mut sweep = Sweep::new(n, &s.minors, &qs);
+        let pref = -(PI / d[0]) * c;
         for i in 0..n {
             if !ms[i].is_finite() {
                 for g in d_ms.iter_mut() {
@@ -357,113 +394,21 @@ impl ChainEvaluator {
                 }
                 continue;
             }
-            let nw = &s.nums[i];
-            // v_j = e_{deg−1−j}, e_m = Σ_a (−1)^a N_a N_{2m−a}.
-            let len = nw.len();
-            for (j, vj) in v.iter_mut().enumerate() {
-                let m2 = 2 * (deg - 1 - j);
-                // Only the index pairs (a, m2 − a) inside the numerator contribute.
-                let (lo, hi) = (m2.saturating_sub(len - 1), m2.min(len - 1));
-                let mut acc = 0.0;
-                if lo <= hi {
-                    for a in lo..=hi {
-                        let t = nw[a] * nw[m2 - a];
-                        acc += if a % 2 == 0 { t } else { -t };
-                    }
-                }
-                *vj = acc;
-            }
-            let sum: f64 = v.iter().zip(&u).map(|(a, b)| a * b).sum();
-            lu.solve_transposed_into(&v, &mut w, &mut work);
-            let pref = -(PI / d[0]) * c;
-            // ∂J/∂Nw_a = pref · Σ_j u_j · 2(−1)^a Nw_{2(deg−1−j)−a}
-            nw_bar.clear();
-            for a in 0..len {
-                let sign = if a % 2 == 0 { 2.0 } else { -2.0 };
-                let mut acc = 0.0;
-                for (j, uj) in u.iter().enumerate() {
-                    let idx = 2 * (deg - 1 - j);
-                    if idx >= a && idx - a < len {
-                        acc += uj * nw[idx - a];
-                    }
-                }
-                nw_bar.push(pref * sign * acc);
-            }
-            // ∂J/∂d_k = pref·(−Σ_{2c+1−r=k} w_r u_c) + [k = 0]·(π/d0²)·S·c, stored ascending.
-            dw_bar.iter_mut().for_each(|x| *x = 0.0);
-            for r in 0..deg {
-                for (cc, uc) in u.iter().enumerate() {
-                    let k = 2 * cc + 1;
-                    if k >= r && k - r <= deg {
-                        dw_bar[deg - (k - r)] -= pref * w[r] * uc;
-                    }
-                }
-            }
-            dw_bar[deg] += PI / (d[0] * d[0]) * sum * c;
-            corr_into(&dw_bar, &wd, s.minors[n].len(), &mut den_bar);
-            corr_into(&nw_bar, &wn, nw.len() + 1 - wn.len(), &mut num_bar);
+            adj.numerator(&s.nums[i], &u, &lu, &d, pref, c);
+            // The unweighted numerator's and the denominator's adjoints.
+            corr_into(&adj.dw_bar, &wd, s.minors[n].len(), &mut adj.den_bar);
+            corr_into(
+                &adj.nw_bar,
+                &wn,
+                s.nums[i].len() + 1 - wn.len(),
+                &mut adj.num_bar,
+            );
+            sweep.reset();
             // N_i = s · (f · Q_i · P_{i−1}): B̄_a = N̄_{a+1}.
-            let b_bar = &num_bar[1..];
-            poly_mul_into(&fpoly, &qs[i], &mut a_poly);
-            for mb in minors_bar.iter_mut() {
-                mb.iter_mut().for_each(|x| *x = 0.0);
-            }
-            for qb in q_bar.iter_mut() {
-                qb.iter_mut().for_each(|x| *x = 0.0);
-            }
-            lk_bar.iter_mut().for_each(|x| *x = 0.0);
-            lc_bar.iter_mut().for_each(|x| *x = 0.0);
-            z_bar.iter_mut().for_each(|x| *x = [0.0; 3]);
-            corr_into(b_bar, &s.minors[i], a_poly.len(), &mut a_bar);
-            corr_add(b_bar, &a_poly, &mut minors_bar[i], 1.0);
-            let mut f_bar = [0.0; 2];
-            corr_add(&a_bar, &qs[i], &mut f_bar, 1.0);
-            corr_add(&a_bar, &fpoly, &mut q_bar[i], 1.0);
-            for j in i..n.saturating_sub(1) {
-                // Q_j = l_j · Q_{j+1}
-                let l = [s.lk[j], s.lc[j]];
-                let mut lb = [0.0; 2];
-                corr_add(&q_bar[j], &qs[j + 1], &mut lb, 1.0);
-                lk_bar[j] += lb[0];
-                lc_bar[j] += lb[1];
-                let (lo, hi) = q_bar.split_at_mut(j + 1);
-                corr_add(&lo[j], &l, &mut hi[0], 1.0);
-            }
-            add(&mut minors_bar[n], &den_bar);
-            for k in (0..n).rev() {
-                let (lo, hi) = minors_bar.split_at_mut(k + 1);
-                let pk_bar = &hi[0];
-                if pk_bar.iter().all(|x| *x == 0.0) {
-                    continue;
-                }
-                let z = [s.kd[k], s.cd[k], s.m[k]];
-                corr_add(pk_bar, &s.minors[k], &mut z_bar[k], 1.0);
-                corr_add(pk_bar, &z, &mut lo[k], 1.0);
-                if k > 0 {
-                    let l = [s.lk[k - 1], s.lc[k - 1]];
-                    let l2 = [l[0] * l[0], 2.0 * l[0] * l[1], l[1] * l[1]];
-                    let mut l2_bar = [0.0; 3];
-                    corr_add(pk_bar, &s.minors[k - 1], &mut l2_bar, -1.0);
-                    corr_add(pk_bar, &l2, &mut lo[k - 1], -1.0);
-                    let mut lb = [0.0; 2];
-                    corr_add(&l2_bar, &l, &mut lb, 2.0);
-                    lk_bar[k - 1] += lb[0];
-                    lc_bar[k - 1] += lb[1];
-                }
-            }
+            sweep.pull(i, &adj.num_bar[1..], &s.minors, &qs, &fpoly);
+            sweep.finish(i, &adj.den_bar, &s, &qs);
             for (j, slots) in self.slots.iter().enumerate() {
-                let mut g = 0.0;
-                for slot in slots {
-                    g += match *slot {
-                        Slot::K(k) => z_bar[k][0],
-                        Slot::C(k) => z_bar[k][1],
-                        Slot::M(k) => z_bar[k][2],
-                        Slot::LinkK(k) => lk_bar[k],
-                        Slot::LinkC(k) => lc_bar[k],
-                        Slot::RoadK => f_bar[0],
-                        Slot::RoadC => f_bar[1],
-                    };
-                }
+                let mut g = sweep.parameter(slots);
                 // A zero road damper at the road DOF, unweighted: the slope diverges.
                 if self.weighting.is_none()
                     && i == n - 1
@@ -475,28 +420,96 @@ impl ChainEvaluator {
                 d_ms[j][i] = g;
             }
         }
-        let d_rms: Vec<Vec<f64>> = d_ms
-            .iter()
-            .map(|g| {
-                g.iter()
-                    .zip(&metrics.rms_m_s2)
-                    .map(|(dm, r)| {
-                        if r.is_finite() {
-                            dm / (2.0 * r)
-                        } else {
-                            f64::NAN
+        let d_rms = to_rms_gradient(&d_ms, &metrics.rms_m_s2);
+        // Responses: the adjoint of N_R/s, then of every Ñ_i it reads and of its gains.
+        let nr = self.responses.len();
+        let mut d_rs = vec![vec![0.0; nr]; np];
+        let mut nt_bar: Vec<Vec<f64>> = (0..n).map(|i| vec![0.0; s.nums[i].len() - 1]).collect();
+        let mut road_bar = vec![0.0; s.minors[n].len()];
+        for (r, resp) in self.responses.iter().enumerate() {
+            if !s.rout[r].is_finite() {
+                for g in d_rs.iter_mut() {
+                    g[r] = f64::NAN;
+                }
+                continue;
+            }
+            adj.numerator(&s.rnums[r], &u, &lu, &d, pref, c);
+            corr_into(&adj.dw_bar, &wd, s.minors[n].len(), &mut adj.den_bar);
+            // The response's weighting factor: W_n (acceleration) or W_d (cancels with D's).
+            let wr = if resp.weighted { &wn } else { &wd };
+            let unweighted_len = s.rnums[r].len() + 1 - wr.len();
+            corr_into(&adj.nw_bar, wr, unweighted_len, &mut adj.num_bar);
+            nt_bar.iter_mut().for_each(|v| v.fill(0.0));
+            road_bar.fill(0.0);
+            let mut gains = vec![0.0; np];
+            let nt = &adj.num_bar;
+            for t in &resp.terms {
+                let g = t.gain.map_or(1.0, |k| p[k]);
+                let order = usize::from(t.order);
+                for (node, sign) in [(Some(t.plus), 1.0), (t.minus, -1.0)] {
+                    let Some(node) = node else { continue };
+                    let (bar, vals): (&mut Vec<f64>, &[f64]) = match node {
+                        Node::Dof(dof) => (&mut nt_bar[dof], &s.nums[dof][1..]),
+                        Node::Road => (&mut road_bar, &s.minors[n]),
+                    };
+                    for (j, v) in vals.iter().enumerate() {
+                        let Some(idx) = (j + order).checked_sub(1) else {
+                            continue;
+                        };
+                        let Some(&nb) = nt.get(idx) else { continue };
+                        bar[j] += sign * g * nb;
+                        if let Some(k) = t.gain {
+                            gains[k] += sign * nb * v;
                         }
-                    })
-                    .collect()
-            })
-            .collect();
-        Ok(self.finish_gradient(metrics, d_rms))
+                    }
+                }
+            }
+            sweep.reset();
+            let mut first = n;
+            for (dof, b) in nt_bar.iter().enumerate() {
+                if b.iter().any(|x| *x != 0.0) {
+                    first = first.min(dof);
+                    sweep.pull(dof, b, &s.minors, &qs, &fpoly);
+                }
+            }
+            add(&mut adj.den_bar, &road_bar);
+            sweep.finish(first, &adj.den_bar, &s, &qs);
+            for (j, slots) in self.slots.iter().enumerate() {
+                let mut g = sweep.parameter(slots) + gains[j];
+                if rc == 0.0 && slots.contains(&Slot::RoadC) && self.slope_diverges(resp, j) {
+                    g = f64::INFINITY;
+                }
+                d_rs[j][r] = g;
+            }
+        }
+        let d_response = to_rms_gradient(&d_rs, &metrics.response_rms);
+        Ok(self.finish_gradient(metrics, d_rms, d_response))
+    }
+
+    /// True when the mean square of `resp` has an infinite derivative with respect to the road
+    /// damper `j` at zero: a positive value would make its numerator improper (a force term of that
+    /// damper, `c·ẏ`; or the unweighted acceleration of the road DOF). Forward mode finds the same
+    /// from the dropped coefficients (tested).
+    fn slope_diverges(&self, resp: &ChainResponse, j: usize) -> bool {
+        resp.terms.iter().any(|t| {
+            let road_end = t.plus == Node::Road || t.minus == Some(Node::Road);
+            let road_dof =
+                t.plus == Node::Dof(self.n - 1) || t.minus == Some(Node::Dof(self.n - 1));
+            (t.order == 1 && road_end && t.gain == Some(j))
+                || (t.order == 2 && road_dof && self.weighting.is_none())
+        })
     }
 
     /// SEAT and STHT derivatives from the RMS ones, by the quotient rule.
-    fn finish_gradient(&self, metrics: ExactMetrics, d_rms: Vec<Vec<f64>>) -> ExactGradient {
+    fn finish_gradient(
+        &self,
+        metrics: ExactMetrics,
+        d_rms: Vec<Vec<f64>>,
+        d_response_rms: Vec<Vec<f64>>,
+    ) -> ExactGradient {
         let r = self.roles;
         ExactGradient {
+            d_response_rms,
             d_seat: ratio_gradient(&metrics.rms_m_s2, &d_rms, r.seat_surface, r.seat_base),
             d_stht: ratio_gradient(&metrics.rms_m_s2, &d_rms, r.head, r.seat_surface),
             metrics,
@@ -528,10 +541,12 @@ impl ChainEvaluator {
     ) -> Result<ExactGradient, FreqError> {
         let level = white_level(road)?;
         self.check(p)?;
-        let ms = self.mean_squares::<f64>(p, level)?;
-        let metrics = self.metrics(&ms);
+        let mut s0 = self.scratch::<f64>();
+        self.mean_squares_into(p, level, &mut s0)?;
+        let metrics = self.metrics(&s0.out, &s0.rout);
         let np = p.len();
         let mut d_rms = Vec::with_capacity(np);
+        let mut d_response = Vec::with_capacity(np);
         for j in 0..np {
             let x: Vec<Dual> = p
                 .iter()
@@ -541,7 +556,22 @@ impl ChainEvaluator {
                     d: if i == j { 1.0 } else { 0.0 },
                 })
                 .collect();
-            let dms = self.mean_squares::<Dual>(&x, level)?;
+            let mut sd = self.scratch::<Dual>();
+            self.mean_squares_into(&x, level, &mut sd)?;
+            let dms = &sd.out;
+            d_response.push(
+                sd.rout
+                    .iter()
+                    .zip(&metrics.response_rms)
+                    .map(|(m, r)| {
+                        if r.is_finite() {
+                            m.d / (2.0 * r)
+                        } else {
+                            f64::NAN
+                        }
+                    })
+                    .collect::<Vec<f64>>(),
+            );
             // ∂RMS = ∂(ms)/(2 RMS); NaN for a DOF whose RMS diverges.
             d_rms.push(
                 dms.iter()
@@ -556,7 +586,7 @@ impl ChainEvaluator {
                     .collect::<Vec<f64>>(),
             );
         }
-        Ok(self.finish_gradient(metrics, d_rms))
+        Ok(self.finish_gradient(metrics, d_rms, d_response))
     }
 
     fn check(&self, p: &[f64]) -> Result<(), FreqError> {
@@ -573,10 +603,11 @@ impl ChainEvaluator {
         Ok(())
     }
 
-    fn metrics(&self, ms: &[f64]) -> ExactMetrics {
+    fn metrics(&self, ms: &[f64], rs: &[f64]) -> ExactMetrics {
         let rms: Vec<f64> = ms.iter().map(|v| v.sqrt()).collect();
         let ratio = |a: Option<usize>, b: Option<usize>| a.zip(b).map(|(a, b)| rms[a] / rms[b]);
         ExactMetrics {
+            response_rms: rs.iter().map(|v| v.sqrt()).collect(),
             seat: ratio(self.roles.seat_surface, self.roles.seat_base),
             stht: ratio(self.roles.head, self.roles.seat_surface),
             rms_m_s2: rms,
@@ -607,6 +638,8 @@ impl ChainEvaluator {
             piv: Vec::with_capacity(cap),
             y: Vec::with_capacity(cap),
             out: Vec::with_capacity(n),
+            rnums: (0..self.responses.len()).map(|_| buf()).collect(),
+            rout: Vec::with_capacity(self.responses.len()),
         }
     }
 
@@ -630,13 +663,6 @@ impl ChainEvaluator {
             ratio(self.roles.seat_surface, self.roles.seat_base),
             ratio(self.roles.head, self.roles.seat_surface),
         ))
-    }
-
-    /// Mean square acceleration of every DOF at parameter vector `p` (allocating form).
-    fn mean_squares<T: Scalar>(&self, p: &[T], level: f64) -> Result<Vec<T>, FreqError> {
-        let mut s = self.scratch::<T>();
-        self.mean_squares_into(p, level, &mut s)?;
-        Ok(s.out)
     }
 
     /// Mean squares into `s.out`; every buffer lives in `s`, so a reused scratch allocates nothing.
@@ -709,6 +735,10 @@ impl ChainEvaluator {
             num.push(zero);
             num.extend_from_slice(&s.t2);
         }
+        // Responses per unit road velocity, from the unweighted Ñ_i = nums[i]/s and P_{n−1}.
+        for (r, resp) in self.responses.iter().enumerate() {
+            response_numerator(resp, p, &s.nums, &s.den, &mut s.rnums[r]);
+        }
         if let Some((wn, wd)) = &self.weighting {
             s.t1.clear();
             s.t1.extend(wd.iter().map(|&c| T::constant(c)));
@@ -722,8 +752,16 @@ impl ChainEvaluator {
                 s.nums[i].clear();
                 s.nums[i].extend_from_slice(&s.t2);
             }
+            // Acceleration responses weighted (W_n), the others by W_d, which cancels in N/D.
+            s.q.clear();
+            s.q.extend(wd.iter().map(|&c| T::constant(c)));
+            for (r, resp) in self.responses.iter().enumerate() {
+                let w = if resp.weighted { &s.t1 } else { &s.q };
+                poly_mul_into(&s.rnums[r], w, &mut s.t2);
+                s.rnums[r].clear();
+                s.rnums[r].extend_from_slice(&s.t2);
+            }
         }
-        let deg = s.den.len() - 1;
         // Descending coefficients d_k of s^(deg−k).
         s.d.clear();
         s.d.extend(s.den.iter().rev().copied());
@@ -731,75 +769,348 @@ impl ChainEvaluator {
         condition_probe(&s.d, &s.h, &s.piv, &s.u, &mut s.y);
         s.out.clear();
         for i in 0..n {
-            let num = &s.nums[i];
-            // Drop exactly-zero leading coefficients of degree ≥ deg. One whose value is zero but
-            // whose derivative is not (the tire damper c_u at 0 for the unsprung mass) makes the
-            // derivative diverge.
-            let mut top = num.len();
-            let mut derivative_diverges = false;
-            // Only coefficients of degree ≥ deg are dropped: lower zero coefficients still carry
-            // derivatives (a zero road damper at s¹ of every numerator).
-            while top > deg && num[top - 1].value() == 0.0 {
-                derivative_diverges |= num[top - 1].derivative() != 0.0;
-                top -= 1;
-            }
-            if top > deg {
-                // Not strictly proper (a road damper at this DOF, unweighted): the full-band mean
-                // square is infinite. Reported as +∞ for this DOF only.
-                s.out.push(T::constant(f64::INFINITY));
-                continue;
-            }
-            // e_m: coefficient of s^(2m) in N(s)N(−s), dotted with the Hurwitz solution (and, for
-            // the error bound, with the probes and in absolute value).
-            let mut acc = zero;
-            let (mut probe, mut abs) = (0.0f64, 0.0f64);
-            for j in 0..deg {
-                let mm = deg - 1 - j;
-                if 2 * mm > 2 * (top - 1) {
-                    continue;
-                }
-                let mut e = zero;
-                let lo = (2 * mm).saturating_sub(top - 1);
-                for a in lo..=(2 * mm).min(top - 1) {
-                    let b = 2 * mm - a;
-                    let t = num[a] * num[b];
-                    e = if b % 2 == 0 { e + t } else { e - t };
-                }
-                acc = acc + e * s.u[j];
-                let ev = e.value();
-                probe += ev * s.y[j];
-                abs += (ev * s.u[j].value()).abs();
-            }
-            // Relative error bound of this DOF's mean square (GEPP, then the dot product).
-            let bound = 2.0 * deg as f64 * f64::EPSILON * (probe.abs() + abs) / acc.value().abs();
-            // (A NaN bound, from an overflow on the way, is refused too.)
-            if bound.is_nan() || bound > CHAIN_MAX_REL_ERROR {
-                return Err(if acc.value().is_finite() && bound.is_finite() {
-                    FreqError::IllConditioned {
-                        route: ClosedRoute::ChainPolynomial,
-                        error_bound: bound,
-                        limit: CHAIN_MAX_REL_ERROR,
-                    }
-                } else {
-                    FreqError::Overflow {
-                        dof: self.dof_names[i].clone(),
-                    }
-                });
-            }
-            let integral = -(T::constant(PI) / s.d[0]) * acc;
-            let ms = integral * T::constant(level / (4.0 * PI));
-            if !ms.value().is_finite() {
-                return Err(FreqError::Overflow {
-                    dof: self.dof_names[i].clone(),
-                });
-            }
-            s.out.push(if derivative_diverges {
-                ms.with_infinite_derivative()
+            let ms = numerator_mean_square(&s.nums[i], &s.d, &s.u, &s.y, level, &|| {
+                self.dof_names[i].clone()
+            })?;
+            s.out.push(ms);
+        }
+        s.rout.clear();
+        for (r, resp) in self.responses.iter().enumerate() {
+            let ms = if resp.zero_static_gain {
+                numerator_mean_square(&s.rnums[r], &s.d, &s.u, &s.y, level, &|| resp.label.clone())?
             } else {
-                ms
-            });
+                // R(0) ≠ 0: a 1/s term per unit road velocity, divergent at low frequencies.
+                T::constant(f64::INFINITY)
+            };
+            s.rout.push(ms);
         }
         Ok(())
+    }
+}
+
+/// `N_R/s` of a response per unit road velocity (ascending coefficients) from the unweighted
+/// `nums[i] = s·Ñ_i` and `den = Ñ_road = P_{n−1}`: `Σ gain·s^(order−1)·(Ñ_a − Ñ_b)`, the constant
+/// term of every order-0 difference dropped (zero in exact arithmetic, `H(0) = 1`). Empty for a
+/// response with a static gain.
+fn response_numerator<T: Scalar>(
+    resp: &ChainResponse,
+    p: &[T],
+    nums: &[Vec<T>],
+    den: &[T],
+    out: &mut Vec<T>,
+) {
+    out.clear();
+    if !resp.zero_static_gain {
+        return;
+    }
+    let zero = T::constant(0.0);
+    // Ñ of a node, at ascending index j.
+    let coef = |node: Node, j: usize| -> T {
+        match node {
+            Node::Dof(d) => nums[d].get(j + 1).copied().unwrap_or(zero),
+            Node::Road => den.get(j).copied().unwrap_or(zero),
+        }
+    };
+    let len_of = |node: Node| match node {
+        Node::Dof(d) => nums[d].len() - 1,
+        Node::Road => den.len(),
+    };
+    for t in &resp.terms {
+        let g = t.gain.map_or(T::constant(1.0), |k| p[k]);
+        let len = len_of(t.plus).max(t.minus.map_or(0, len_of));
+        for j in 0..len {
+            // s^order·Δ_j lands at s^(j + order − 1) after the division by s.
+            let Some(idx) = (j + usize::from(t.order)).checked_sub(1) else {
+                continue;
+            };
+            let mut dj = coef(t.plus, j);
+            if let Some(m) = t.minus {
+                dj = dj - coef(m, j);
+            }
+            if out.len() <= idx {
+                out.resize(idx + 1, zero);
+            }
+            out[idx] = out[idx] + g * dj;
+        }
+    }
+    if out.is_empty() {
+        out.push(zero);
+    }
+}
+
+/// The mean square of one numerator `num` (ascending, weighted as its denominator is) over the
+/// Hurwitz solution `u` of the descending denominator `d`; `+∞` when `num` is not strictly proper.
+#[allow(clippy::too_many_arguments)]
+fn numerator_mean_square<T: Scalar>(
+    num: &[T],
+    d: &[T],
+    u: &[T],
+    y: &[f64],
+    level: f64,
+    name: &dyn Fn() -> String,
+) -> Result<T, FreqError> {
+    let zero = T::constant(0.0);
+    let deg = d.len() - 1;
+    // Drop exactly-zero leading coefficients of degree ≥ deg. One whose value is zero but
+    // whose derivative is not (the tire damper c_u at 0 for the unsprung mass) makes the
+    // derivative diverge.
+    let mut top = num.len();
+    let mut derivative_diverges = false;
+    // Only coefficients of degree ≥ deg are dropped: lower zero coefficients still carry
+    // derivatives (a zero road damper at s¹ of every numerator).
+    while top > deg && num[top - 1].value() == 0.0 {
+        derivative_diverges |= num[top - 1].derivative() != 0.0;
+        top -= 1;
+    }
+    if top > deg {
+        // Not strictly proper (a road damper at this DOF, unweighted): the full-band mean
+        // square is infinite. Reported as +∞ for this DOF only.
+        return Ok(T::constant(f64::INFINITY));
+    }
+    // e_m: coefficient of s^(2m) in N(s)N(−s), dotted with the Hurwitz solution (and, for
+    // the error bound, with the probes and in absolute value).
+    let mut acc = zero;
+    let (mut probe, mut abs) = (0.0f64, 0.0f64);
+    for j in 0..deg {
+        let mm = deg - 1 - j;
+        if 2 * mm > 2 * (top - 1) {
+            continue;
+        }
+        let mut e = zero;
+        let lo = (2 * mm).saturating_sub(top - 1);
+        for a in lo..=(2 * mm).min(top - 1) {
+            let b = 2 * mm - a;
+            let t = num[a] * num[b];
+            e = if b % 2 == 0 { e + t } else { e - t };
+        }
+        acc = acc + e * u[j];
+        let ev = e.value();
+        probe += ev * y[j];
+        abs += (ev * u[j].value()).abs();
+    }
+    // Relative error bound of this DOF's mean square (GEPP, then the dot product).
+    let bound = 2.0 * deg as f64 * f64::EPSILON * (probe.abs() + abs) / acc.value().abs();
+    // (A NaN bound, from an overflow on the way, is refused too.)
+    if bound.is_nan() || bound > CHAIN_MAX_REL_ERROR {
+        return Err(if acc.value().is_finite() && bound.is_finite() {
+            FreqError::IllConditioned {
+                route: ClosedRoute::ChainPolynomial,
+                error_bound: bound,
+                limit: CHAIN_MAX_REL_ERROR,
+            }
+        } else {
+            FreqError::Overflow { dof: name() }
+        });
+    }
+    let integral = -(T::constant(PI) / d[0]) * acc;
+    let ms = integral * T::constant(level / (4.0 * PI));
+    if !ms.value().is_finite() {
+        return Err(FreqError::Overflow { dof: name() });
+    }
+    Ok(if derivative_diverges {
+        ms.with_infinite_derivative()
+    } else {
+        ms
+    })
+}
+
+/// `∂RMS = ∂(ms)/(2 RMS)`; NaN where the RMS diverges.
+fn to_rms_gradient(d_ms: &[Vec<f64>], rms: &[f64]) -> Vec<Vec<f64>> {
+    d_ms.iter()
+        .map(|g| {
+            g.iter()
+                .zip(rms)
+                .map(|(dm, r)| {
+                    if r.is_finite() {
+                        dm / (2.0 * r)
+                    } else {
+                        f64::NAN
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The adjoint of one numerator's mean square through the Hurwitz closed form: `nw_bar` of the
+/// (weighted) numerator, `dw_bar` of the (weighted) denominator, with buffers reused across
+/// numerators (the backward sweep allocates nothing per DOF).
+struct Adjoint {
+    deg: usize,
+    v: Vec<f64>,
+    w: Vec<f64>,
+    work: Vec<f64>,
+    nw_bar: Vec<f64>,
+    dw_bar: Vec<f64>,
+    den_bar: Vec<f64>,
+    num_bar: Vec<f64>,
+}
+
+impl Adjoint {
+    fn new(deg: usize, extra: usize) -> Self {
+        let cap = deg + 1 + extra;
+        Adjoint {
+            deg,
+            v: vec![0.0; deg],
+            w: vec![0.0; deg],
+            work: Vec::with_capacity(deg),
+            nw_bar: Vec::with_capacity(cap),
+            dw_bar: vec![0.0; deg + 1],
+            den_bar: Vec::with_capacity(cap),
+            num_bar: Vec::with_capacity(cap),
+        }
+    }
+
+    /// `nw_bar` and `dw_bar` of the mean square `pref·Σ_j e_{deg−1−j} u_j` of numerator `nw`.
+    fn numerator(&mut self, nw: &[f64], u: &[f64], lu: &Lu, d: &[f64], pref: f64, c: f64) {
+        let deg = self.deg;
+        // v_j = e_{deg−1−j}, e_m = Σ_a (−1)^a N_a N_{2m−a}.
+        let len = nw.len();
+        for (j, vj) in self.v.iter_mut().enumerate() {
+            let m2 = 2 * (deg - 1 - j);
+            // Only the index pairs (a, m2 − a) inside the numerator contribute.
+            let (lo, hi) = (m2.saturating_sub(len - 1), m2.min(len - 1));
+            let mut acc = 0.0;
+            if lo <= hi {
+                for a in lo..=hi {
+                    let t = nw[a] * nw[m2 - a];
+                    acc += if a % 2 == 0 { t } else { -t };
+                }
+            }
+            *vj = acc;
+        }
+        let sum: f64 = self.v.iter().zip(u).map(|(a, b)| a * b).sum();
+        lu.solve_transposed_into(&self.v, &mut self.w, &mut self.work);
+        // ∂J/∂Nw_a = pref · Σ_j u_j · 2(−1)^a Nw_{2(deg−1−j)−a}
+        self.nw_bar.clear();
+        for a in 0..len {
+            let sign = if a % 2 == 0 { 2.0 } else { -2.0 };
+            let mut acc = 0.0;
+            for (j, uj) in u.iter().enumerate() {
+                let idx = 2 * (deg - 1 - j);
+                if idx >= a && idx - a < len {
+                    acc += uj * nw[idx - a];
+                }
+            }
+            self.nw_bar.push(pref * sign * acc);
+        }
+        // ∂J/∂d_k = pref·(−Σ_{2c+1−r=k} w_r u_c) + [k = 0]·(π/d0²)·S·c, stored ascending.
+        self.dw_bar.iter_mut().for_each(|x| *x = 0.0);
+        for r in 0..deg {
+            for (cc, uc) in u.iter().enumerate() {
+                let k = 2 * cc + 1;
+                if k >= r && k - r <= deg {
+                    self.dw_bar[deg - (k - r)] -= pref * self.w[r] * uc;
+                }
+            }
+        }
+        self.dw_bar[deg] += PI / (d[0] * d[0]) * sum * c;
+    }
+}
+
+/// The backward sweep through `Ñ_i = f·Q_i·P_{i−1}`, the products `Q_j = l_j Q_{j+1}` and the
+/// minors' recursion, accumulating the adjoints of every link, diagonal and road coefficient.
+struct Sweep {
+    n: usize,
+    minors_bar: Vec<Vec<f64>>,
+    q_bar: Vec<Vec<f64>>,
+    lk_bar: Vec<f64>,
+    lc_bar: Vec<f64>,
+    z_bar: Vec<[f64; 3]>,
+    f_bar: [f64; 2],
+    a_bar: Vec<f64>,
+    a_poly: Vec<f64>,
+}
+
+impl Sweep {
+    fn new(n: usize, minors: &[Vec<f64>], qs: &[Vec<f64>]) -> Self {
+        Sweep {
+            n,
+            minors_bar: minors.iter().map(|m| vec![0.0; m.len()]).collect(),
+            q_bar: qs.iter().map(|q| vec![0.0; q.len()]).collect(),
+            lk_bar: vec![0.0; n.saturating_sub(1)],
+            lc_bar: vec![0.0; n.saturating_sub(1)],
+            z_bar: vec![[0.0; 3]; n],
+            f_bar: [0.0; 2],
+            a_bar: Vec::new(),
+            a_poly: Vec::new(),
+        }
+    }
+
+    fn reset(&mut self) {
+        for mb in self.minors_bar.iter_mut() {
+            mb.iter_mut().for_each(|x| *x = 0.0);
+        }
+        for qb in self.q_bar.iter_mut() {
+            qb.iter_mut().for_each(|x| *x = 0.0);
+        }
+        self.lk_bar.iter_mut().for_each(|x| *x = 0.0);
+        self.lc_bar.iter_mut().for_each(|x| *x = 0.0);
+        self.z_bar.iter_mut().for_each(|x| *x = [0.0; 3]);
+        self.f_bar = [0.0; 2];
+    }
+
+    /// Adds the adjoint `b_bar` of `Ñ_i = (f·Q_i)·P_{i−1}`.
+    fn pull(&mut self, i: usize, b_bar: &[f64], minors: &[Vec<f64>], qs: &[Vec<f64>], f: &[f64]) {
+        poly_mul_into(f, &qs[i], &mut self.a_poly);
+        corr_into(b_bar, &minors[i], self.a_poly.len(), &mut self.a_bar);
+        corr_add(b_bar, &self.a_poly, &mut self.minors_bar[i], 1.0);
+        corr_add(&self.a_bar, &qs[i], &mut self.f_bar, 1.0);
+        corr_add(&self.a_bar, f, &mut self.q_bar[i], 1.0);
+    }
+
+    /// The products `Q_j` from `first` down, the denominator's adjoint `den_bar`, then the minors.
+    fn finish(&mut self, first: usize, den_bar: &[f64], s: &ChainScratch<f64>, qs: &[Vec<f64>]) {
+        let n = self.n;
+        for j in first..n.saturating_sub(1) {
+            // Q_j = l_j · Q_{j+1}
+            let l = [s.lk[j], s.lc[j]];
+            let mut lb = [0.0; 2];
+            corr_add(&self.q_bar[j], &qs[j + 1], &mut lb, 1.0);
+            self.lk_bar[j] += lb[0];
+            self.lc_bar[j] += lb[1];
+            let (lo, hi) = self.q_bar.split_at_mut(j + 1);
+            corr_add(&lo[j], &l, &mut hi[0], 1.0);
+        }
+        add(&mut self.minors_bar[n], den_bar);
+        for k in (0..n).rev() {
+            let (lo, hi) = self.minors_bar.split_at_mut(k + 1);
+            let pk_bar = &hi[0];
+            if pk_bar.iter().all(|x| *x == 0.0) {
+                continue;
+            }
+            let z = [s.kd[k], s.cd[k], s.m[k]];
+            corr_add(pk_bar, &s.minors[k], &mut self.z_bar[k], 1.0);
+            corr_add(pk_bar, &z, &mut lo[k], 1.0);
+            if k > 0 {
+                let l = [s.lk[k - 1], s.lc[k - 1]];
+                let l2 = [l[0] * l[0], 2.0 * l[0] * l[1], l[1] * l[1]];
+                let mut l2_bar = [0.0; 3];
+                corr_add(pk_bar, &s.minors[k - 1], &mut l2_bar, -1.0);
+                corr_add(pk_bar, &l2, &mut lo[k - 1], -1.0);
+                let mut lb = [0.0; 2];
+                corr_add(&l2_bar, &l, &mut lb, 2.0);
+                self.lk_bar[k - 1] += lb[0];
+                self.lc_bar[k - 1] += lb[1];
+            }
+        }
+    }
+
+    /// The derivative with respect to a parameter landing in `slots`.
+    fn parameter(&self, slots: &[Slot]) -> f64 {
+        let mut g = 0.0;
+        for slot in slots {
+            g += match *slot {
+                Slot::K(k) => self.z_bar[k][0],
+                Slot::C(k) => self.z_bar[k][1],
+                Slot::M(k) => self.z_bar[k][2],
+                Slot::LinkK(k) => self.lk_bar[k],
+                Slot::LinkC(k) => self.lc_bar[k],
+                Slot::RoadK => self.f_bar[0],
+                Slot::RoadC => self.f_bar[1],
+            };
+        }
+        g
     }
 }
 
@@ -823,6 +1134,15 @@ pub struct ChainScratch<T> {
     piv: Vec<usize>,
     y: Vec<f64>,
     out: Vec<T>,
+    rnums: Vec<Vec<T>>,
+    rout: Vec<T>,
+}
+
+impl ChainScratch<f64> {
+    /// The RMS of every response of the last evaluation.
+    pub fn response_rms(&self) -> Vec<f64> {
+        self.rout.iter().map(|v| v.sqrt()).collect()
+    }
 }
 
 /// `∂(RMS_a/RMS_b)/∂p` for every parameter by the quotient rule, when both roles exist.

@@ -25,7 +25,8 @@
 use num_complex::Complex64 as C64;
 use ride_iso::TemporalRoadPsd;
 
-use crate::{Band, ClosedRoute, DampingLimit, FreqError, ModalForm};
+use crate::responses::Channel;
+use crate::{Band, ClosedRoute, DampingLimit, Divergence, FreqError, ModalForm};
 
 /// Largest estimated relative rounding error of a closed-form mean square that is returned.
 pub const MAX_REL_ERROR: f64 = 1e-8;
@@ -37,38 +38,8 @@ pub fn mean_square_white_velocity(
     band: Band,
     dof_names: &[&str],
 ) -> Result<Vec<f64>, FreqError> {
-    let level = road.white_velocity_level().ok_or(FreqError::NotWhite {
-        waviness: road.road().waviness(),
-    })?;
-    if !modal.is_stable() {
-        let p = modal.least_damped_pole();
-        return Err(FreqError::Unstable {
-            pole_re: p.re,
-            pole_im: p.im,
-        });
-    }
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let (w1, w2) = match band {
-        Band::Full => (0.0, f64::INFINITY),
-        Band::Hz { f1_hz, f2_hz } => {
-            if !(f1_hz >= 0.0 && f1_hz < f2_hz && f2_hz.is_finite()) {
-                return Err(FreqError::Band { f1_hz, f2_hz });
-            }
-            (two_pi * f1_hz, two_pi * f2_hz)
-        }
-    };
-    let poles = modal.poles();
-    if let Some(p) = poles
-        .iter()
-        .filter(|p| -p.re < f64::MIN_POSITIVE)
-        .max_by(|a, b| a.re.total_cmp(&b.re))
-    {
-        return Err(lightly_damped(*p, DampingLimit::Subnormal));
-    }
-    let np = poles.len();
-    // With every pole's damping and size in a sane range no |λ_k + λ̄_l|² leaves the normal range
-    // and the plain division is exact enough; else the guarded one (bit-identical where both apply).
-    let guarded = poles.iter().any(|p| -p.re < 1e-140 || p.norm() > 1e140);
+    let sum = ClosedSum::new(modal, road, band)?;
+    let np = sum.poles.len();
     let mut out = Vec::with_capacity(modal.dofs());
     let mut rho = vec![C64::new(0.0, 0.0); np];
     let name = |d: usize| dof_names.get(d).unwrap_or(&"?").to_string();
@@ -77,13 +48,139 @@ pub fn mean_square_white_velocity(
         for k in 0..np {
             let r = modal.residue(d, k);
             dd += r;
-            rho[k] = r * poles[k];
+            rho[k] = r * sum.poles[k];
         }
         // D_d is zero in exact arithmetic without a road damper; keep only a significant one.
         let scale: f64 = (0..np).map(|k| modal.residue(d, k).norm()).sum();
         if dd.norm() <= 1e-11 * scale {
             dd = C64::new(0.0, 0.0);
         }
+        out.push(
+            sum.mean_square(&mut rho, dd, &|| name(d), &|| FreqError::Divergent {
+                dof: name(d),
+            })?,
+        );
+    }
+    Ok(out)
+}
+
+/// Mean square of every response (its unit squared) over `band` for a road with white velocity,
+/// from the pole–residue form of `R(s)/s` (the response per unit road velocity):
+/// `R(s)/s = D_R + Σ_k ρ_Rk/(s − λ_k)` with `ρ_Rk = Σ_d R_dk (c0_d/λ_k + c1_d + c2_d λ_k)` and
+/// `D_R = Σ_d c2_d D_d + r1`, valid when `R(0) = 0` (the `1/s` terms cancel: `H_d(0) = 1`). The
+/// weighting is not applied (see [`crate::spectral::SpectralPlan`] for weighted accelerations).
+///
+/// # Errors
+/// [`FreqError::DivergentResponse`] over the full band for a response with a static gain (an
+/// absolute displacement) or a non-zero high-frequency limit (a road damper's force); over a finite
+/// band a static gain is refused too (the `1/s` term is not in the form); the errors of
+/// [`mean_square_white_velocity`].
+pub fn mean_square_responses(
+    modal: &ModalForm,
+    road: &TemporalRoadPsd,
+    band: Band,
+    channels: &[Channel],
+) -> Result<Vec<f64>, FreqError> {
+    let sum = ClosedSum::new(modal, road, band)?;
+    let np = sum.poles.len();
+    let mut rho = vec![C64::new(0.0, 0.0); np];
+    let mut out = Vec::with_capacity(channels.len());
+    for ch in channels {
+        let label = || ch.label().to_string();
+        if !ch.zero_static_gain() {
+            return Err(FreqError::DivergentResponse {
+                response: label(),
+                reason: Divergence::StaticGain,
+            });
+        }
+        rho.iter_mut().for_each(|r| *r = C64::new(0.0, 0.0));
+        let mut dd = C64::new(ch.road()[1], 0.0);
+        let mut scale = ch.road()[1].abs();
+        for (d, p) in ch.dofs() {
+            for k in 0..np {
+                let r = modal.residue(*d, k);
+                let lam = sum.poles[k];
+                rho[k] += r * (p[0] / lam + p[1] + p[2] * lam);
+                dd += p[2] * r;
+                scale += (p[2] * r).norm();
+            }
+        }
+        if dd.norm() <= 1e-11 * scale {
+            dd = C64::new(0.0, 0.0);
+        }
+        out.push(
+            sum.mean_square(&mut rho, dd, &label, &|| FreqError::DivergentResponse {
+                response: label(),
+                reason: Divergence::HighFrequency,
+            })?,
+        );
+    }
+    Ok(out)
+}
+
+/// The shared part of the closed forms: the level, the band's edges and the poles, checked once.
+struct ClosedSum<'a> {
+    level: f64,
+    w1: f64,
+    w2: f64,
+    poles: &'a [C64],
+    guarded: bool,
+}
+
+impl<'a> ClosedSum<'a> {
+    fn new(modal: &'a ModalForm, road: &TemporalRoadPsd, band: Band) -> Result<Self, FreqError> {
+        let level = road.white_velocity_level().ok_or(FreqError::NotWhite {
+            waviness: road.road().waviness(),
+        })?;
+        if !modal.is_stable() {
+            let p = modal.least_damped_pole();
+            return Err(FreqError::Unstable {
+                pole_re: p.re,
+                pole_im: p.im,
+            });
+        }
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let (w1, w2) = match band {
+            Band::Full => (0.0, f64::INFINITY),
+            Band::Hz { f1_hz, f2_hz } => {
+                if !(f1_hz >= 0.0 && f1_hz < f2_hz && f2_hz.is_finite()) {
+                    return Err(FreqError::Band { f1_hz, f2_hz });
+                }
+                (two_pi * f1_hz, two_pi * f2_hz)
+            }
+        };
+        let poles = modal.poles();
+        if let Some(p) = poles
+            .iter()
+            .filter(|p| -p.re < f64::MIN_POSITIVE)
+            .max_by(|a, b| a.re.total_cmp(&b.re))
+        {
+            return Err(lightly_damped(*p, DampingLimit::Subnormal));
+        }
+        // With every pole's damping and size in a sane range no |λ_k + λ̄_l|² leaves the normal
+        // range and the plain division is exact enough; else the guarded one (bit-identical where
+        // both apply).
+        let guarded = poles.iter().any(|p| -p.re < 1e-140 || p.norm() > 1e140);
+        Ok(ClosedSum {
+            level,
+            w1,
+            w2,
+            poles,
+            guarded,
+        })
+    }
+
+    /// `(L/2π) ∫ |D + Σ ρ_k/(jω − λ_k)|² dω` over the band (`rho` is scaled in place).
+    fn mean_square(
+        &self,
+        rho: &mut [C64],
+        mut dd: C64,
+        name: &dyn Fn() -> String,
+        divergent: &dyn Fn() -> FreqError,
+    ) -> Result<f64, FreqError> {
+        let (poles, np, guarded) = (self.poles, self.poles.len(), self.guarded);
+        let (w1, w2) = (self.w1, self.w2);
+        let two_pi = 2.0 * std::f64::consts::PI;
         // With a lightly damped pole: scale by a power of two near the largest |ρ| (exact), so
         // that |ρ|²/|Re λ| cannot overflow before the level brings the sum back into range.
         let mut e = 0;
@@ -128,12 +225,12 @@ pub fn mean_square_white_velocity(
             total += dd.norm_sqr() * (w2 - w1);
             magnitude += dd.norm_sqr() * (w2 - w1);
         } else if dd.norm_sqr() > 0.0 {
-            return Err(FreqError::Divergent { dof: name(d) });
+            return Err(divergent());
         }
         if !total.is_finite() {
             return Err(lightly_damped(
                 least_damped_oscillatory(poles),
-                DampingLimit::Overflow { dof: name(d) },
+                DampingLimit::Overflow { dof: name() },
             ));
         }
         // Rounding of the sum of 2n terms (each good to a few ε): the bound the result must beat.
@@ -149,16 +246,15 @@ pub fn mean_square_white_velocity(
                 limit: MAX_REL_ERROR,
             });
         }
-        let ms = level / two_pi * total * 2f64.powi(2 * e);
+        let ms = self.level / two_pi * total * 2f64.powi(2 * e);
         if !ms.is_finite() {
             return Err(lightly_damped(
                 least_damped_oscillatory(poles),
-                DampingLimit::Overflow { dof: name(d) },
+                DampingLimit::Overflow { dof: name() },
             ));
         }
-        out.push(ms);
+        Ok(ms)
     }
-    Ok(out)
 }
 
 /// `a/b`, as `num_complex` divides unless `|b|²` would leave the normal range (a lightly damped

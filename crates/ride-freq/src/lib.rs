@@ -21,6 +21,9 @@
 //!   chain, a dense complex LU for a general network. Exact up to rounding.
 //! - [`ModalForm`]: `H_d(s) = Σ_k R_dk/(s − λ_k)` over the eigenvalues of the state matrix, factored
 //!   once. Exact up to the rounding of the eigen-decomposition. Tests hold the two to 1e-9 relative.
+//! - [`responses`]: responses beyond acceleration (`rel:s:u`, `force:k_u+c_u`, …) as
+//!   `R(s) = Σ_d p_d(s) H_d(s) + r(s)`, evaluated from the same `H` in every kernel below: FRFs,
+//!   band RMS, closed forms, PSDs and gradients ([`Channel`]).
 //! - [`spectral`](mod@spectral): band RMS by adaptive Gauss–Kronrod quadrature in log-frequency, split at the modal
 //!   frequencies, with an error estimate; [`exact`]: the same integral in closed form from the
 //!   pole–residue form when the road velocity is white (waviness 2).
@@ -58,11 +61,13 @@ pub mod linalg;
 pub mod lyapunov;
 pub mod modal;
 pub mod response;
+pub mod responses;
 pub mod spectral;
 
 pub use direct::{DirectScratch, DirectSolver};
 pub use modal::{ModalForm, ModalScratch, Mode, Modes, LIGHT_DAMPING_RATIO};
 pub use response::{FrequencyGrid, FrequencyResponse, Method, ResponsePlan};
+pub use responses::Channel;
 pub use spectral::{spectral, Band, Integration, SpectralOptions, SpectralPlan, SpectralResult};
 
 use std::fmt;
@@ -115,6 +120,13 @@ pub enum FreqError {
         /// The DOF whose integral diverges.
         dof: String,
     },
+    /// The full-band mean square of a response diverges (see [`responses`]).
+    DivergentResponse {
+        /// The response's label.
+        response: String,
+        /// Where it diverges.
+        reason: Divergence,
+    },
     /// A mode so lightly damped that f64 cannot give the requested result near its resonance.
     LightlyDamped {
         /// Damped natural frequency `Im λ/2π` of the mode, Hz.
@@ -157,6 +169,17 @@ pub enum FreqError {
         /// Its damping ratio.
         damping_ratio: f64,
     },
+}
+
+/// Why a response's full-band mean square diverges ([`FreqError::DivergentResponse`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Divergence {
+    /// A non-zero static gain (an absolute displacement): on an ISO 8608 road the low frequencies
+    /// carry unbounded displacement.
+    StaticGain,
+    /// It does not fall off far above the modes (a road damper's force tends to `−c ẏ`, the
+    /// acceleration of a DOF with a road damper to `(c/m) ẏ`): white road velocity has infinite power.
+    HighFrequency,
 }
 
 /// The two full-band closed forms.
@@ -234,6 +257,20 @@ impl fmt::Display for FreqError {
                 f,
                 "the full-band RMS of DOF {dof} diverges: give a finite band"
             ),
+            FreqError::DivergentResponse { response, reason } => match reason {
+                Divergence::StaticGain => write!(
+                    f,
+                    "the full-band RMS of response {response} diverges: it has a static gain (an \
+                     absolute displacement follows the road's unbounded low-frequency \
+                     displacement); give a finite band, or a relative displacement (rel:A:B)"
+                ),
+                Divergence::HighFrequency => write!(
+                    f,
+                    "the full-band RMS of response {response} diverges: it does not fall off far \
+                     above the modes (a road damper passes the white road velocity on); give a \
+                     finite band"
+                ),
+            },
             FreqError::LightlyDamped {
                 frequency_hz,
                 damping_ratio,

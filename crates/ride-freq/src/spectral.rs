@@ -44,7 +44,9 @@ use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
 use ride_model::{Model, Roles};
 
 use crate::closed::ChainEvaluator;
-use crate::{exact, DampingLimit, DirectScratch, DirectSolver, FreqError, ModalForm};
+use crate::responses::Channel;
+use crate::{exact, DampingLimit, DirectScratch, DirectSolver, Divergence, FreqError, ModalForm};
+use ride_model::Response;
 
 /// A frequency band.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -120,6 +122,13 @@ pub struct SpectralResult {
     pub intervals: usize,
     /// True when every DOF met the tolerance.
     pub converged: bool,
+    /// RMS of every response the plan was made with ([`SpectralPlan::with_responses`]), in its
+    /// unit, in the order given; acceleration responses weighted with the weighting.
+    pub response_rms: Vec<f64>,
+    /// Estimated relative error of each response's RMS.
+    pub response_rel_error: Vec<f64>,
+    /// True when every response met the tolerance (true without responses).
+    pub responses_converged: bool,
 }
 
 // Gauss–Kronrod 7/15 nodes and weights (QUADPACK qk15), abscissae on [−1, 1] as ± pairs.
@@ -289,6 +298,11 @@ pub struct Node {
 #[derive(Debug, Clone)]
 pub struct SpectralPlan {
     n: usize,
+    /// Channels of the quadrature: the `n` DOF accelerations, then the responses.
+    m: usize,
+    /// The responses, and their kernels.
+    responses: Vec<Response>,
+    channels: Vec<Channel>,
     solver: DirectSolver,
     modal: ModalForm,
     roles: Roles,
@@ -320,6 +334,17 @@ pub struct SpectralPlan {
 impl SpectralPlan {
     /// Plans the evaluator; refuses a model with a pole on or right of the imaginary axis.
     pub fn new(model: &Model) -> Result<Self, FreqError> {
+        SpectralPlan::with_responses(model, &[])
+    }
+
+    /// Plans the evaluator for the accelerations of every DOF and the `responses` (resolved on
+    /// `model`, [`ride_model::Model::responses`]).
+    ///
+    /// The quadrature integrates the responses on the nodes of the accelerations (a response costs
+    /// a few multiply–adds per node on the same `H`). It first converges the accelerations exactly
+    /// as without responses, so their values do not change when responses are asked for, then
+    /// refines the partition further until the responses meet the tolerance too.
+    pub fn with_responses(model: &Model, responses: &[Response]) -> Result<Self, FreqError> {
         let modal = ModalForm::new(model)?;
         if !modal.is_stable() {
             let p = modal.least_damped_pole();
@@ -346,8 +371,12 @@ impl SpectralPlan {
         log_breaks_hz.sort_by(f64::total_cmp);
         let solver = DirectSolver::new(&model.assemble());
         let n = model.len();
+        let m = n + responses.len();
         Ok(SpectralPlan {
             n,
+            m,
+            responses: responses.to_vec(),
+            channels: Channel::all(model, responses),
             scratch: solver.scratch(),
             solver,
             modal,
@@ -362,7 +391,7 @@ impl SpectralPlan {
             segs: Vec::new(),
             kinds: Vec::new(),
             floors: Vec::new(),
-            tmp: vec![0.0; 2 * n],
+            tmp: vec![0.0; 2 * m],
             modal_g: vec![C64::new(0.0, 0.0); 2 * n],
             chain_closed: ChainEvaluator::new(model, None).ok().map(|_| model.clone()),
         })
@@ -371,7 +400,7 @@ impl SpectralPlan {
     /// The pieces of the last quadrature, in pool order (for integrating other quantities, e.g.
     /// derivatives, on the partition the values converged on).
     pub fn last_partition(&self) -> Vec<Piece> {
-        let stride = 2 + 2 * self.n;
+        let stride = 2 + 2 * self.m;
         self.segs
             .chunks_exact(stride)
             .zip(&self.kinds)
@@ -440,29 +469,68 @@ impl SpectralPlan {
         }
     }
 
-    /// Evaluates every DOF's RMS acceleration and SEAT/STHT.
+    /// The one-sided PSD of every response at `frequency_hz` (its unit squared per Hz), unweighted,
+    /// into `out` (one value per response).
+    pub fn response_psd(&mut self, road: &TemporalRoadPsd, frequency_hz: f64, out: &mut [f64]) {
+        let omega = 2.0 * std::f64::consts::PI * frequency_hz;
+        let gy = road.displacement_m2_hz(frequency_hz);
+        self.solver
+            .solve_with(omega, &mut self.h, &mut self.scratch);
+        for (o, ch) in out.iter_mut().zip(&self.channels) {
+            *o = ch.evaluate(omega, &self.h).norm_sqr() * gy;
+        }
+    }
+
+    /// The responses the plan was made with.
+    pub fn responses(&self) -> &[Response] {
+        &self.responses
+    }
+
+    /// Evaluates every DOF's RMS acceleration and SEAT/STHT, and the RMS of every response.
+    ///
+    /// # Errors
+    /// Those of the quadrature and the closed forms; [`FreqError::DivergentResponse`] over the full
+    /// band for a response whose mean square diverges there.
     pub fn evaluate(
         &mut self,
         road: &TemporalRoadPsd,
         options: &SpectralOptions,
     ) -> Result<SpectralResult, FreqError> {
         let weighting = options.weighting.map(Weighting::new);
+        let r = self.channels.len();
         let result = match options.band {
             Band::Full if road.white_velocity_level().is_some() && weighting.is_none() => {
                 let names: Vec<&str> = self.dof_names.iter().map(String::as_str).collect();
                 let ms = exact::mean_square_white_velocity(&self.modal, road, Band::Full, &names)?;
-                self.finish(&ms, vec![0.0; self.n], Integration::ClosedForm, 0, 0, true)
+                let rs =
+                    exact::mean_square_responses(&self.modal, road, Band::Full, &self.channels)?;
+                self.finish(
+                    (&ms, vec![0.0; self.n]),
+                    (&rs, vec![0.0; r]),
+                    Integration::ClosedForm,
+                    (0, 0),
+                    (true, true),
+                )
             }
             Band::Full if road.white_velocity_level().is_some() && self.chain_closed.is_some() => {
                 // Weighted, white road velocity, a chain: the exact polynomial closed form.
-                let ev = ChainEvaluator::new(
+                let ev = ChainEvaluator::with_responses(
                     self.chain_closed.as_ref().expect("checked"),
                     options.weighting,
+                    &self.responses,
                 )?;
                 match ev.evaluate(ev.nominal(), road) {
                     Ok(m) => {
+                        self.check_responses_finite(&m.response_rms)?;
                         let ms: Vec<f64> = m.rms_m_s2.iter().map(|r| r * r).collect();
-                        self.finish(&ms, vec![0.0; self.n], Integration::ClosedForm, 0, 0, true)
+                        let rs: Vec<f64> = m.response_rms.iter().map(|r| r * r).collect();
+                        self.finish(
+                            (&ms, vec![0.0; self.n]),
+                            (&rs, vec![0.0; r]),
+                            Integration::ClosedForm,
+                            (0, 0),
+                            (true, true),
+                        )
                     }
                     // A mode far less damped than the weighting's poles: the Hurwitz solve would
                     // lose digits, the quadrature resolves the resonance.
@@ -477,29 +545,57 @@ impl SpectralPlan {
                 if !(f1_hz > 0.0 && f1_hz < f2_hz && f2_hz.is_finite()) {
                     return Err(FreqError::Band { f1_hz, f2_hz });
                 }
-                let (ms, err, evals, segs, ok) =
-                    self.quadrature(road, f1_hz, f2_hz, options, weighting.as_ref())?;
-                self.finish(&ms, err, Integration::Quadrature, evals, segs, ok)
+                let q = self.quadrature(road, f1_hz, f2_hz, options, weighting.as_ref())?;
+                self.finish_quadrature(q, 0)
             }
         };
         Ok(result)
     }
 
+    /// Refuses a response whose closed-form RMS came out infinite (the chain polynomials' mark of
+    /// a divergent integral).
+    fn check_responses_finite(&self, rms: &[f64]) -> Result<(), FreqError> {
+        match rms.iter().position(|v| !v.is_finite()) {
+            Some(i) => Err(FreqError::DivergentResponse {
+                response: self.channels[i].label().to_string(),
+                reason: if self.channels[i].zero_static_gain() {
+                    Divergence::HighFrequency
+                } else {
+                    Divergence::StaticGain
+                },
+            }),
+            None => Ok(()),
+        }
+    }
+
+    fn finish_quadrature(&self, q: Quadrature, extra_evaluations: usize) -> SpectralResult {
+        let n = self.n;
+        self.finish(
+            (&q.total[..n], q.error[..n].to_vec()),
+            (&q.total[n..], q.error[n..].to_vec()),
+            Integration::Quadrature,
+            (q.evaluations + extra_evaluations, q.intervals),
+            (q.converged, q.responses_converged),
+        )
+    }
+
+    /// The result from the mean squares and their errors of the DOFs and of the responses.
     fn finish(
         &self,
-        ms: &[f64],
-        ms_err: Vec<f64>,
+        (ms, ms_err): (&[f64], Vec<f64>),
+        (rs, rs_err): (&[f64], Vec<f64>),
         integration: Integration,
-        evaluations: usize,
-        intervals: usize,
-        converged: bool,
+        (evaluations, intervals): (usize, usize),
+        (converged, responses_converged): (bool, bool),
     ) -> SpectralResult {
+        let relative = |ms: &[f64], err: &[f64]| -> Vec<f64> {
+            ms.iter()
+                .zip(err)
+                .map(|(v, e)| if *v > 0.0 { 0.5 * e / v } else { 0.0 })
+                .collect()
+        };
         let rms: Vec<f64> = ms.iter().map(|v| v.sqrt()).collect();
-        let rel: Vec<f64> = ms
-            .iter()
-            .zip(&ms_err)
-            .map(|(v, e)| if *v > 0.0 { 0.5 * e / v } else { 0.0 })
-            .collect();
+        let rel = relative(ms, &ms_err);
         let ratio = |a: Option<usize>, b: Option<usize>| match (a, b) {
             (Some(a), Some(b)) => Some(rms[a] / rms[b]),
             _ => None,
@@ -513,6 +609,18 @@ impl SpectralPlan {
             evaluations,
             intervals,
             converged,
+            response_rms: rs.iter().map(|v| v.sqrt()).collect(),
+            response_rel_error: relative(rs, &rs_err),
+            responses_converged,
+        }
+    }
+
+    /// The name of channel `c` in messages: a DOF, or a response's label.
+    fn channel_name(&self, c: usize) -> String {
+        if c < self.n {
+            self.dof_names[c].clone()
+        } else {
+            self.channels[c - self.n].label().to_string()
         }
     }
 
@@ -531,8 +639,7 @@ impl SpectralPlan {
             .map(|p| p.norm() / (2.0 * std::f64::consts::PI))
             .fold(0.0, f64::max)
             * 1e4;
-        let (mut ms, mut err, evals, segs, ok) =
-            self.quadrature(road, lo, hi, options, weighting)?;
+        let mut q = self.quadrature(road, lo, hi, options, weighting)?;
         let n = self.n;
         // Low tail: H → 1, PSD → (2π)⁴ G f^(4−w); ∫₀^lo = (2π)⁴ G lo^(5−w)/(5−w) (needs w < 5).
         // A weighting's high-pass makes it smaller still; |W(lo)|² bounds it.
@@ -557,10 +664,54 @@ impl SpectralPlan {
                 });
             }
             let high = at_hi[d] * hi / (p - 1.0);
-            ms[d] += low + high;
-            err[d] += 1e-6 * low + high;
+            q.total[d] += low + high;
+            q.error[d] += 1e-6 * low + high;
         }
-        Ok(self.finish(&ms, err, Integration::Quadrature, evals + 2, segs, ok))
+        let mut extra = 2;
+        if !self.channels.is_empty() {
+            // Responses: both tails from power-law fits of their PSD (a static gain makes the low
+            // one diverge for w ≥ 1; a road damper's force the high one).
+            let r = self.channels.len();
+            let mut psd = [vec![0.0; r], vec![0.0; r], vec![0.0; r], vec![0.0; r]];
+            for (k, f) in [lo, 2.0 * lo, hi / 2.0, hi].into_iter().enumerate() {
+                self.response_psd(road, f, &mut psd[k]);
+                if let Some(wt) = weighting {
+                    let gw = wt.magnitude_squared(f);
+                    for (v, ch) in psd[k].iter_mut().zip(&self.channels) {
+                        if ch.is_weighted() {
+                            *v *= gw;
+                        }
+                    }
+                }
+            }
+            extra += 4;
+            for (i, ch) in self.channels.iter().enumerate() {
+                let divergent = |reason| FreqError::DivergentResponse {
+                    response: ch.label().to_string(),
+                    reason,
+                };
+                // PSD ∝ f^q near 0: ∫₀^lo = PSD(lo)·lo/(q + 1), q > −1.
+                let ql = (psd[1][i] / psd[0][i]).log2();
+                let low = if psd[0][i] == 0.0 {
+                    0.0
+                } else if ql.is_nan() || ql <= -1.0 {
+                    return Err(divergent(Divergence::StaticGain));
+                } else {
+                    psd[0][i] * lo / (ql + 1.0)
+                };
+                let p = (psd[2][i] / psd[3][i]).log2();
+                let high = if psd[3][i] == 0.0 {
+                    0.0
+                } else if p.is_nan() || p <= 1.0 {
+                    return Err(divergent(Divergence::HighFrequency));
+                } else {
+                    psd[3][i] * hi / (p - 1.0)
+                };
+                q.total[n + i] += low + high;
+                q.error[n + i] += 1e-3 * low + high;
+            }
+        }
+        Ok(self.finish_quadrature(q, extra))
     }
 
     /// Gauss–Kronrod on `[ln a, ln b]` of `g(u) = f·PSD(f)`; writes values and errors to `out`.
@@ -572,16 +723,19 @@ impl SpectralPlan {
         weighting: Option<&Weighting>,
         out: &mut [f64],
     ) {
-        let n = self.n;
+        let (n, m) = (self.n, self.m);
         let half = 0.5 * (ub - ua);
         let mid = 0.5 * (ua + ub);
-        let (k, g) = out.split_at_mut(n);
+        let (k, g) = out.split_at_mut(m);
         k.fill(0.0);
         g.fill(0.0);
         let coef = road.displacement_coefficient();
         let w = road.road().waviness();
         let two_pi = 2.0 * std::f64::consts::PI;
         let two_pi4 = two_pi.powi(4);
+        // The responses' f·G_y(f) and |W|² per node (only with responses).
+        let mut base = [0.0; 15];
+        let mut wsq = [1.0; 15];
         // Node j: index into XGK and sign. j = 0..8 are the right half and the centre (XGK[7] = 0),
         // j = 8..15 the left half XGK[0..7] mirrored: 15 distinct nodes.
         let node = |j: usize| if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
@@ -593,7 +747,11 @@ impl SpectralPlan {
             // f·(2πf)⁴·G·f^(−w), times |H|² below
             scale[j] = two_pi4 * coef * f.powf(5.0 - w);
             if let Some(wt) = weighting {
-                scale[j] *= wt.magnitude_squared(f);
+                wsq[j] = wt.magnitude_squared(f);
+                scale[j] *= wsq[j];
+            }
+            if m > n {
+                base[j] = coef * f.powf(1.0 - w);
             }
         }
         self.solver
@@ -607,8 +765,18 @@ impl SpectralPlan {
                 k[d] += WGK[idx] * v;
                 g[d] += wg * v;
             }
+            for (c, ch) in self.channels.iter().enumerate() {
+                let sc = if ch.is_weighted() {
+                    base[j] * wsq[j]
+                } else {
+                    base[j]
+                };
+                let v = sc * ch.evaluate(self.nodes_omega[j], h).norm_sqr();
+                k[n + c] += WGK[idx] * v;
+                g[n + c] += wg * v;
+            }
         }
-        for d in 0..n {
+        for d in 0..m {
             let kv = k[d] * half;
             let gv = g[d] * half;
             k[d] = kv;
@@ -630,13 +798,13 @@ impl SpectralPlan {
         weighting: Option<&Weighting>,
         out: &mut [f64],
     ) {
-        let n = self.n;
+        let (n, m) = (self.n, self.m);
         let nodes = self.nodes(&Piece {
             coordinate: Coordinate::Window { resonance, part },
             lo,
             hi,
         });
-        let (k, g) = out.split_at_mut(n);
+        let (k, g) = out.split_at_mut(m);
         k.fill(0.0);
         g.fill(0.0);
         let coef = road.displacement_coefficient();
@@ -649,16 +817,27 @@ impl SpectralPlan {
             let f = node.omega / two_pi;
             // (2πf)⁴ G f^(−w) per Hz, /2π per rad/s
             let mut sc = node.omega.powi(4) * (coef * f.powf(-w)) / two_pi;
+            let mut wsq = 1.0;
             if let Some(wt) = weighting {
-                sc *= wt.magnitude_squared(f);
+                wsq = wt.magnitude_squared(f);
+                sc *= wsq;
             }
             for d in 0..n {
                 let v = sc * self.h[d].norm_sqr();
                 k[d] += node.kronrod * v;
                 g[d] += node.gauss * v;
             }
+            if m > n {
+                let base = coef * f.powf(-w) / two_pi;
+                for (c, ch) in self.channels.iter().enumerate() {
+                    let rsc = if ch.is_weighted() { base * wsq } else { base };
+                    let v = rsc * ch.evaluate_times(node.omega, &self.h, x).norm_sqr();
+                    k[n + c] += node.kronrod * v;
+                    g[n + c] += node.gauss * v;
+                }
+            }
         }
-        for d in 0..n {
+        for d in 0..m {
             g[d] = (k[d] - g[d]).abs();
         }
     }
@@ -699,8 +878,10 @@ impl SpectralPlan {
         let mut sc = omega.powi(4)
             * (road.displacement_coefficient() * f.powf(-road.road().waviness()))
             / two_pi;
+        let mut wsq = 1.0;
         if let Some(wt) = weighting {
-            sc *= wt.magnitude_squared(f);
+            wsq = wt.magnitude_squared(f);
+            sc *= wsq;
         }
         // Uncertainty of δ: the pole's Im λ and the edge's rounding into ω.
         let dd = POLE_REL_ACCURACY * r.omega + 2.0 * f64::EPSILON * omega.abs();
@@ -711,9 +892,16 @@ impl SpectralPlan {
         for (o, h) in out.iter_mut().zip(&self.h) {
             *o += sc * h.norm_sqr() * ratio;
         }
+        let base = road.displacement_coefficient() * f.powf(-road.road().waviness()) / two_pi;
+        for (o, ch) in out[self.n..].iter_mut().zip(&self.channels) {
+            let rsc = if ch.is_weighted() { base * wsq } else { base };
+            *o += rsc * ch.evaluate_times(omega, &self.h, x).norm_sqr() * ratio;
+        }
     }
 
-    #[allow(clippy::type_complexity)]
+    /// The adaptive quadrature over `[f1, f2]` of every channel. Phase 1 bisects for the DOF
+    /// accelerations exactly as without responses; once they meet the tolerance their totals are
+    /// kept and phase 2 bisects for the responses.
     fn quadrature(
         &mut self,
         road: &TemporalRoadPsd,
@@ -721,9 +909,9 @@ impl SpectralPlan {
         f2: f64,
         options: &SpectralOptions,
         weighting: Option<&Weighting>,
-    ) -> Result<(Vec<f64>, Vec<f64>, usize, usize, bool), FreqError> {
-        let n = self.n;
-        let stride = 2 + 2 * n;
+    ) -> Result<Quadrature, FreqError> {
+        let (n, m) = (self.n, self.m);
+        let stride = 2 + 2 * m;
         let two_pi = 2.0 * std::f64::consts::PI;
         let (u1, u2) = (f1.ln(), f2.ln());
         let (w1, w2) = (two_pi * f1, two_pi * f2);
@@ -797,7 +985,7 @@ impl SpectralPlan {
             }
         }
         // Each window: the core in y = δ/a, the tails in v = ln(|δ|/a), graded from both ends.
-        let mut edge_floor = vec![0.0; n];
+        let mut edge_floor = vec![0.0; m];
         let mut edges: Vec<(f64, usize)> = Vec::new();
         for &(i, lo, hi) in &windows {
             let r = self.resonances[i];
@@ -846,23 +1034,23 @@ impl SpectralPlan {
             evals += 15;
             self.push_piece(piece, &tmp, windowed);
         }
-        let mut total = vec![0.0; n];
-        let mut total_err = vec![0.0; n];
+        let mut total = vec![0.0; m];
+        let mut total_err = vec![0.0; m];
         let mut total_floor = edge_floor.clone();
         let sum = |segs: &[f64], total: &mut [f64], total_err: &mut [f64]| {
             total.fill(0.0);
             total_err.fill(0.0);
             for s in segs.chunks_exact(stride) {
-                for d in 0..n {
+                for d in 0..m {
                     total[d] += s[2 + d];
-                    total_err[d] += s[2 + n + d];
+                    total_err[d] += s[2 + m + d];
                 }
             }
         };
         let sum_floors = |floors: &[f64], out: &mut [f64]| {
             out.copy_from_slice(&edge_floor);
-            for f in floors.chunks_exact(n) {
-                for d in 0..n {
+            for f in floors.chunks_exact(m) {
+                for d in 0..m {
                     out[d] += f[d];
                 }
             }
@@ -872,36 +1060,53 @@ impl SpectralPlan {
             sum_floors(&self.floors, &mut total_floor);
             self.check_finite(&total, &windows)?;
         }
-        let mut converged = false;
+        // The channel groups: the DOFs (phase 1), then the responses (phase 2).
+        let groups = [(0, n), (n, m)];
+        let mut phase = 0;
+        let mut converged = [false, m == n];
+        // The DOFs' totals, errors and floors when phase 1 ended.
+        let mut kept: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = None;
         loop {
-            if (0..n).all(|d| total_err[d] <= options.rel_tol * total[d])
+            let (lo, hi) = groups[phase];
+            let done = if (lo..hi).all(|d| total_err[d] <= options.rel_tol * total[d])
                 && (!windowed
-                    || (0..n).all(|d| total_err[d] + total_floor[d] <= options.rel_tol * total[d]))
+                    || (lo..hi)
+                        .all(|d| total_err[d] + total_floor[d] <= options.rel_tol * total[d]))
             {
-                converged = true;
-                break;
-            }
-            if windowed
-                && (0..n).any(|d| {
-                    total_err[d] <= options.rel_tol * total[d]
-                        && total_floor[d] > options.rel_tol * total[d]
-                })
-            {
+                converged[phase] = true;
+                true
+            } else {
                 // Only the floor is left: bisection cannot help.
+                windowed
+                    && (lo..hi).any(|d| {
+                        total_err[d] <= options.rel_tol * total[d]
+                            && total_floor[d] > options.rel_tol * total[d]
+                    })
+            };
+            if done {
+                if phase == 0 && m > n {
+                    kept = Some((
+                        total[..n].to_vec(),
+                        total_err[..n].to_vec(),
+                        total_floor[..n].to_vec(),
+                    ));
+                    phase = 1;
+                    continue;
+                }
                 break;
             }
             let count = self.segs.len() / stride;
             if count >= options.max_intervals {
                 break;
             }
-            // The interval with the largest error relative to each DOF's total.
+            // The interval with the largest error relative to each channel's total.
             let mut worst = 0;
             let mut worst_val = -1.0;
             for (i, s) in self.segs.chunks_exact(stride).enumerate() {
                 let mut e: f64 = 0.0;
-                for d in 0..n {
+                for d in lo..hi {
                     if total[d] > 0.0 {
-                        e = e.max(s[2 + n + d] / total[d]);
+                        e = e.max(s[2 + m + d] / total[d]);
                     }
                 }
                 if e > worst_val {
@@ -910,23 +1115,23 @@ impl SpectralPlan {
                 }
             }
             let (a, b) = (self.segs[worst * stride], self.segs[worst * stride + 1]);
-            let m = 0.5 * (a + b);
+            let mid = 0.5 * (a + b);
             let coordinate = self.kinds[worst];
             let left = Piece {
                 coordinate,
                 lo: a,
-                hi: m,
+                hi: mid,
             };
             self.integrate_piece(road, left, weighting, &mut tmp);
-            self.segs[worst * stride..(worst + 1) * stride][..2].copy_from_slice(&[a, m]);
+            self.segs[worst * stride..(worst + 1) * stride][..2].copy_from_slice(&[a, mid]);
             self.segs[worst * stride + 2..(worst + 1) * stride].copy_from_slice(&tmp);
             if windowed {
                 let floor = self.piece_floor(coordinate, &tmp);
-                self.floors[worst * n..(worst + 1) * n].copy_from_slice(&floor);
+                self.floors[worst * m..(worst + 1) * m].copy_from_slice(&floor);
             }
             let right = Piece {
                 coordinate,
-                lo: m,
+                lo: mid,
                 hi: b,
             };
             self.integrate_piece(road, right, weighting, &mut tmp);
@@ -938,16 +1143,30 @@ impl SpectralPlan {
             }
         }
         self.tmp = tmp;
+        if let Some((t, e, f)) = kept {
+            total[..n].copy_from_slice(&t);
+            total_err[..n].copy_from_slice(&e);
+            total_floor[..n].copy_from_slice(&f);
+        }
         if windowed {
             self.check_finite(&total, &windows)?;
-            if !converged {
-                self.refuse_floor(&total, &total_floor, &edge_floor, &edges, options)?;
+            for (g, &(lo, hi)) in groups.iter().enumerate() {
+                if !converged[g] {
+                    self.refuse_floor(lo..hi, &total, &total_floor, &edge_floor, &edges, options)?;
+                }
             }
-            for d in 0..n {
+            for d in 0..m {
                 total_err[d] += total_floor[d];
             }
         }
-        Ok((total, total_err, evals, self.segs.len() / stride, converged))
+        Ok(Quadrature {
+            total,
+            error: total_err,
+            evaluations: evals,
+            intervals: self.segs.len() / stride,
+            converged: converged[0],
+            responses_converged: converged[1],
+        })
     }
 
     /// Appends a piece and its values/errors (and, in a windowed quadrature, its floor).
@@ -965,8 +1184,8 @@ impl SpectralPlan {
     /// The error floor of one piece: [`MODAL_REL_ACCURACY`] of its value inside a window, 0 else.
     fn piece_floor(&self, coordinate: Coordinate, values: &[f64]) -> Vec<f64> {
         match coordinate {
-            Coordinate::LogFrequency => vec![0.0; self.n],
-            Coordinate::Window { .. } => values[..self.n]
+            Coordinate::LogFrequency => vec![0.0; self.m],
+            Coordinate::Window { .. } => values[..self.m]
                 .iter()
                 .map(|v| MODAL_REL_ACCURACY * v.abs())
                 .collect(),
@@ -984,7 +1203,7 @@ impl SpectralPlan {
             return Err(exact::lightly_damped(
                 r.pole(),
                 DampingLimit::Overflow {
-                    dof: self.dof_names[d].clone(),
+                    dof: self.channel_name(d),
                 },
             ));
         }
@@ -995,6 +1214,7 @@ impl SpectralPlan {
     /// edge inside a resonance, or the modal form's accuracy there) exceeds the tolerance.
     fn refuse_floor(
         &self,
+        channels: std::ops::Range<usize>,
         total: &[f64],
         total_floor: &[f64],
         edge_floor: &[f64],
@@ -1002,7 +1222,7 @@ impl SpectralPlan {
         options: &SpectralOptions,
     ) -> Result<(), FreqError> {
         let tol = options.rel_tol;
-        let Some(d) = (0..self.n)
+        let Some(d) = channels
             .filter(|&d| total_floor[d] > tol * total[d])
             .max_by(|&a, &b| (total_floor[a] / total[a]).total_cmp(&(total_floor[b] / total[b])))
         else {
@@ -1034,6 +1254,17 @@ impl SpectralPlan {
             },
         ))
     }
+}
+
+/// What one adaptive quadrature gives: per channel (DOFs, then responses) the mean square and its
+/// error estimate.
+struct Quadrature {
+    total: Vec<f64>,
+    error: Vec<f64>,
+    evaluations: usize,
+    intervals: usize,
+    converged: bool,
+    responses_converged: bool,
 }
 
 /// Cuts of `[lo, hi]`: at most one unit apart when it is short, else graded from both ends

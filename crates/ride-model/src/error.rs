@@ -96,6 +96,13 @@ pub enum ModelError {
         /// The element (parameter) name.
         element: String,
     },
+    /// A named response (`[[response]]`) that cannot be resolved.
+    Response {
+        /// Its name.
+        name: String,
+        /// Why.
+        source: crate::ResponseError,
+    },
     /// More DOFs than ride handles (dense matrices are `2n × 2n`).
     TooManyDofs {
         /// DOFs in the model.
@@ -183,6 +190,9 @@ impl fmt::Display for ModelError {
                 f,
                 "element {element} joins the road to itself; an element joins two different DOFs or a DOF and the road"
             ),
+            ModelError::Response { name, source } => {
+                write!(f, "named response {name:?}: {source}")
+            }
             ModelError::TooManyDofs { found, max } => write!(
                 f,
                 "the model has {found} DOFs; at most {max} are supported"

@@ -30,6 +30,10 @@
 //!
 //! [roles]                    # optional: DOFs used by SEAT and STHT (default h, st, cf if present)
 //! # head = "h"
+//!
+//! [[response]]               # optional: a named response, usable by name (--response suspension_travel)
+//! name = "suspension_travel"
+//! spec = "rel:s:u"           # acc:DOF, vel:DOF, disp:DOF, rel:A:B, force:E[+E...]
 //! ```
 //!
 //! Parameters are ordered: masses in DOF order, then springs, then dampers, each in file order.
@@ -60,7 +64,8 @@ pub enum FileError {
         line: usize,
         /// 1-based column of the key.
         column: usize,
-        /// The table it is in: `top level`, `[[dof]]`, `[[spring]]`, `[[damper]]` or `[roles]`.
+        /// The table it is in: `top level`, `[[dof]]`, `[[spring]]`, `[[damper]]`, `[roles]` or
+        /// `[[response]]`.
         table: &'static str,
         /// The key found.
         key: String,
@@ -138,7 +143,15 @@ impl From<ModelError> for FileError {
 }
 
 /// Keys of the top level of a model file.
-pub const TOP_KEYS: &[&str] = &["name", "description", "dof", "spring", "damper", "roles"];
+pub const TOP_KEYS: &[&str] = &[
+    "name",
+    "description",
+    "dof",
+    "spring",
+    "damper",
+    "roles",
+    "response",
+];
 /// Keys of a `[[dof]]` table.
 pub const DOF_KEYS: &[&str] = &["name", "description", "mass_kg", "mass_name"];
 /// Keys of a `[[spring]]` table.
@@ -147,13 +160,16 @@ pub const SPRING_KEYS: &[&str] = &["name", "between", "stiffness_n_m"];
 pub const DAMPER_KEYS: &[&str] = &["name", "between", "damping_n_s_m"];
 /// Keys of the `[roles]` table.
 pub const ROLE_KEYS: &[&str] = &["head", "seat_surface", "seat_base"];
+/// Keys of a `[[response]]` table.
+pub const RESPONSE_KEYS: &[&str] = &["name", "spec"];
 
-const TABLES: [(&str, &[&str]); 5] = [
+const TABLES: [(&str, &[&str]); 6] = [
     ("the top level", TOP_KEYS),
     ("[[dof]]", DOF_KEYS),
     ("[[spring]]", SPRING_KEYS),
     ("[[damper]]", DAMPER_KEYS),
     ("[roles]", ROLE_KEYS),
+    ("[[response]]", RESPONSE_KEYS),
 ];
 
 /// Optimal-string-alignment edit distance (insertions, deletions, substitutions and adjacent
@@ -269,6 +285,15 @@ struct FileModel {
     damper: Vec<FileDamper>,
     #[serde(default)]
     roles: FileRoles,
+    #[serde(default)]
+    response: Vec<FileResponse>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileResponse {
+    name: String,
+    spec: String,
 }
 
 #[derive(Deserialize)]
@@ -347,5 +372,8 @@ pub fn from_toml_str(text: &str) -> Result<Model, FileError> {
         f.roles.seat_surface.as_deref(),
         f.roles.seat_base.as_deref(),
     );
+    for r in &f.response {
+        b = b.response(&r.name, &r.spec);
+    }
     Ok(b.build()?)
 }

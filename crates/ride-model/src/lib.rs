@@ -18,6 +18,9 @@
 //! - [`Model`]: DOFs, parameters and elements; validation ([`Model::validate`]); assembly
 //!   ([`Model::assemble`] gives [`Matrices`], [`Model::state_space`] gives [`StateSpace`]).
 //! - [`presets`]: built-in models, among them [`presets::paper_8dof`], the seed paper's chain.
+//! - [`response`]: responses beyond acceleration (`rel:s:u`, `force:k_u+c_u`, …) resolved into
+//!   the frequency domain's `R(s) = Σ p_d(s) H_d(s) + r(s)` and the state space's output rows;
+//!   models may name them ([`Model::named_responses`]).
 //! - [`file`](mod@file): the TOML model-file format (`data/paper-8dof.toml` is the preset as a file).
 #![deny(missing_docs)]
 
@@ -26,6 +29,7 @@ pub mod file;
 mod matrix;
 mod model;
 pub mod presets;
+pub mod response;
 
 pub use error::ModelError;
 pub use matrix::Matrix;
@@ -35,3 +39,4 @@ pub use model::{
 pub use model::{
     MAX_DAMPING_N_S_M, MAX_DOFS, MAX_MASS_KG, MAX_NAME_LEN, MAX_STIFFNESS_N_M, MIN_MASS_KG, ROAD,
 };
+pub use response::{Coefficients, NamedResponse, Output, Quantity, Response, ResponseError, Term};

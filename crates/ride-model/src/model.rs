@@ -1,3 +1,4 @@
+use crate::response::{resolve_all, NamedResponse, Response, ResponseError};
 use crate::{Matrix, ModelError};
 
 /// Smallest mass, kg.
@@ -153,7 +154,11 @@ pub struct Model {
     dofs: Vec<Dof>,
     parameters: Vec<Parameter>,
     elements: Vec<Element>,
+    /// Per element: true when its `between` named the road first (`["road", "u"]`); the element
+    /// stores its DOF end first, this keeps the order a force response is signed by.
+    road_first: Vec<bool>,
     roles: Roles,
+    responses: Vec<NamedResponse>,
 }
 
 /// The assembled second-order system `M q̈ + C q̇ + K q = b y + b_c ẏ`, in DOF order.
@@ -233,6 +238,7 @@ pub struct ModelBuilder {
     dofs: Vec<(String, String, String, f64)>,
     elements: Vec<(ElementKind, String, String, String, f64)>,
     roles: [Option<String>; 3],
+    responses: Vec<(String, String)>,
 }
 
 /// The name that stands for the road in element definitions.
@@ -247,7 +253,7 @@ pub const MAX_NAME_LEN: usize = 64;
 
 /// Checks a DOF or parameter name: 1 to [`MAX_NAME_LEN`] characters, an ASCII letter first, then ASCII
 /// letters, digits, `_`, `-` or `.` (names become CSV column names and JSON keys).
-fn check_name(what: &'static str, name: &str) -> Result<(), ModelError> {
+pub(crate) fn check_name(what: &'static str, name: &str) -> Result<(), ModelError> {
     let mut chars = name.chars();
     let ok = name.len() <= MAX_NAME_LEN
         && chars.next().is_some_and(|c| c.is_ascii_alphabetic())
@@ -312,6 +318,13 @@ impl ModelBuilder {
         self
     }
 
+    /// Names a response (`suspension_travel` for `rel:s:u`, see [`crate::response`]), usable by
+    /// name wherever a spec is.
+    pub fn response(mut self, name: &str, spec: &str) -> Self {
+        self.responses.push((name.to_string(), spec.to_string()));
+        self
+    }
+
     /// Resolves names and validates the model.
     pub fn build(self) -> Result<Model, ModelError> {
         if self.dofs.is_empty() {
@@ -365,6 +378,7 @@ impl ModelBuilder {
                 })
         };
         let mut elements = Vec::new();
+        let mut road_first = Vec::new();
         for (kind, name, a, b, value) in &self.elements {
             check_name("parameter", name)?;
             if a == ROAD && b == ROAD {
@@ -380,6 +394,7 @@ impl ModelBuilder {
             }
             names.push(name);
             // Either end may be the road; store the DOF end first.
+            road_first.push(a == ROAD);
             let (a, b) = if a == ROAD { (b, a) } else { (a, b) };
             let dof = find(name, a)?;
             let other = if b == ROAD {
@@ -424,15 +439,46 @@ impl ModelBuilder {
             seat_surface: role("seat_surface", &self.roles[1], "st")?,
             seat_base: role("seat_base", &self.roles[2], "cf")?,
         };
-        let model = Model {
+        let mut model = Model {
             name: self.name,
             description: self.description,
             dofs,
             parameters,
             elements,
+            road_first,
             roles,
+            responses: Vec::new(),
         };
         model.validate()?;
+        // Named responses: each a spec (not another name), valid on the model, names unique.
+        let mut named: Vec<NamedResponse> = Vec::new();
+        for (name, spec) in &self.responses {
+            let fail = |source: ResponseError| ModelError::Response {
+                name: name.clone(),
+                source,
+            };
+            check_name("response", name)?;
+            if named.iter().any(|n| &n.name == name) {
+                return Err(fail(ResponseError::DuplicateLabel {
+                    spec: spec.clone(),
+                    label: name.clone(),
+                }));
+            }
+            if !spec.contains(':') {
+                return Err(fail(ResponseError::Malformed {
+                    spec: spec.clone(),
+                    reason: "a named response stands for a spec (acc:DOF, vel:DOF, disp:DOF, \
+                             rel:A:B, force:E[+E...]), not for another name"
+                        .into(),
+                }));
+            }
+            let r = Response::resolve(&model, &format!("{name}={spec}")).map_err(fail)?;
+            named.push(NamedResponse {
+                name: name.clone(),
+                spec: r.spec().to_string(),
+            });
+        }
+        model.responses = named;
         Ok(model)
     }
 }
@@ -494,6 +540,35 @@ impl Model {
     /// The DOFs used by SEAT and STHT.
     pub fn roles(&self) -> Roles {
         self.roles
+    }
+
+    /// The two ends of element `index` in the order of its `between` (the order a force response
+    /// is signed by: `k·(x_a − x_b)`).
+    ///
+    /// # Panics
+    /// If `index` is out of range.
+    pub fn element_ends(&self, index: usize) -> (Node, Node) {
+        let e = self.elements[index];
+        if self.road_first[index] {
+            (e.other, Node::Dof(e.dof))
+        } else {
+            (Node::Dof(e.dof), e.other)
+        }
+    }
+
+    /// The responses the model names (`[[response]]` in a model file), in declaration order.
+    pub fn named_responses(&self) -> &[NamedResponse] {
+        &self.responses
+    }
+
+    /// Resolves a response request `[LABEL=]SPEC` or `[LABEL=]NAME` (see [`crate::response`]).
+    pub fn response(&self, request: &str) -> Result<Response, ResponseError> {
+        Response::resolve(self, request)
+    }
+
+    /// Resolves every request; a label used twice is refused.
+    pub fn responses<S: AsRef<str>>(&self, requests: &[S]) -> Result<Vec<Response>, ResponseError> {
+        resolve_all(self, requests)
     }
 
     /// The parameter names in order.

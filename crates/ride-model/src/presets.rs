@@ -10,6 +10,19 @@
 //! Every preset is also a file in `data/` (`data/<name>.toml`); tests hold them equal. All values
 //! are the seed paper's (Section 2.1).
 //!
+//! Named responses ([`crate::response`]), where the model has the DOFs:
+//!
+//! | name | spec | what it is |
+//! |---|---|---|
+//! | `suspension_travel` | `rel:s:u` | suspension working space (the bump stops bound it) |
+//! | `tire_deflection` | `rel:u:road` | tire deflection |
+//! | `tire_force` | `force:k_u+c_u` | dynamic tire load (road holding), `k_u (x_u − y) + c_u (ẋ_u − ẏ)` |
+//! | `seat_travel` | `rel:cf:s` | seat suspension travel (seat frame on the cabin) |
+//! | `cushion_deflection` | `rel:st:cf` | seat cushion deflection |
+//!
+//! `paper-8dof` and `seat-quarter-car` name all five, `quarter-car` the first three;
+//! `driver-rigid-seat` names none.
+//!
 //! Roles: `paper-8dof` has all three (head `h`, seat surface `st`, seat base `cf`), so SEAT and STHT
 //! are defined. `seat-quarter-car` has the seat surface and base (SEAT, no STHT). In
 //! `driver-rigid-seat` the seat is rigid and *is* the base: the "road" input is the seat-surface
@@ -36,9 +49,25 @@ pub fn by_name(name: &str) -> Option<Model> {
     }
 }
 
+/// The named responses of the presets, in order (see the module documentation).
+const RESPONSES: [(&str, &str); 5] = [
+    ("suspension_travel", "rel:s:u"),
+    ("tire_deflection", "rel:u:road"),
+    ("tire_force", "force:k_u+c_u"),
+    ("seat_travel", "rel:cf:s"),
+    ("cushion_deflection", "rel:st:cf"),
+];
+
 /// A chain `dofs[0] – dofs[1] – … – road`: link i joins DOF i and DOF i+1 (the last joins the road)
 /// with `k_<upper>` and `c_<upper>`; springs first, then dampers (the file order of `data/`).
-fn chain(name: &str, description: &str, dofs: &[(&str, &str, f64)], k: &[f64], c: &[f64]) -> Model {
+fn chain(
+    name: &str,
+    description: &str,
+    dofs: &[(&str, &str, f64)],
+    k: &[f64],
+    c: &[f64],
+    responses: &[(&str, &str)],
+) -> Model {
     let mut b = Model::builder(name).description(description);
     for (n, d, m) in dofs {
         b = b.dof(n, d, &format!("m_{n}"), *m);
@@ -49,6 +78,9 @@ fn chain(name: &str, description: &str, dofs: &[(&str, &str, f64)], k: &[f64], c
     }
     for (i, c) in c.iter().enumerate() {
         b = b.damper(&format!("c_{}", dofs[i].0), dofs[i].0, lower(i), *c);
+    }
+    for (n, spec) in responses {
+        b = b.response(n, spec);
     }
     b.build()
         .unwrap_or_else(|e| panic!("the {name} preset is valid: {e}"))
@@ -68,6 +100,7 @@ pub fn seat_quarter_car() -> Model {
         ],
         &[18000.0, 31000.0, 20000.0, 160000.0],
         &[200.0, 830.0, 2000.0, 0.0],
+        &RESPONSES,
     )
 }
 
@@ -86,6 +119,7 @@ pub fn driver_rigid_seat() -> Model {
         ],
         &[310000.0, 183000.0, 162800.0, 90000.0],
         &[400.0, 4750.0, 4585.0, 2064.0],
+        &[],
     )
 }
 
@@ -125,6 +159,9 @@ pub fn paper_8dof() -> Model {
         b = b.damper(&format!("c_{upper}"), upper, lower, c[i]);
     }
     b = b.damper("c_u", "u", "road", 0.0);
+    for (n, spec) in RESPONSES {
+        b = b.response(n, spec);
+    }
     b.build().expect("the paper-8dof preset is valid")
 }
 
@@ -138,6 +175,9 @@ pub fn quarter_car() -> Model {
         .spring("k_u", "u", "road", 160000.0)
         .damper("c_s", "s", "u", 2000.0)
         .damper("c_u", "u", "road", 0.0)
+        .response(RESPONSES[0].0, RESPONSES[0].1)
+        .response(RESPONSES[1].0, RESPONSES[1].1)
+        .response(RESPONSES[2].0, RESPONSES[2].1)
         .build()
         .expect("the quarter-car preset is valid")
 }
