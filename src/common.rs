@@ -46,6 +46,7 @@ pub fn flag(key: &'static str) -> String {
     match key {
         "road_level" => "--road-class, --gd0 or --phi0".into(),
         "grid" => "--frequencies/--fmin/--fmax".into(),
+        "model_spec" => "model (--model/--preset/--set)".into(),
         "gd0_m3" => "--gd0".into(),
         "phi0_m3" => "--phi0".into(),
         "fs_hz" => "--fs".into(),

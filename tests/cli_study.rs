@@ -84,6 +84,56 @@ fn spectral_sweep_equals_direct_calls() {
     );
 }
 
+/// Issue 12: `ride spectral` and the studies share one evaluation path, so the full-band closed
+/// form (the chain polynomials, on parameter vectors in the studies) gives the same bits in both,
+/// weighted or not.
+#[test]
+fn full_band_sweep_equals_spectral_bit_for_bit() {
+    for weighting in ["none", "wk"] {
+        let csv = check(&[
+            "sweep",
+            "--param",
+            "c_s",
+            "--from",
+            "1500",
+            "--to",
+            "2500",
+            "--steps",
+            "3",
+            "spectral",
+            "--band",
+            "full",
+            "--weighting",
+            weighting,
+        ]);
+        for row in &rows(&csv) {
+            let v: serde_json::Value = serde_json::from_str(&check(&[
+                "spectral",
+                "--band",
+                "full",
+                "--weighting",
+                weighting,
+                "--format",
+                "json",
+                "--set",
+                &format!("c_s={}", row[0]),
+            ]))
+            .unwrap();
+            let dofs = ["h", "ut", "lt", "tp", "st", "cf", "s", "u"];
+            for (k, d) in dofs.iter().enumerate() {
+                assert_eq!(
+                    row[1 + k].to_bits(),
+                    v["rms_acceleration_m_s2"][d].as_f64().unwrap().to_bits(),
+                    "{weighting} c_s = {} rms_{d}",
+                    row[0]
+                );
+            }
+            assert_eq!(row[9].to_bits(), v["seat"].as_f64().unwrap().to_bits());
+            assert_eq!(row[10].to_bits(), v["stht"].as_f64().unwrap().to_bits());
+        }
+    }
+}
+
 #[test]
 fn simulate_sweep_equals_direct_calls_and_has_the_contract_columns() {
     let csv = check(&[

@@ -163,6 +163,29 @@ impl AnalysisError {
         }
     }
 
+    /// A frequency-domain error of an evaluation of `model`: what the model itself makes
+    /// impossible (a lightly damped mode, a divergent or ill-conditioned closed form, a result
+    /// beyond the f64 range) is bad input about the model (`model_spec`); anything else a failure.
+    pub fn freq(model: &str, e: FreqError) -> Self {
+        match e {
+            FreqError::Unstable { pole_re, pole_im } => AnalysisError::Unstable {
+                model: model.to_string(),
+                pole_re,
+                pole_im,
+            },
+            FreqError::LightlyDamped { .. }
+            | FreqError::IllConditioned { .. }
+            | FreqError::Overflow { .. }
+            | FreqError::UnresolvedDerivative { .. }
+            | FreqError::Divergent { .. } => AnalysisError::FreqInput {
+                field: "model_spec",
+                value: model.to_string(),
+                source: e,
+            },
+            e => AnalysisError::Freq(e),
+        }
+    }
+
     /// `Failed { what }`.
     pub fn failed(what: impl Into<String>) -> Self {
         AnalysisError::Failed { what: what.into() }

@@ -100,7 +100,7 @@ pub fn gradients(model: &Model, config: &GradientConfig) -> Result<Gradients> {
             })?;
             let r = ev
                 .gradient(ev.nominal(), &road)
-                .map_err(AnalysisError::Freq)?;
+                .map_err(|e| AnalysisError::freq(model.name(), e))?;
             Gradients {
                 metrics: r.metrics.into(),
                 d_rms: r.d_rms,
@@ -116,7 +116,8 @@ pub fn gradients(model: &Model, config: &GradientConfig) -> Result<Gradients> {
                 rel_tol: 1e-10,
                 ..SpectralOptions::default()
             };
-            let r = band_gradient(model, &road, &options).map_err(AnalysisError::Freq)?;
+            let r = band_gradient(model, &road, &options)
+                .map_err(|e| AnalysisError::freq(model.name(), e))?;
             Gradients {
                 metrics: r.result.into(),
                 d_rms: r.d_rms,

@@ -15,6 +15,7 @@
 //! - [`modes`]: `ride modes`.
 //! - [`gradient`]: `ride gradient`: one gradient type with elasticities.
 //! - [`bench`]: `ride bench`, the kernels' throughput.
+//! - [`check`]: `ride check-model`.
 //! - [`error`]: [`AnalysisError`], which names the config field and the value.
 //!
 //! ## Conventions
@@ -28,6 +29,7 @@
 #![deny(missing_docs)]
 
 pub mod bench;
+pub mod check;
 pub mod error;
 pub mod frf;
 pub mod gradient;

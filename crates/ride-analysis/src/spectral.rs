@@ -13,7 +13,6 @@ use ride_model::Model;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{AnalysisError, Result};
-use crate::input::require_stable;
 use crate::metrics::{ensure_finite, Comfort, Metrics, PerDof};
 use crate::road::{band_serde, check_band, weighting_serde, BandReport, RoadConfig, RoadReport};
 
@@ -101,31 +100,17 @@ impl SpectralRequest {
         Metrics::names(model)
     }
 
-    /// The metrics of one model (the fast exact closed form for a chain over the full band with
-    /// waviness 2, else a spectral plan).
+    /// The metrics of one model, by the one spectral evaluation path ([`SpectralPlan::evaluate`]:
+    /// the chain closed form over the full band with waviness 2, the pole–residue sum or the
+    /// quadrature otherwise) that `ride spectral` reports too.
     pub fn metrics(&self, model: &Model) -> Result<Vec<f64>> {
-        let m: Metrics =
-            if self.options.band == Band::Full && self.road.white_velocity_level().is_some() {
-                match ride_freq::closed::ChainEvaluator::new(model, self.options.weighting) {
-                    Ok(ev) => ev
-                        .evaluate(ev.nominal(), &self.road)
-                        .map_err(|e| AnalysisError::failed(e.to_string()))?
-                        .into(),
-                    Err(_) => self.planned(model)?,
-                }
-            } else {
-                self.planned(model)?
-            };
-        m.vector(model.name())
-    }
-
-    fn planned(&self, model: &Model) -> Result<Metrics> {
-        let mut plan =
-            SpectralPlan::new(model).map_err(|e| AnalysisError::failed(e.to_string()))?;
-        let r = plan
+        let freq = |e| AnalysisError::freq(model.name(), e);
+        let mut plan = SpectralPlan::new(model).map_err(freq)?;
+        let m: Metrics = plan
             .evaluate(&self.road, &self.options)
-            .map_err(|e| AnalysisError::failed(e.to_string()))?;
-        Ok(r.into())
+            .map_err(freq)?
+            .into();
+        m.vector(model.name())
     }
 }
 
@@ -165,15 +150,10 @@ pub struct SpectralReport {
 /// Evaluates `model` as `config` asks.
 pub fn run(model: &Model, config: &SpectralConfig) -> Result<SpectralReport> {
     let SpectralRequest { road, options } = config.request()?;
-    require_stable(model)?;
-    let mut plan = SpectralPlan::new(model).map_err(|e| AnalysisError::FreqInput {
-        field: "model",
-        value: model.name().to_string(),
-        source: e,
-    })?;
-    let result = plan
-        .evaluate(&road, &options)
-        .map_err(AnalysisError::Freq)?;
+    // The plan's modal form is the stability check: one eigen-decomposition per command.
+    let freq = |e| AnalysisError::freq(model.name(), e);
+    let mut plan = SpectralPlan::new(model).map_err(freq)?;
+    let result = plan.evaluate(&road, &options).map_err(freq)?;
     ensure_finite("ride spectral", result.rms_m_s2.iter().copied())?;
     // ISO 2631-1 evaluation at the seat surface: with the requested weighting, or Wk (vertical,
     // seat surface) when the accelerations above are unweighted.
@@ -187,7 +167,7 @@ pub fn run(model: &Model, config: &SpectralConfig) -> Result<SpectralReport> {
                     ..options
                 },
             )
-            .map_err(AnalysisError::Freq)?,
+            .map_err(freq)?,
     };
     let iso_curve = options.weighting.unwrap_or(WeightingCurve::Wk);
     let names = model.dof_names();
@@ -206,6 +186,9 @@ pub fn run(model: &Model, config: &SpectralConfig) -> Result<SpectralReport> {
         integration: match result.integration {
             Integration::Quadrature => "adaptive Gauss-Kronrod quadrature",
             Integration::ClosedForm => "closed form (pole-residue, white road velocity)",
+            Integration::ChainPolynomial => {
+                "closed form (chain polynomials and a Hurwitz solve, white road velocity)"
+            }
         },
         frequency_evaluations: result.evaluations,
         converged: result.converged,

@@ -75,6 +75,9 @@ pub enum Integration {
     Quadrature,
     /// Closed form from the pole–residue sum (white road velocity).
     ClosedForm,
+    /// Closed form from the chain polynomials and one Hurwitz solve (white road velocity, a
+    /// chain): the same evaluator the studies run on parameter vectors.
+    ChainPolynomial,
 }
 
 /// Options of a spectral evaluation.
@@ -315,6 +318,8 @@ pub struct SpectralPlan {
     modal_g: Vec<C64>,
     /// The model, when the polynomial closed form applies to it (a chain with the road at its end).
     chain_closed: Option<Model>,
+    /// The chain evaluators planned so far, one per weighting.
+    chain_evaluators: Vec<(Option<WeightingCurve>, ChainEvaluator)>,
 }
 
 impl SpectralPlan {
@@ -365,7 +370,32 @@ impl SpectralPlan {
             tmp: vec![0.0; 2 * n],
             modal_g: vec![C64::new(0.0, 0.0); 2 * n],
             chain_closed: ChainEvaluator::new(model, None).ok().map(|_| model.clone()),
+            chain_evaluators: Vec::new(),
         })
+    }
+
+    /// The exact full-band evaluator of a chain with `weighting`, planned once (`None` when the
+    /// model is not a chain with the road at its end).
+    pub fn chain_evaluator(
+        &mut self,
+        weighting: Option<WeightingCurve>,
+    ) -> Result<Option<&ChainEvaluator>, FreqError> {
+        let Some(model) = &self.chain_closed else {
+            return Ok(None);
+        };
+        let k = match self
+            .chain_evaluators
+            .iter()
+            .position(|(w, _)| *w == weighting)
+        {
+            Some(k) => k,
+            None => {
+                let ev = ChainEvaluator::new(model, weighting)?;
+                self.chain_evaluators.push((weighting, ev));
+                self.chain_evaluators.len() - 1
+            }
+        };
+        Ok(Some(&self.chain_evaluators[k].1))
     }
 
     /// The pieces of the last quadrature, in pool order (for integrating other quantities, e.g.
@@ -447,30 +477,41 @@ impl SpectralPlan {
         options: &SpectralOptions,
     ) -> Result<SpectralResult, FreqError> {
         let weighting = options.weighting.map(Weighting::new);
+        let white = road.white_velocity_level().is_some();
+        if options.band == Band::Full && white {
+            // A chain: the exact polynomial closed form, the studies' evaluator, whose values are
+            // reported as it gives them. A mode far less damped than the others makes its Hurwitz
+            // solve lose digits: then the pole–residue sum (unweighted) or the quadrature, which
+            // resolves the resonance.
+            if let Some(ev) = self.chain_evaluator(options.weighting)? {
+                match ev.evaluate(ev.nominal(), road) {
+                    Ok(m) => {
+                        if let Some(d) = m.rms_m_s2.iter().position(|r| !r.is_finite()) {
+                            return Err(FreqError::Divergent {
+                                dof: self.dof_names[d].clone(),
+                            });
+                        }
+                        return Ok(SpectralResult {
+                            rms_rel_error: vec![0.0; self.n],
+                            rms_m_s2: m.rms_m_s2,
+                            seat: m.seat,
+                            stht: m.stht,
+                            integration: Integration::ChainPolynomial,
+                            evaluations: 0,
+                            intervals: 0,
+                            converged: true,
+                        });
+                    }
+                    Err(FreqError::IllConditioned { .. } | FreqError::Overflow { .. }) => {}
+                    Err(e) => return Err(e),
+                }
+            }
+        }
         let result = match options.band {
-            Band::Full if road.white_velocity_level().is_some() && weighting.is_none() => {
+            Band::Full if white && weighting.is_none() => {
                 let names: Vec<&str> = self.dof_names.iter().map(String::as_str).collect();
                 let ms = exact::mean_square_white_velocity(&self.modal, road, Band::Full, &names)?;
                 self.finish(&ms, vec![0.0; self.n], Integration::ClosedForm, 0, 0, true)
-            }
-            Band::Full if road.white_velocity_level().is_some() && self.chain_closed.is_some() => {
-                // Weighted, white road velocity, a chain: the exact polynomial closed form.
-                let ev = ChainEvaluator::new(
-                    self.chain_closed.as_ref().expect("checked"),
-                    options.weighting,
-                )?;
-                match ev.evaluate(ev.nominal(), road) {
-                    Ok(m) => {
-                        let ms: Vec<f64> = m.rms_m_s2.iter().map(|r| r * r).collect();
-                        self.finish(&ms, vec![0.0; self.n], Integration::ClosedForm, 0, 0, true)
-                    }
-                    // A mode far less damped than the weighting's poles: the Hurwitz solve would
-                    // lose digits, the quadrature resolves the resonance.
-                    Err(FreqError::IllConditioned { .. } | FreqError::Overflow { .. }) => {
-                        self.full_band_quadrature(road, options, weighting.as_ref())?
-                    }
-                    Err(e) => return Err(e),
-                }
             }
             Band::Full => self.full_band_quadrature(road, options, weighting.as_ref())?,
             Band::Hz { f1_hz, f2_hz } => {
