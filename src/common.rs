@@ -213,18 +213,6 @@ pub fn say(line: &str) {
     let _ = err.flush();
 }
 
-/// Parses a positive finite number given to `flag`.
-pub fn positive(flag: &str, value: f64, unit: &str) -> CliResult<f64> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(CliError::input(format!(
-            "{flag} {}: must be a finite number > 0 {unit}",
-            show(value)
-        )))
-    }
-}
-
 /// Parses a comma-separated list of finite numbers given to `flag`.
 pub fn number_list(flag: &str, text: &str) -> CliResult<Vec<f64>> {
     text.split(',')
@@ -253,12 +241,6 @@ pub fn ensure_finite(what: &str, values: impl IntoIterator<Item = f64>) -> CliRe
             "{what}: the computation produced a non-finite value; nothing was written"
         )))
     }
-}
-
-/// A JSON number, or null for a missing optional metric.
-pub fn json_opt(v: Option<f64>) -> serde_json::Value {
-    v.map(serde_json::Value::from)
-        .unwrap_or(serde_json::Value::Null)
 }
 
 /// `println!` that returns a [`CliError`] (exit 1, or a quiet stop on a closed pipe) instead of
@@ -294,34 +276,6 @@ pub const MAX_FREQUENCY_HZ: f64 = 1e6;
 
 /// Lowest frequency of a log grid, Hz: `fmax/fmin` stays finite.
 pub const MIN_LOG_FREQUENCY_HZ: f64 = 1e-6;
-
-/// Lowest and highest sampling rate, Hz.
-pub const FS_RANGE_HZ: (f64, f64) = (1.0, 1e6);
-
-/// Checks a finite number in `[lo, hi]` given to `flag`.
-pub fn in_range(flag: &str, value: f64, lo: f64, hi: f64, unit: &str) -> CliResult<f64> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(value)
-    } else {
-        Err(CliError::input(format!(
-            "{flag} {}: must be a finite number from {lo} to {hi} {unit}",
-            show(value)
-        )))
-    }
-}
-
-/// Checks `--fs`: finite, in [`FS_RANGE_HZ`].
-pub fn sampling_rate(value: f64) -> CliResult<f64> {
-    if !(value.is_finite() && value > 0.0) {
-        return Err(CliError::input(format!(
-            "--fs {}: must be a finite number > 0 Hz (from {} to {} Hz)",
-            show(value),
-            FS_RANGE_HZ.0,
-            FS_RANGE_HZ.1
-        )));
-    }
-    in_range("--fs", value, FS_RANGE_HZ.0, FS_RANGE_HZ.1, "Hz")
-}
 
 /// Refuses a model whose response to a stationary road is unbounded (a pole on or right of the
 /// imaginary axis: an undamped mode), before a spectral computation would produce infinities.

@@ -7,7 +7,6 @@ pub mod gradient;
 pub mod modes;
 pub mod paper;
 pub mod simulate;
-pub mod simulate_request;
 pub mod spectral;
 pub mod study;
 pub mod weighting;

@@ -22,11 +22,11 @@ use ride_study::Distribution;
 use serde_json::json;
 
 use crate::cmd::simulate::SimulateArgs;
-use crate::cmd::simulate_request::SimulateRequest;
 use crate::cmd::spectral::SpectralArgs;
 use crate::common::{CliError, CliResult, ForceArg, ModelArgs};
 use crate::plot::{Axis, BarChart, Plot, Series};
 use ride_analysis::spectral::{SpectralConfig, SpectralRequest};
+use ride_analysis::SimulateRequest;
 
 #[derive(Args, Debug)]
 pub struct PaperArgs {
@@ -118,7 +118,7 @@ impl Excitation {
 
     fn eval(&self, model: &Model) -> Result<BTreeMap<String, f64>, String> {
         let v = match &self.analysis {
-            Analysis::Time(r) => r.metrics(model)?,
+            Analysis::Time(r) => r.metrics(model).map_err(|e| e.to_string())?,
             Analysis::Spectral(r) => r.metrics(model).map_err(|e| e.to_string())?,
         };
         Ok(self.names(model).into_iter().zip(v).collect())
@@ -284,9 +284,9 @@ pub fn run(args: &PaperArgs) -> CliResult {
         &args.road_band,
     ]);
     let mk_time = |argv: Vec<String>| -> CliResult<Analysis> {
-        Ok(Analysis::Time(Box::new(SimulateRequest::new(&sim_args(
-            &argv,
-        )?)?)))
+        Ok(Analysis::Time(Box::new(SimulateRequest::try_from(
+            &sim_args(&argv)?,
+        )?)))
     };
     let excitations = vec![
         Excitation {
@@ -518,7 +518,9 @@ pub fn run(args: &PaperArgs) -> CliResult {
     );
     for key in ["bump", "pothole"] {
         if let Analysis::Time(r) = &excitations[lookup(key)].analysis {
-            let (road_m, acc) = r.series(&model).map_err(CliError::failure)?;
+            let (road_m, acc) = r
+                .series(&model)
+                .map_err(|e| CliError::failure(e.to_string()))?;
             let t: Vec<f64> = (0..road_m.len()).map(|k| k as f64 / r.fs_hz()).collect();
             let series = vec![
                 Series::line("head h", &t, &acc[h]),
@@ -775,9 +777,11 @@ pub fn run(args: &PaperArgs) -> CliResult {
                 "--duration",
                 &dur,
             ]);
-            let req = SimulateRequest::new(&sim_args(&argv)?)?;
+            let req = SimulateRequest::try_from(&sim_args(&argv)?)?;
             let names = req.metric_names(&model);
-            let v = req.metrics(&model).map_err(CliError::failure)?;
+            let v = req
+                .metrics(&model)
+                .map_err(|e| CliError::failure(e.to_string()))?;
             let get = |n: &str| v[names.iter().position(|x| x == n).expect("metric")];
             ramp_rows.push((kind, rp, get("max_h"), get("seat"), get("stht")));
         }
@@ -865,9 +869,11 @@ pub fn run(args: &PaperArgs) -> CliResult {
         "--settle",
         "20",
     ]);
-    let xc = SimulateRequest::new(&sim_args(&xc_argv)?)?;
+    let xc = SimulateRequest::try_from(&sim_args(&xc_argv)?)?;
     say("time-domain cross-check of the class E road");
-    let (xc_sum, _) = xc.summaries(&model).map_err(CliError::failure)?;
+    let (xc_sum, _) = xc
+        .summaries(&model)
+        .map_err(|e| CliError::failure(e.to_string()))?;
     // The cross-check's band is ISO 2631-1's 0.5-80 Hz, whatever --road-band says.
     let spectral_rms = plan_e
         .evaluate(&road_e, &SpectralOptions::default())
@@ -890,7 +896,9 @@ pub fn run(args: &PaperArgs) -> CliResult {
         .to_svg(),
     );
     // Welch vs analytic PSD of the head.
-    let (_, xacc) = xc.series(&model).map_err(CliError::failure)?;
+    let (_, xacc) = xc
+        .series(&model)
+        .map_err(|e| CliError::failure(e.to_string()))?;
     let skip = (20.0 * xc.fs_hz()) as usize;
     let welch = ride_time::welch(&xacc[h][skip.min(xacc[h].len())..], xc.fs_hz(), 2048)
         .map_err(|e| CliError::failure(e.to_string()))?;
@@ -1100,8 +1108,10 @@ pub fn run(args: &PaperArgs) -> CliResult {
     ] {
         let mut a = argv.clone();
         a.extend(strings(&["--weighting", "wk", "--oversample", "4"]));
-        let req = SimulateRequest::new(&sim_args(&a)?)?;
-        let (_, w) = req.summaries(&model).map_err(CliError::failure)?;
+        let req = SimulateRequest::try_from(&sim_args(&a)?)?;
+        let (_, w) = req
+            .summaries(&model)
+            .map_err(|e| CliError::failure(e.to_string()))?;
         let w = w.ok_or_else(|| CliError::failure("weighted summary missing"))?;
         iso_rows.push((
             key.to_string(),

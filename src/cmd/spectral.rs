@@ -64,11 +64,6 @@ pub fn road_json(road: &TemporalRoadPsd) -> Value {
     serde_json::to_value(RoadReport::new(road)).expect("plain JSON")
 }
 
-/// `--speed-kmh` to m/s.
-pub fn speed_m_s(speed_kmh: f64) -> CliResult<f64> {
-    Ok(road::speed_m_s(speed_kmh)?)
-}
-
 /// Parses `--band F1,F2` or `--band full`.
 pub fn parse_band(text: &str) -> CliResult<Band> {
     Ok(road::parse_band(text)?)

@@ -19,11 +19,11 @@ use serde::{Deserialize, Serialize};
 use serde_json::{json, Map, Value};
 
 use crate::cmd::simulate::SimulateArgs;
-use crate::cmd::simulate_request::SimulateRequest;
 use crate::cmd::spectral::SpectralArgs;
 use crate::common::{print_text, require_damped, CliError, CliResult, ForceArg, Num};
 use crate::output::OutputPath;
 use ride_analysis::spectral::{SpectralConfig, SpectralRequest};
+use ride_analysis::SimulateRequest;
 
 /// The analysis a study runs.
 #[derive(Subcommand, Debug)]
@@ -72,7 +72,7 @@ impl Analysis {
                         "--force: a study's analysis writes no file; give --force to the study, before the analysis (ride sweep --force --out FILE ... simulate ...)",
                     ));
                 }
-                Prepared::Simulate(Box::new(SimulateRequest::new(a)?))
+                Prepared::Simulate(Box::new(SimulateRequest::try_from(a)?))
             }
         })
     }
@@ -94,7 +94,7 @@ impl Prepared {
     fn metrics(&self, model: &Model) -> Result<Vec<f64>, String> {
         match self {
             Prepared::Spectral(r) => r.metrics(model).map_err(|e| e.to_string()),
-            Prepared::Simulate(r) => r.metrics(model),
+            Prepared::Simulate(r) => r.metrics(model).map_err(|e| e.to_string()),
         }
     }
 }

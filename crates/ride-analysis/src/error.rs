@@ -11,6 +11,8 @@ use ride_model::ModelError;
 use ride_study::sobol::StudyError;
 use ride_time::{ExcitationError, ProfileError, RoadError, TimeError};
 
+use crate::message::Phrase;
+
 /// A config key (`"speed_kmh"`, `"band"`, …) as a front end names it.
 pub type Namer<'a> = &'a dyn Fn(&'static str) -> String;
 
@@ -46,6 +48,14 @@ pub enum AnalysisError {
         field: &'static str,
         /// What to give.
         rule: String,
+    },
+    /// A field's value breaks a rule whose message names other fields within its text (each
+    /// shown by the front end, see [`Phrase`]).
+    Rule {
+        /// The config key the rule is about.
+        field: &'static str,
+        /// The whole message, starting with the field.
+        message: Phrase,
     },
     /// A trapezoid ramp longer than half its base.
     RampTooLong {
@@ -163,6 +173,14 @@ impl AnalysisError {
         }
     }
 
+    /// `Rule { field, message }` with the message `<field> <value>: <rule>`, where `rule` may
+    /// name other fields.
+    pub fn rule(field: &'static str, value: impl Into<String>, rule: Phrase) -> Self {
+        let mut message = Phrase::field(field).then(format!(" {}: ", value.into()));
+        message.extend(rule);
+        AnalysisError::Rule { field, message }
+    }
+
     /// `Failed { what }`.
     pub fn failed(what: impl Into<String>) -> Self {
         AnalysisError::Failed { what: what.into() }
@@ -185,6 +203,7 @@ impl AnalysisError {
             AnalysisError::Invalid { field, .. }
             | AnalysisError::Conflict { field, .. }
             | AnalysisError::Missing { field, .. }
+            | AnalysisError::Rule { field, .. }
             | AnalysisError::Model { field, .. }
             | AnalysisError::ModelFile { field, .. }
             | AnalysisError::FreqInput { field, .. }
@@ -209,6 +228,7 @@ impl AnalysisError {
                 other_value,
             } => format!("{} {value}: {rule} ({} {other_value})", name(field), name(other)),
             AnalysisError::Missing { field, rule } => format!("{}: {rule}", name(field)),
+            AnalysisError::Rule { message, .. } => message.render(name),
             AnalysisError::RampTooLong { ramp_m, length_m } => format!(
                 "{} {ramp_m}: must be at most half of {} {length_m} m ({} m), since the flat top is length - 2 ramp",
                 name("ramp_m"),

@@ -11,6 +11,10 @@
 //! - [`metrics`]: the shared vocabulary: [`Metrics`] (RMS per DOF, SEAT, STHT), [`PerDof`],
 //!   [`Comfort`], SEAT%.
 //! - [`spectral`]: `ride spectral`.
+//! - [`simulate`]: `ride simulate` (and the studies' simulate analysis, [`SimulateRequest`]).
+//! - [`crosscheck`]: `ride crosscheck`, the time domain against the frequency domain.
+//! - [`sampling`]: what the time-domain analyses share (rate, hold, weighting method, limits).
+//! - [`message`]: text that names config fields ([`Phrase`]) and [`Warning`]s.
 //! - [`error`]: [`AnalysisError`], which names the config field and the value.
 //!
 //! ## Conventions
@@ -23,17 +27,23 @@
 //! `ride-time`; it compares the two domains (the cross-check) but neither depends on the other.
 #![deny(missing_docs)]
 
+pub mod crosscheck;
 pub mod error;
 pub mod input;
+pub mod message;
 pub mod metrics;
 pub mod number;
 pub mod road;
+pub mod sampling;
+pub mod simulate;
 pub mod spectral;
 
 pub use error::{AnalysisError, Result};
 pub use input::{model_digest, read_text, require_stable, ModelSource, ModelSpec};
+pub use message::{Phrase, Warning};
 pub use metrics::{Comfort, Metrics, PerDof};
 pub use number::{show, Num};
+pub use simulate::SimulateRequest;
 
 /// Text from a user or a file made safe for a terminal: control characters (other than newline
 /// and tab) are shown as `\u{..}` escapes instead of reaching the terminal.

@@ -1,0 +1,410 @@
+//! `crosscheck`: the time domain (ride-time) against the frequency domain (ride-freq) on the same
+//! ISO 8608 road, DOF by DOF.
+//!
+//! Band matching: the road is synthesised over the spatial band `[f1/v, f2/v]`, which at speed `v`
+//! is exactly the temporal band `[f1, f2]` over which ride-freq integrates the PSD. The record is
+//! periodic with its length `T = N/fs` (harmonics at `k/T`), so the simulation first runs a warm-up
+//! on the same periodic road (the start-up transient from rest decays below 1e-9 of its initial
+//! size, [`warmup_samples`]) and then measures exactly one period: the time RMS is that of the
+//! periodic steady state. What remains between the two sides is (1) the hold: FOH joins the
+//! samples by straight lines, which attenuates a harmonic at `f` by `sinc²(f/fs)` (ZOH:
+//! `sinc(f/fs)`) and adds images near `m·fs ± f`; (2) the discrete harmonics `k/T` against the
+//! continuous integral. The report also gives the prediction of the time RMS from the analytic
+//! `H` at the record's own harmonics with the hold's attenuation, which accounts for both.
+//!
+//! [`Crosscheck::new`] validates a [`CrosscheckConfig`] for a model, synthesises the road and
+//! discretises the model (its [`Crosscheck::warnings`] are known then); [`Crosscheck::run`]
+//! simulates and integrates into a [`CrosscheckReport`] and, when a Welch segment was asked for,
+//! the Welch estimates beside the analytic PSDs ([`PsdComparison`]).
+mod predict;
+mod report;
+
+use ride_freq::{Band, SpectralOptions, SpectralPlan};
+use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
+use ride_model::Model;
+use ride_time::{
+    weight_fft, Amplitudes, Extension, Hold, Metrics, Psd, RandomRoad, RoadSpec, Sample,
+    SimulationOptions, WeightedMetrics, WeightedSimulation, Welch,
+};
+use serde::{Deserialize, Serialize};
+
+pub use predict::warmup_samples;
+pub use report::{CrosscheckReport, DofComparison, PsdComparison, SpectralTime};
+
+use crate::error::{AnalysisError, Result};
+use crate::input::require_stable;
+use crate::message::{Phrase, Warning};
+use crate::road::{band_serde, positive, speed_m_s, weighting_serde, RoadConfig};
+use crate::sampling::{
+    amplitudes_serde, check_stored, hold_serde, nyquist_remedy, samples, sampling_rate, Oversample,
+    WeightingChoice, WeightingMethod, MAX_STEPS,
+};
+use crate::simulate::synthesis_band;
+
+/// Longest Welch segment: every DOF keeps a few segments in memory, and the PSD table has one row
+/// per bin (half a segment).
+pub const MAX_WELCH_SEGMENT: usize = 1 << 20;
+
+/// What `ride crosscheck` compares.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CrosscheckConfig {
+    /// The road; a level is required.
+    #[serde(default)]
+    pub road: RoadConfig,
+    /// Vehicle speed, km/h.
+    pub speed_kmh: f64,
+    /// Record length (one period of the synthesised road), s.
+    #[serde(default = "default_duration")]
+    pub duration_s: f64,
+    /// Seed of the road's random phases.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// The band `[f1, f2]`, Hz: spectral RMS over it, road generated over `[f1/v, f2/v]`.
+    #[serde(with = "band_serde", default = "default_band")]
+    pub band: Band,
+    /// Sampling rate, Hz.
+    #[serde(default = "default_fs")]
+    pub fs_hz: f64,
+    /// The road between samples.
+    #[serde(with = "hold_serde", default = "hold_serde::default")]
+    pub hold: Hold,
+    /// Harmonic amplitudes of the road.
+    #[serde(with = "amplitudes_serde", default = "amplitudes_serde::default")]
+    pub amplitudes: Amplitudes,
+    /// ISO 2631-1 weighting of both sides.
+    #[serde(with = "weighting_serde", default)]
+    pub weighting: Option<WeightingCurve>,
+    /// How the time side is weighted (default: filter; fft weights the measured period).
+    #[serde(default)]
+    pub weighting_method: Option<WeightingMethod>,
+    /// Simulate at `K·fs` and measure every `K`-th sample.
+    #[serde(default)]
+    pub oversample: Oversample,
+    /// Warm-up before the measured period, s (`None`: until the transient from rest is < 1e-9).
+    #[serde(default)]
+    pub settle_s: Option<f64>,
+    /// Welch segment length in samples (even) of the PSD estimates; `None`: no estimate.
+    #[serde(default)]
+    pub welch_segment: Option<usize>,
+}
+
+fn default_duration() -> f64 {
+    600.0
+}
+fn default_seed() -> u64 {
+    1
+}
+fn default_band() -> Band {
+    Band::DEFAULT
+}
+fn default_fs() -> f64 {
+    200.0
+}
+
+impl CrosscheckConfig {
+    /// The cross-check of `road` at `speed_kmh` with every other field at its default.
+    pub fn new(road: RoadConfig, speed_kmh: f64) -> Self {
+        CrosscheckConfig {
+            road,
+            speed_kmh,
+            duration_s: default_duration(),
+            seed: default_seed(),
+            band: default_band(),
+            fs_hz: default_fs(),
+            hold: Hold::Foh,
+            amplitudes: Amplitudes::Deterministic,
+            weighting: None,
+            weighting_method: None,
+            oversample: Oversample::Auto,
+            settle_s: None,
+            welch_segment: None,
+        }
+    }
+}
+
+/// A cross-check planned for one model: the road synthesised, the model discretised.
+#[derive(Debug)]
+pub struct Crosscheck<'m> {
+    model: &'m Model,
+    config: CrosscheckConfig,
+    temporal: TemporalRoadPsd,
+    band: (f64, f64),
+    choice: WeightingChoice,
+    samples: usize,
+    road: RandomRoad,
+    sim: WeightedSimulation,
+    warmup: usize,
+    warnings: Vec<Warning>,
+}
+
+/// The outcome of [`Crosscheck::run`].
+#[derive(Debug)]
+pub struct CrosscheckResult {
+    /// The comparison.
+    pub report: CrosscheckReport,
+    /// With a Welch segment: the Welch PSD of the road and of every DOF (weighted as the time
+    /// side is) over the measured period, beside the analytic PSDs.
+    pub psd: Option<PsdComparison>,
+}
+
+impl<'m> Crosscheck<'m> {
+    /// Validates `config` for `model`, synthesises the road and discretises the model.
+    pub fn new(model: &'m Model, config: &CrosscheckConfig) -> Result<Self> {
+        let psd = config.road.require()?;
+        let v = speed_m_s(config.speed_kmh)?;
+        let temporal = psd.at_speed(v).map_err(|e| {
+            AnalysisError::invalid("speed_kmh", config.speed_kmh.to_string(), e.to_string())
+        })?;
+        let fs = sampling_rate(config.fs_hz)?;
+        let duration = positive("duration_s", config.duration_s, "s")?;
+        let choice = WeightingChoice::new(
+            config.weighting,
+            config.weighting_method,
+            config.oversample,
+            fs,
+        )?;
+        let k = choice.oversample;
+        let (f1, f2) = synthesis_band(config.band, fs, "the cross-check")?;
+        let n = samples(duration, fs)?;
+        if let Some(segment) = config.welch_segment {
+            if !(segment >= 4 && segment % 2 == 0 && segment <= n.min(MAX_WELCH_SEGMENT)) {
+                return Err(AnalysisError::invalid(
+                    "welch_segment",
+                    segment.to_string(),
+                    format!("must be even, >= 4 and at most the record's {n} samples and {MAX_WELCH_SEGMENT}"),
+                ));
+            }
+        }
+        check_stored(duration, fs, n * k, 1, "the synthesised road (one period)")?;
+        if choice.fft_curve().is_some() {
+            check_stored(duration, fs, n, model.len(), "the FFT weighting's record")?;
+        }
+        require_stable(model)?;
+        let spec = RoadSpec {
+            psd,
+            speed_m_s: v,
+            band_hz: (f1, f2),
+            seed: config.seed,
+            amplitudes: config.amplitudes,
+        };
+        let road = RandomRoad::synthesise(&spec, fs * k as f64, n * k).map_err(|e| {
+            AnalysisError::Rule {
+                field: "band",
+                message: Phrase::field("band")
+                    .then(format!(" {f1},{f2} / "))
+                    .and("duration_s")
+                    .then(format!(" {duration} / "))
+                    .and("fs_hz")
+                    .then(format!(" {fs}: {e}")),
+            }
+        })?;
+        let sim = WeightedSimulation::new(
+            model,
+            &SimulationOptions {
+                fs_hz: fs,
+                hold: config.hold,
+                oversample: k,
+                weighting: choice.filter_curve(),
+            },
+        )
+        .map_err(|e| {
+            AnalysisError::failed(format!(
+                "discretisation of model {}: {e}",
+                crate::sanitize(model.name())
+            ))
+        })?;
+        let warnings = sim
+            .warnings()
+            .iter()
+            .map(|w| Warning(nyquist_remedy(w)))
+            .collect();
+        let warmup = warmup(config.settle_s, &sim, duration, n, k)?;
+        Ok(Crosscheck {
+            model,
+            config: config.clone(),
+            temporal,
+            band: (f1, f2),
+            choice,
+            samples: n,
+            road,
+            sim,
+            warmup,
+            warnings,
+        })
+    }
+
+    /// What the user should know about the comparison before it is made.
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+
+    /// Simulates the warm-up and one period, integrates the spectral side over the band, and
+    /// compares them.
+    pub fn run(self) -> Result<CrosscheckResult> {
+        let time = self.simulate()?;
+        let model = self.model;
+        let mut plan = SpectralPlan::new(model).map_err(|e| AnalysisError::FreqInput {
+            field: "model",
+            value: model.name().to_string(),
+            source: e,
+        })?;
+        let (f1, f2) = self.band;
+        let options = SpectralOptions {
+            band: Band::Hz {
+                f1_hz: f1,
+                f2_hz: f2,
+            },
+            rel_tol: 1e-10,
+            weighting: self.choice.curve,
+            ..SpectralOptions::default()
+        };
+        let spectral = plan
+            .evaluate(&self.temporal, &options)
+            .map_err(AnalysisError::Freq)?;
+        let continuous = self.choice.curve.map(Weighting::new);
+        let predicted = predict::predicted_rms(&mut plan, &self, continuous.clone());
+        let report = CrosscheckReport::new(&self, &time, &spectral.into(), &predicted)?;
+        let psd = match time.welch {
+            Some(welch) => Some(PsdComparison::new(
+                model,
+                self.temporal,
+                self.band,
+                continuous,
+                welch,
+            )?),
+            None => None,
+        };
+        Ok(CrosscheckResult { report, psd })
+    }
+
+    /// The time side: the warm-up, then one period, weighted as asked.
+    fn simulate(&self) -> Result<TimeSide> {
+        let model = self.model;
+        let (dofs, warmup, fs) = (model.len(), self.warmup, self.config.fs_hz);
+        let n = self.samples;
+        let mut metrics = Metrics::new(dofs, warmup);
+        let mut weighted = self
+            .choice
+            .curve
+            .map(|_| WeightedMetrics::new(dofs, warmup, fs).expect("fs checked > 0"));
+        let mut welch: Option<Vec<Welch>> = self.config.welch_segment.map(|segment| {
+            (0..=dofs)
+                .map(|_| Welch::new(fs, segment).expect("segment length checked"))
+                .collect()
+        });
+        let mut measure = |index: usize, road_m: f64, values: &[f64]| {
+            if let Some(m) = weighted.as_mut() {
+                m.observe(index, values);
+            }
+            if index >= warmup {
+                if let Some(w) = welch.as_mut() {
+                    w[0].push(road_m);
+                    for (d, &a) in values.iter().enumerate() {
+                        w[d + 1].push(a);
+                    }
+                }
+            }
+        };
+        let road = &self.road;
+        let fine_road = (0..self.sim.simulation_samples(warmup + n)).map(|j| road.sample(j));
+        match self.choice.fft_curve() {
+            Some(curve) => {
+                // Weight exactly one period of the steady state, circularly.
+                let mut road_m = Vec::with_capacity(n);
+                let mut acc: Vec<Vec<f64>> = vec![Vec::with_capacity(n); dofs];
+                self.sim.simulate(fine_road, |s, _| {
+                    metrics.observe(&s);
+                    if s.index >= warmup {
+                        road_m.push(s.road_m);
+                        for (d, &a) in s.acceleration_m_s2.iter().enumerate() {
+                            acc[d].push(a);
+                        }
+                    }
+                });
+                let w = Weighting::new(curve);
+                let series: Vec<Vec<f64>> = acc
+                    .iter()
+                    .map(|series| weight_fft(series, fs, &w, Extension::Periodic))
+                    .collect::<std::result::Result<_, _>>()
+                    .map_err(AnalysisError::Time)?;
+                let mut aw = vec![0.0; dofs];
+                for (i, &y) in road_m.iter().enumerate() {
+                    for d in 0..dofs {
+                        aw[d] = series[d][i];
+                    }
+                    measure(warmup + i, y, &aw);
+                }
+            }
+            None => {
+                self.sim.simulate(fine_road, |s: Sample<'_>, w| {
+                    metrics.observe(&s);
+                    measure(s.index, s.road_m, w.unwrap_or(s.acceleration_m_s2));
+                });
+            }
+        }
+        let roles = model.roles();
+        let summary = metrics
+            .summary(fs, roles)
+            .ok_or_else(|| AnalysisError::failed("ride crosscheck: empty measurement window"))?;
+        let weighted = weighted.as_ref().and_then(|m| m.summary(roles));
+        Ok(TimeSide {
+            rms_m_s2: weighted.map_or(summary.rms_m_s2, |w| w.rms_m_s2),
+            road_rms_m: summary.road_rms_m,
+            welch: welch.map(|w| w.iter().map(Welch::finish).collect()),
+        })
+    }
+}
+
+/// What the time side measured over the period.
+#[derive(Debug, Clone)]
+struct TimeSide {
+    /// RMS per DOF (weighted with a weighting), m/s².
+    rms_m_s2: Vec<f64>,
+    /// RMS of the road over the period, m.
+    road_rms_m: f64,
+    /// Welch PSDs, road first.
+    welch: Option<Vec<Psd>>,
+}
+
+/// The warm-up in output samples: `settle_s` as given, or the model's transient from rest, then
+/// the filter's own ([`warmup_samples`]).
+fn warmup(
+    settle_s: Option<f64>,
+    sim: &WeightedSimulation,
+    duration: f64,
+    n: usize,
+    k: usize,
+) -> Result<usize> {
+    let fs = sim.output_fs_hz();
+    match settle_s {
+        Some(s) => {
+            if !(s.is_finite() && s >= 0.0) {
+                return Err(AnalysisError::invalid(
+                    "settle_s",
+                    s.to_string(),
+                    "must be a finite number >= 0 s",
+                ));
+            }
+            let w = (s * fs).round();
+            if (w + n as f64) * k as f64 > MAX_STEPS as f64 {
+                return Err(AnalysisError::rule(
+                    "settle_s",
+                    crate::show(s),
+                    Phrase::text("with ").and("duration_s").then(format!(
+                        " {duration} s at {} Hz the run needs {:.3e} steps; at most {MAX_STEPS:.1e}",
+                        fs * k as f64,
+                        (w + n as f64) * k as f64
+                    )),
+                ));
+            }
+            Ok(w as usize)
+        }
+        None => {
+            let cap = 16 * n * k;
+            let fine = warmup_samples(sim.plan().phi(), cap)
+                + sim.filter().map_or(0, |f| warmup_samples(f.phi(), cap));
+            Ok(fine.div_ceil(k))
+        }
+    }
+}

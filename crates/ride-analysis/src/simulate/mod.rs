@@ -1,0 +1,310 @@
+//! `simulate`: the time response of a model to a bump, pothole, half-sine, sine, ISO 8608 road or
+//! measured profile, by exact ZOH/FOH discretisation (ride-time), with the seed paper's metrics
+//! and, with a weighting, the ISO 2631-1 evaluation.
+//!
+//! [`SimulateConfig`] is what a user asks; [`Simulation::new`] validates it against a model,
+//! discretises the model once and collects the [`Warning`]s (a profile record that dilutes its
+//! metrics, a weighting above Nyquist); [`Simulation::run`] streams the record through a [`SeriesSink`] into a
+//! [`SimulateReport`], whose JSON is what `ride simulate --format json` prints.
+//! [`SimulateRequest`] is the same analysis as the studies evaluate it, once per parameter set.
+mod describe;
+mod excitation;
+mod record;
+mod report;
+mod request;
+
+use ride_iso::WeightingCurve;
+use ride_model::Model;
+use ride_time::{Excitation, Hold, SimulationOptions, WeightedSimulation};
+use serde::{Deserialize, Serialize};
+
+pub use describe::{
+    ExcitationReport, HalfSineReport, ProfileReport, RoadExcitationReport, SineReport,
+    TrapezoidReport,
+};
+pub(crate) use excitation::synthesis_band;
+pub use excitation::{
+    build as build_excitation, check_passage, BuiltExcitation, ExcitationConfig, Passing,
+    ProfileSource, SineFrequency, BUMP_HEIGHT_M, BUMP_LENGTH_M, MAX_HEIGHT_M, MAX_LENGTH_M,
+    OBSTACLE_DURATION_S, POTHOLE_DEPTH_M, PROFILE_TAIL_S, RAMP_M, ROAD_DURATION_S,
+    SINE_AMPLITUDE_M, SINE_DURATION_S, SINE_FREQUENCY_HZ,
+};
+pub use record::{series_columns, SeriesSample, SeriesSink};
+pub use report::{MtvvIntegration, SimulateReport, WeightedReport};
+pub use request::SimulateRequest;
+
+use crate::error::{AnalysisError, Result};
+use crate::message::{Phrase, Warning};
+use crate::road::{non_negative, positive, weighting_serde};
+use crate::sampling::{
+    check_steps, check_stored, hold_serde, nyquist_remedy, samples, sampling_rate, Oversample,
+    WeightingChoice, WeightingMethod,
+};
+use record::{replay_fft, Recorder};
+
+/// What `ride simulate` computes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulateConfig {
+    /// The road input.
+    pub excitation: ExcitationConfig,
+    /// Vehicle speed, km/h (`None`: 30 for obstacles and profiles, 80 for the sine and the road).
+    #[serde(default)]
+    pub speed_kmh: Option<f64>,
+    /// When the tire meets an obstacle's (or profile's) start, s.
+    #[serde(default = "default_delay")]
+    pub delay_s: f64,
+    /// Record length, s (`None`: 5 for obstacles, 30 for the sine, 600 for the road, the profile's
+    /// passage + 3 s).
+    #[serde(default)]
+    pub duration_s: Option<f64>,
+    /// Output sampling rate, Hz.
+    #[serde(default = "default_fs")]
+    pub fs_hz: f64,
+    /// The road between samples.
+    #[serde(with = "hold_serde", default = "hold_serde::default")]
+    pub hold: Hold,
+    /// The metrics exclude `t < settle_s`, s.
+    #[serde(default)]
+    pub settle_s: f64,
+    /// ISO 2631-1 weighting of every DOF's acceleration.
+    #[serde(with = "weighting_serde", default)]
+    pub weighting: Option<WeightingCurve>,
+    /// How the weighting is applied (default: filter).
+    #[serde(default)]
+    pub weighting_method: Option<WeightingMethod>,
+    /// Simulate at `K·fs` and hand out every `K`-th sample.
+    #[serde(default)]
+    pub oversample: Oversample,
+}
+
+fn default_delay() -> f64 {
+    0.5
+}
+
+fn default_fs() -> f64 {
+    200.0
+}
+
+impl SimulateConfig {
+    /// The seed paper's simulation of `excitation` (200 Hz, FOH, every other field at its
+    /// default).
+    pub fn new(excitation: ExcitationConfig) -> Self {
+        SimulateConfig {
+            excitation,
+            speed_kmh: None,
+            delay_s: default_delay(),
+            duration_s: None,
+            fs_hz: default_fs(),
+            hold: Hold::Foh,
+            settle_s: 0.0,
+            weighting: None,
+            weighting_method: None,
+            oversample: Oversample::Auto,
+        }
+    }
+}
+
+/// A validated simulate config: the excitation built, the record and the metrics window.
+#[derive(Debug, Clone)]
+pub(crate) struct Setup {
+    pub options: SimulationOptions,
+    pub choice: WeightingChoice,
+    pub excitation: Excitation,
+    pub report: ExcitationReport,
+    pub duration_s: f64,
+    pub samples: usize,
+    pub settle_s: f64,
+    pub start: usize,
+    pub warnings: Vec<Warning>,
+}
+
+/// Who validates: `simulate` (which may store the record of an FFT weighting of `dofs` DOFs) or a
+/// study (which refuses the FFT weighting).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Purpose {
+    Run { dofs: usize },
+    Study,
+}
+
+impl Setup {
+    pub fn new(config: &SimulateConfig, purpose: Purpose) -> Result<Self> {
+        let fs = sampling_rate(config.fs_hz)?;
+        let choice = WeightingChoice::new(
+            config.weighting,
+            config.weighting_method,
+            config.oversample,
+            fs,
+        )?;
+        if purpose == Purpose::Study && choice.fft_curve().is_some() {
+            return Err(AnalysisError::rule(
+                "weighting_method",
+                "fft",
+                Phrase::text("studies weight with the discretised filters; use ")
+                    .and("weighting_method")
+                    .then(" filter"),
+            ));
+        }
+        let k = choice.oversample;
+        let built = build_excitation(
+            &config.excitation,
+            &Passing {
+                speed_kmh: config.speed_kmh,
+                delay_s: config.delay_s,
+                duration_s: config.duration_s,
+                fs_hz: fs,
+                oversample: k,
+            },
+        )?;
+        let duration = positive(
+            "duration_s",
+            config.duration_s.unwrap_or(built.default_duration_s),
+            "s",
+        )?;
+        let n = samples(duration, fs)?;
+        check_steps(k, duration, fs, n)?;
+        if let (Purpose::Run { dofs }, Some(_)) = (purpose, choice.fft_curve()) {
+            check_stored(
+                duration,
+                fs,
+                n,
+                2 * dofs,
+                "the record of --weighting-method fft (every DOF, unweighted and weighted)",
+            )?;
+        }
+        let warnings = check_passage(&built.report, duration)?;
+        let settle = non_negative("settle_s", config.settle_s, "s")?;
+        let start = (settle * fs).ceil() as usize;
+        if start >= n {
+            return Err(AnalysisError::rule(
+                "settle_s",
+                settle.to_string(),
+                Phrase::text("must be less than ")
+                    .and("duration_s")
+                    .then(format!(
+                        " {duration} s, or no sample is left for the metrics"
+                    )),
+            ));
+        }
+        Ok(Setup {
+            options: SimulationOptions {
+                fs_hz: fs,
+                hold: config.hold,
+                oversample: k,
+                weighting: choice.curve,
+            },
+            choice,
+            excitation: built.excitation,
+            report: built.report,
+            duration_s: duration,
+            samples: n,
+            settle_s: settle,
+            start,
+            warnings,
+        })
+    }
+
+    /// The simulation options with the filters the method runs (none for FFT weighting).
+    pub fn filter_options(&self) -> SimulationOptions {
+        SimulationOptions {
+            weighting: self.choice.filter_curve(),
+            ..self.options
+        }
+    }
+}
+
+/// A simulation planned for one model: validated, discretised once, with its warnings.
+#[derive(Debug)]
+pub struct Simulation<'m> {
+    model: &'m Model,
+    setup: Setup,
+    sim: WeightedSimulation,
+    warnings: Vec<Warning>,
+}
+
+impl<'m> Simulation<'m> {
+    /// Validates `config` for `model` and discretises the model (and the weighting filters).
+    pub fn new(model: &'m Model, config: &SimulateConfig) -> Result<Self> {
+        let setup = Setup::new(config, Purpose::Run { dofs: model.len() })?;
+        let sim = WeightedSimulation::new(model, &setup.filter_options()).map_err(|e| {
+            AnalysisError::failed(format!(
+                "discretisation of model {}: {e}",
+                crate::sanitize(model.name())
+            ))
+        })?;
+        let mut warnings = setup.warnings.clone();
+        warnings.extend(sim.warnings().iter().map(|w| Warning(nyquist_remedy(w))));
+        Ok(Simulation {
+            model,
+            setup,
+            sim,
+            warnings,
+        })
+    }
+
+    /// What the user should know about the results before they are computed.
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+
+    /// Output samples of the record.
+    pub fn samples(&self) -> usize {
+        self.setup.samples
+    }
+
+    /// True when the series carries weighted accelerations.
+    pub fn weighted(&self) -> bool {
+        self.setup.choice.curve.is_some()
+    }
+
+    /// The series' column names ([`series_columns`]).
+    pub fn columns(&self) -> Vec<String> {
+        series_columns(self.model, self.weighted())
+    }
+
+    /// Simulates the record, hands every output sample to `sink` and returns the report.
+    pub fn run<S: SeriesSink + ?Sized>(self, sink: &mut S) -> Result<SimulateReport> {
+        let Simulation {
+            model,
+            setup,
+            sim,
+            warnings,
+        } = self;
+        let fs = setup.options.fs_hz;
+        let n = setup.samples;
+        let mut rec = Recorder::new(
+            fs,
+            model.len(),
+            setup.start,
+            setup.choice.curve.is_some(),
+            sink,
+        );
+        let road = setup
+            .excitation
+            .samples(sim.simulation_fs_hz(), sim.simulation_samples(n));
+        match setup.choice.fft_curve() {
+            Some(curve) => replay_fft(&sim, road, n, curve, &mut rec)?,
+            None => {
+                sim.simulate(road, |s, w| rec.record(&s, w));
+            }
+        }
+        let (summary, weighted) = rec.summaries(model, "ride simulate")?;
+        report::check_summary(&summary)?;
+        if let Some(w) = &weighted {
+            report::check_weighted(w)?;
+        }
+        Ok(SimulateReport::new(
+            model,
+            &setup,
+            sim.simulation_fs_hz(),
+            warnings,
+            &summary,
+            weighted.as_ref(),
+        ))
+    }
+}
+
+/// Simulates `model` as `config` asks, keeping no series.
+pub fn run(model: &Model, config: &SimulateConfig) -> Result<SimulateReport> {
+    Simulation::new(model, config)?.run(&mut ())
+}

@@ -1,0 +1,155 @@
+//! What a simulation does with every output sample: the metrics, the weighted metrics, and the
+//! time series handed to a [`SeriesSink`] (the CLI writes it as CSV, streamed, in constant
+//! memory); and the replay of a recorded series through the FFT weighting.
+use ride_iso::{Weighting, WeightingCurve};
+use ride_model::Model;
+use ride_time::{
+    weight_fft, Extension, Metrics, Sample, Summary, WeightedMetrics, WeightedSimulation,
+    WeightedSummary,
+};
+
+use crate::error::{AnalysisError, Result};
+
+/// One output sample of the time series.
+#[derive(Debug, Clone, Copy)]
+pub struct SeriesSample<'a> {
+    /// Sample index `k`.
+    pub index: usize,
+    /// `t_k = k/fs`, s.
+    pub time_s: f64,
+    /// Road displacement `y_k`, m.
+    pub road_m: f64,
+    /// Absolute acceleration of every DOF, m/s², DOF order.
+    pub acceleration_m_s2: &'a [f64],
+    /// The weighted accelerations, with a weighting.
+    pub weighted_m_s2: Option<&'a [f64]>,
+}
+
+/// Where the time series goes, sample by sample in time order. A sink that fails keeps its
+/// error and ignores what follows; the simulation runs on to its metrics.
+pub trait SeriesSink {
+    /// One sample.
+    fn sample(&mut self, sample: &SeriesSample<'_>);
+}
+
+/// No series is kept.
+impl SeriesSink for () {
+    fn sample(&mut self, _: &SeriesSample<'_>) {}
+}
+
+impl<F: FnMut(&SeriesSample<'_>)> SeriesSink for F {
+    fn sample(&mut self, sample: &SeriesSample<'_>) {
+        self(sample)
+    }
+}
+
+/// The series' column names: `time_s,road_m,acc_<dof>…`, with a weighting also `acc_w_<dof>…`.
+pub fn series_columns(model: &Model, weighted: bool) -> Vec<String> {
+    let names = model.dof_names();
+    let mut v = vec!["time_s".to_string(), "road_m".to_string()];
+    v.extend(names.iter().map(|d| format!("acc_{d}")));
+    if weighted {
+        v.extend(names.iter().map(|d| format!("acc_w_{d}")));
+    }
+    v
+}
+
+/// Metrics and the series sink over the samples of one run.
+pub(crate) struct Recorder<'s, S: SeriesSink + ?Sized> {
+    pub fs: f64,
+    pub metrics: Metrics,
+    pub weighted: Option<WeightedMetrics>,
+    pub sink: &'s mut S,
+}
+
+impl<S: SeriesSink + ?Sized> Recorder<'_, S> {
+    /// Metrics over the samples with index ≥ `start`, weighted ones with a weighting.
+    pub fn new(
+        fs: f64,
+        dofs: usize,
+        start: usize,
+        weighted: bool,
+        sink: &mut S,
+    ) -> Recorder<'_, S> {
+        Recorder {
+            fs,
+            metrics: Metrics::new(dofs, start),
+            weighted: weighted
+                .then(|| WeightedMetrics::new(dofs, start, fs).expect("fs checked > 0")),
+            sink,
+        }
+    }
+
+    pub fn record(&mut self, sample: &Sample<'_>, weighted: Option<&[f64]>) {
+        self.metrics.observe(sample);
+        if let (Some(m), Some(w)) = (self.weighted.as_mut(), weighted) {
+            m.observe(sample.index, w);
+        }
+        self.sink.sample(&SeriesSample {
+            index: sample.index,
+            time_s: sample.index as f64 / self.fs,
+            road_m: sample.road_m,
+            acceleration_m_s2: sample.acceleration_m_s2,
+            weighted_m_s2: weighted,
+        });
+    }
+
+    /// The summaries of the window (`what` names the analysis in errors).
+    pub fn summaries(
+        &self,
+        model: &Model,
+        what: &str,
+    ) -> Result<(Summary, Option<WeightedSummary>)> {
+        let empty = || AnalysisError::failed(format!("{what}: empty metrics window"));
+        let summary = self
+            .metrics
+            .summary(self.fs, model.roles())
+            .ok_or_else(empty)?;
+        let weighted = match &self.weighted {
+            Some(m) => Some(m.summary(model.roles()).ok_or_else(empty)?),
+            None => None,
+        };
+        Ok((summary, weighted))
+    }
+}
+
+/// Simulates the whole record, weights every DOF's series in the frequency domain (the record
+/// starts from rest: zero-padded) and hands the samples to `rec`.
+pub(crate) fn replay_fft<S: SeriesSink + ?Sized>(
+    sim: &WeightedSimulation,
+    road: impl Iterator<Item = f64>,
+    n: usize,
+    curve: WeightingCurve,
+    rec: &mut Recorder<'_, S>,
+) -> Result<()> {
+    let dofs = sim.plan().dofs();
+    let mut road_m = Vec::with_capacity(n);
+    let mut acc: Vec<Vec<f64>> = vec![Vec::with_capacity(n); dofs];
+    sim.simulate(road, |s, _| {
+        road_m.push(s.road_m);
+        for (d, &a) in s.acceleration_m_s2.iter().enumerate() {
+            acc[d].push(a);
+        }
+    });
+    let w = Weighting::new(curve);
+    let weighted: Vec<Vec<f64>> = acc
+        .iter()
+        .map(|series| weight_fft(series, rec.fs, &w, Extension::ZeroPadded))
+        .collect::<std::result::Result<_, _>>()
+        .map_err(AnalysisError::Time)?;
+    let (mut a, mut aw) = (vec![0.0; dofs], vec![0.0; dofs]);
+    for (i, &y) in road_m.iter().enumerate() {
+        for d in 0..dofs {
+            a[d] = acc[d][i];
+            aw[d] = weighted[d][i];
+        }
+        let sample = Sample {
+            index: i,
+            road_m: y,
+            acceleration_m_s2: &a,
+            state: &[],
+        };
+        rec.record(&sample, Some(&aw));
+    }
+    Ok(())
+}

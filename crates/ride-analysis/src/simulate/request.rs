@@ -1,0 +1,148 @@
+//! `simulate` as a study evaluates it: the config validated once ([`SimulateRequest`]), then any
+//! model simulated into the metrics of [`SimulateRequest::metric_names`].
+use ride_model::Model;
+use ride_time::{
+    Excitation, Metrics, Sample, SimulationOptions, Summary, WeightedMetrics, WeightedSimulation,
+    WeightedSummary,
+};
+
+use super::{Purpose, Setup, SimulateConfig};
+use crate::error::{AnalysisError, Result};
+use crate::metrics::{has_seat, has_stht};
+
+/// The excitation and sampling of a simulate config, built once for a whole study.
+#[derive(Debug)]
+pub struct SimulateRequest {
+    options: SimulationOptions,
+    excitation: Excitation,
+    samples: usize,
+    start: usize,
+}
+
+impl SimulateRequest {
+    /// Validates `config` exactly as [`super::Simulation::new`] does; the FFT weighting is refused
+    /// (studies weight with the discretised filters).
+    pub fn new(config: &SimulateConfig) -> Result<Self> {
+        let setup = Setup::new(config, Purpose::Study)?;
+        Ok(SimulateRequest {
+            options: setup.filter_options(),
+            excitation: setup.excitation,
+            samples: setup.samples,
+            start: setup.start,
+        })
+    }
+
+    /// `max_<dof>`, `rms_<dof>` for every DOF, then `seat`, `stht`; with a weighting also
+    /// `weighted_rms_<dof>` and `seat_percent`.
+    pub fn metric_names(&self, model: &Model) -> Vec<String> {
+        let dofs = model.dof_names();
+        let mut v: Vec<String> = dofs.iter().map(|d| format!("max_{d}")).collect();
+        v.extend(dofs.iter().map(|d| format!("rms_{d}")));
+        let r = model.roles();
+        if has_seat(r) {
+            v.push("seat".into());
+        }
+        if has_stht(r) {
+            v.push("stht".into());
+        }
+        if self.options.weighting.is_some() {
+            v.extend(dofs.iter().map(|d| format!("weighted_rms_{d}")));
+            if has_seat(r) {
+                v.push("seat_percent".into());
+            }
+        }
+        v
+    }
+
+    /// The output sampling rate, Hz.
+    pub fn fs_hz(&self) -> f64 {
+        self.options.fs_hz
+    }
+
+    /// The recorded series of `model`: road displacement (m) and every DOF's acceleration (m/s²,
+    /// DOF-major), at the output rate.
+    pub fn series(&self, model: &Model) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+        let mut road = Vec::with_capacity(self.samples);
+        let mut acc = vec![Vec::with_capacity(self.samples); model.len()];
+        self.simulate(model, |s, _| {
+            road.push(s.road_m);
+            for (d, a) in s.acceleration_m_s2.iter().enumerate() {
+                acc[d].push(*a);
+            }
+        })?;
+        Ok((road, acc))
+    }
+
+    /// Discretises `model` and hands every output sample (and its weighted accelerations) to `sink`.
+    fn simulate(&self, model: &Model, sink: impl FnMut(Sample<'_>, Option<&[f64]>)) -> Result<()> {
+        let sim = WeightedSimulation::new(model, &self.options).map_err(AnalysisError::Time)?;
+        let road = self
+            .excitation
+            .samples(sim.simulation_fs_hz(), sim.simulation_samples(self.samples));
+        sim.simulate(road, sink);
+        Ok(())
+    }
+
+    /// The unweighted and (with a weighting) weighted summaries of `model`'s response.
+    pub fn summaries(&self, model: &Model) -> Result<(Summary, Option<WeightedSummary>)> {
+        let dofs = model.len();
+        let fs = self.options.fs_hz;
+        let mut metrics = Metrics::new(dofs, self.start);
+        let mut weighted = self
+            .options
+            .weighting
+            .map(|_| WeightedMetrics::new(dofs, self.start, fs).map_err(AnalysisError::Time))
+            .transpose()?;
+        self.simulate(model, |s, w| {
+            metrics.observe(&s);
+            if let (Some(m), Some(w)) = (weighted.as_mut(), w) {
+                m.observe(s.index, w);
+            }
+        })?;
+        let roles = model.roles();
+        let empty = || AnalysisError::failed("empty metrics window");
+        let s = metrics.summary(fs, roles).ok_or_else(empty)?;
+        let w = match &weighted {
+            Some(m) => Some(m.summary(roles).ok_or_else(empty)?),
+            None => None,
+        };
+        Ok((s, w))
+    }
+
+    /// Simulates `model` and returns the metrics named by [`SimulateRequest::metric_names`].
+    pub fn metrics(&self, model: &Model) -> Result<Vec<f64>> {
+        let (s, w) = self.summaries(model)?;
+        let roles = model.roles();
+        let undefined = |what: &str| AnalysisError::failed(what);
+        let mut v = s.max_m_s2.clone();
+        v.extend(&s.rms_m_s2);
+        if has_seat(roles) {
+            v.push(
+                s.seat
+                    .ok_or_else(|| undefined("SEAT undefined: the seat base does not move"))?,
+            );
+        }
+        if has_stht(roles) {
+            v.push(
+                s.stht
+                    .ok_or_else(|| undefined("STHT undefined: the seat surface does not move"))?,
+            );
+        }
+        if let Some(w) = &w {
+            v.extend(&w.rms_m_s2);
+            if has_seat(roles) {
+                v.push(
+                    w.seat_percent
+                        .ok_or_else(|| undefined("SEAT% undefined: the seat base does not move"))?,
+                );
+            }
+        }
+        if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
+            return Err(AnalysisError::failed(format!(
+                "a metric is not finite ({bad}) for model {}",
+                model.name()
+            )));
+        }
+        Ok(v)
+    }
+}
