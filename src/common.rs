@@ -172,16 +172,6 @@ impl std::fmt::Display for Num {
     }
 }
 
-/// A number as a message shows it: shortest round-trip digits, in exponent form when very large
-/// or very small (`1e300`, not three hundred digits).
-pub fn show(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-5..1e9).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
-
 /// Text from a user or a file made safe for a terminal: control characters (other than newline
 /// and tab) are shown as `\u{..}` escapes instead of reaching the terminal.
 pub fn sanitize(text: &str) -> String {
@@ -215,18 +205,6 @@ pub fn say(line: &str) {
     let _ = err.flush();
 }
 
-/// Parses a positive finite number given to `flag`.
-pub fn positive(flag: &str, value: f64, unit: &str) -> CliResult<f64> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(CliError::input(format!(
-            "{flag} {}: must be a finite number > 0 {unit}",
-            show(value)
-        )))
-    }
-}
-
 /// Checks that every number about to be written is finite (no NaN or infinity ever reaches a file).
 pub fn ensure_finite(what: &str, values: impl IntoIterator<Item = f64>) -> CliResult {
     if values.into_iter().all(f64::is_finite) {
@@ -236,12 +214,6 @@ pub fn ensure_finite(what: &str, values: impl IntoIterator<Item = f64>) -> CliRe
             "{what}: the computation produced a non-finite value; nothing was written"
         )))
     }
-}
-
-/// A JSON number, or null for a missing optional metric.
-pub fn json_opt(v: Option<f64>) -> serde_json::Value {
-    v.map(serde_json::Value::from)
-        .unwrap_or(serde_json::Value::Null)
 }
 
 /// `println!` that returns a [`CliError`] (exit 1, or a quiet stop on a closed pipe) instead of
@@ -269,34 +241,6 @@ pub fn print_text(text: &str) -> CliResult {
     out.write_all(text.as_bytes())
         .and_then(|()| out.flush())
         .map_err(crate::output::stdout_error)
-}
-
-/// Lowest and highest sampling rate, Hz.
-pub const FS_RANGE_HZ: (f64, f64) = (1.0, 1e6);
-
-/// Checks a finite number in `[lo, hi]` given to `flag`.
-pub fn in_range(flag: &str, value: f64, lo: f64, hi: f64, unit: &str) -> CliResult<f64> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(value)
-    } else {
-        Err(CliError::input(format!(
-            "{flag} {}: must be a finite number from {lo} to {hi} {unit}",
-            show(value)
-        )))
-    }
-}
-
-/// Checks `--fs`: finite, in [`FS_RANGE_HZ`].
-pub fn sampling_rate(value: f64) -> CliResult<f64> {
-    if !(value.is_finite() && value > 0.0) {
-        return Err(CliError::input(format!(
-            "--fs {}: must be a finite number > 0 Hz (from {} to {} Hz)",
-            show(value),
-            FS_RANGE_HZ.0,
-            FS_RANGE_HZ.1
-        )));
-    }
-    in_range("--fs", value, FS_RANGE_HZ.0, FS_RANGE_HZ.1, "Hz")
 }
 
 /// Refuses a model whose response to a stationary road is unbounded (a pole on or right of the
