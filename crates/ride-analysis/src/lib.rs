@@ -15,6 +15,11 @@
 //! - [`modes`]: `ride modes`.
 //! - [`gradient`]: `ride gradient`: one gradient type with elasticities.
 //! - [`bench`]: `ride bench`, the kernels' throughput.
+//! - [`check`]: `ride check-model`.
+//! - [`simulate`]: `ride simulate` (and the studies' simulate analysis, [`SimulateRequest`]).
+//! - [`crosscheck`]: `ride crosscheck`, the time domain against the frequency domain.
+//! - [`sampling`]: what the time-domain analyses share (rate, hold, weighting method, limits).
+//! - [`message`]: text that names config fields ([`Phrase`]) and [`Warning`]s.
 //! - [`error`]: [`AnalysisError`], which names the config field and the value.
 //!
 //! ## Conventions
@@ -28,22 +33,29 @@
 #![deny(missing_docs)]
 
 pub mod bench;
+pub mod check;
+pub mod crosscheck;
 pub mod error;
 pub mod frf;
 pub mod gradient;
 pub mod input;
+pub mod message;
 pub mod metrics;
 pub mod modes;
 pub mod number;
 pub mod paper;
 pub mod plot;
 pub mod road;
+pub mod sampling;
+pub mod simulate;
 pub mod spectral;
 
 pub use error::{AnalysisError, Result};
 pub use input::{model_digest, read_text, require_stable, ModelSource, ModelSpec};
+pub use message::{Phrase, Warning};
 pub use metrics::{Comfort, Metrics, PerDof};
 pub use number::{show, Num};
+pub use simulate::SimulateRequest;
 
 /// Text from a user or a file made safe for a terminal: control characters (other than newline
 /// and tab) are shown as `\u{..}` escapes instead of reaching the terminal.
