@@ -424,7 +424,15 @@ impl ChainEvaluator {
         // Responses: the adjoint of N_R/s, then of every Ñ_i it reads and of its gains.
         let nr = self.responses.len();
         let mut d_rs = vec![vec![0.0; nr]; np];
-        let mut nt_bar: Vec<Vec<f64>> = (0..n).map(|i| vec![0.0; s.nums[i].len() - 1]).collect();
+        // The unweighted Ñ_i = f·Q_i·P_{i−1} (the scratch's numerators are weighted).
+        let ntilde: Vec<Vec<f64>> = if nr == 0 {
+            Vec::new()
+        } else {
+            (0..n)
+                .map(|i| poly_mul(&poly_mul(&fpoly, &qs[i]), &s.minors[i]))
+                .collect()
+        };
+        let mut nt_bar: Vec<Vec<f64>> = ntilde.iter().map(|v| vec![0.0; v.len()]).collect();
         let mut road_bar = vec![0.0; s.minors[n].len()];
         for (r, resp) in self.responses.iter().enumerate() {
             if !s.rout[r].is_finite() {
@@ -449,7 +457,7 @@ impl ChainEvaluator {
                 for (node, sign) in [(Some(t.plus), 1.0), (t.minus, -1.0)] {
                     let Some(node) = node else { continue };
                     let (bar, vals): (&mut Vec<f64>, &[f64]) = match node {
-                        Node::Dof(dof) => (&mut nt_bar[dof], &s.nums[dof][1..]),
+                        Node::Dof(dof) => (&mut nt_bar[dof], &ntilde[dof]),
                         Node::Road => (&mut road_bar, &s.minors[n]),
                     };
                     for (j, v) in vals.iter().enumerate() {

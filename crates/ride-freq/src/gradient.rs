@@ -41,7 +41,12 @@ pub struct BandGradient {
     pub d_seat: Option<Vec<f64>>,
     /// ∂STHT/∂p.
     pub d_stht: Option<Vec<f64>>,
+    /// `d_response_rms[p][r]` = ∂RMS_r/∂p_p of every response ([`band_gradient_with_responses`]).
+    pub d_response_rms: Vec<Vec<f64>>,
 }
+
+/// Per response: the terms whose gain is a parameter, with its index.
+type GainTerms<'a> = Vec<(usize, &'a ride_model::Term)>;
 
 #[derive(Debug, Clone, Copy)]
 enum Stamp {
@@ -55,15 +60,40 @@ pub fn band_gradient(
     road: &TemporalRoadPsd,
     options: &SpectralOptions,
 ) -> Result<BandGradient, FreqError> {
+    band_gradient_with_responses(model, road, options, &[])
+}
+
+/// [`band_gradient`] with the RMS of every response and its derivatives too: the adjoint of a
+/// response `R = Σ_d p_d H_d + r` is `λ_R = Σ_d p_d λ_d` (one more row of `Z⁻¹`), and a force's
+/// own spring or damper adds `s^order (H_a − H_b)` to `∂R/∂p`.
+pub fn band_gradient_with_responses(
+    model: &Model,
+    road: &TemporalRoadPsd,
+    options: &SpectralOptions,
+    responses: &[ride_model::Response],
+) -> Result<BandGradient, FreqError> {
     if options.band == Band::Full {
         return Err(FreqError::Band {
             f1_hz: 0.0,
             f2_hz: f64::INFINITY,
         });
     }
-    let mut plan = SpectralPlan::new(model)?;
+    let mut plan = SpectralPlan::with_responses(model, responses)?;
     let result = plan.evaluate(road, options)?;
     let n = model.len();
+    let channels = crate::Channel::all(model, responses);
+    let nr = channels.len();
+    // Rows n.. of the adjoint matrix: λ_R of every response; its explicit gain terms.
+    let rows = n + nr;
+    let gains: Vec<GainTerms<'_>> = responses
+        .iter()
+        .map(|r| {
+            r.terms()
+                .iter()
+                .filter_map(|t| t.gain.map(|g| (g, t)))
+                .collect()
+        })
+        .collect();
     let np = model.parameters().len();
     let mut stamps = vec![Stamp::Mass(0); np];
     for (i, d) in model.dofs().iter().enumerate() {
@@ -77,9 +107,9 @@ pub fn band_gradient(
     let two_pi = 2.0 * std::f64::consts::PI;
     let coef = road.displacement_coefficient();
     let w = road.road().waviness();
-    let mut d_ms = vec![vec![0.0; n]; np];
+    let mut d_ms = vec![vec![0.0; rows]; np];
     let mut z = vec![C64::new(0.0, 0.0); n * n];
-    let mut inv = vec![C64::new(0.0, 0.0); n * n];
+    let mut inv = vec![C64::new(0.0, 0.0); rows * n];
     let mut col = vec![C64::new(0.0, 0.0); n];
     let mut h = vec![C64::new(0.0, 0.0); n];
     let pieces = plan.last_partition();
@@ -87,15 +117,16 @@ pub fn band_gradient(
         .iter()
         .any(|p| matches!(p.coordinate, Coordinate::Window { .. }));
     // Windowed models: per-piece Kronrod and Gauss sums, and the absolute sum, of every derivative.
-    let mut piece_k = vec![vec![0.0; n]; np];
-    let mut piece_g = vec![vec![0.0; n]; np];
-    let mut err = vec![vec![0.0; n]; np];
-    let mut abs_sum = vec![vec![0.0; n]; np];
+    let mut piece_k = vec![vec![0.0; rows]; np];
+    let mut piece_g = vec![vec![0.0; rows]; np];
+    let mut err = vec![vec![0.0; rows]; np];
+    let mut abs_sum = vec![vec![0.0; rows]; np];
     // Signed sums of K − G over each resonance window: its mirrored pieces carry the odd part of
     // the integrand (a resonance shifting with a mass or a stiffness), whose quadrature errors
     // cancel between them as its values do.
     let resonance_count = plan.resonances().len();
-    let mut window_err = vec![vec![vec![0.0; n]; np]; resonance_count];
+    let mut window_err = vec![vec![vec![0.0; rows]; np]; resonance_count];
+    let mut rv = vec![C64::new(0.0, 0.0); nr];
     let mut g_mat = vec![C64::new(0.0, 0.0); 2 * n];
     let mut hx = vec![C64::new(0.0, 0.0); n];
     for piece in &pieces {
@@ -110,6 +141,7 @@ pub fn band_gradient(
                     log_piece_with_errors(
                         &mats,
                         &stamps,
+                        (&channels, &gains),
                         road,
                         weighting.as_ref(),
                         (ua, ub),
@@ -134,6 +166,19 @@ pub fn band_gradient(
                             for d in 0..n {
                                 let dh = derivative(*stamp, omega, &h, &inv, d, n);
                                 d_ms[p][d] += scale * 2.0 * (h[d].conj() * dh).re;
+                            }
+                        }
+                        if nr > 0 {
+                            let base = WGK[idx] * half * coef * f.powf(1.0 - w);
+                            let wsq = weighting.as_ref().map_or(1.0, |wt| wt.magnitude_squared(f));
+                            response_rows(&channels, omega, &h, &mut inv, &mut rv, n);
+                            for (r, ch) in channels.iter().enumerate() {
+                                let sc = if ch.is_weighted() { base * wsq } else { base };
+                                for (p, stamp) in stamps.iter().enumerate() {
+                                    let dr = derivative(*stamp, omega, &h, &inv, n + r, n)
+                                        + explicit(&gains[r], p, omega, &h, C64::new(1.0, 0.0));
+                                    d_ms[p][n + r] += sc * 2.0 * (rv[r].conj() * dr).re;
+                                }
                             }
                         }
                     }
@@ -161,12 +206,32 @@ pub fn band_gradient(
                             abs_sum[p][d] += (node.kronrod * v).abs();
                         }
                     }
+                    if nr > 0 {
+                        // R·x from H·x (the road's H·x is x), λ_R·x from Z⁻¹·x.
+                        let base = coef * f.powf(-w) / two_pi;
+                        let wsq = weighting.as_ref().map_or(1.0, |wt| wt.magnitude_squared(f));
+                        for (r, ch) in channels.iter().enumerate() {
+                            rv[r] = ch.evaluate_times(omega, &hx, x);
+                        }
+                        adjoint_rows(&channels, omega, &mut inv, n);
+                        for (r, ch) in channels.iter().enumerate() {
+                            let rsc = if ch.is_weighted() { base * wsq } else { base };
+                            for (p, stamp) in stamps.iter().enumerate() {
+                                let drx2 = derivative_scaled(*stamp, omega, x, &hx, &inv, n + r, n)
+                                    + explicit(&gains[r], p, omega, &hx, x) * x;
+                                let v = rsc * 2.0 * (rv[r].conj() * (drx2 / x)).re;
+                                piece_k[p][n + r] += node.kronrod * v;
+                                piece_g[p][n + r] += node.gauss * v;
+                                abs_sum[p][n + r] += (node.kronrod * v).abs();
+                            }
+                        }
+                    }
                 }
             }
         }
         if windowed {
             for p in 0..np {
-                for d in 0..n {
+                for d in 0..rows {
                     d_ms[p][d] += piece_k[p][d];
                     let diff = piece_k[p][d] - piece_g[p][d];
                     match piece.coordinate {
@@ -180,7 +245,7 @@ pub fn band_gradient(
     if windowed {
         for w in &window_err {
             for p in 0..np {
-                for d in 0..n {
+                for d in 0..rows {
                     err[p][d] += w[p][d].abs();
                 }
             }
@@ -190,11 +255,28 @@ pub fn band_gradient(
     let rms = &result.rms_m_s2;
     let d_rms: Vec<Vec<f64>> = d_ms
         .iter()
-        .map(|g| g.iter().zip(rms).map(|(dm, r)| dm / (2.0 * r)).collect())
+        .map(|g| {
+            g[..n]
+                .iter()
+                .zip(rms)
+                .map(|(dm, r)| dm / (2.0 * r))
+                .collect()
+        })
+        .collect();
+    let d_response_rms: Vec<Vec<f64>> = d_ms
+        .iter()
+        .map(|g| {
+            g[n..]
+                .iter()
+                .zip(&result.response_rms)
+                .map(|(dm, r)| dm / (2.0 * r))
+                .collect()
+        })
         .collect();
     let roles = model.roles();
 
     Ok(BandGradient {
+        d_response_rms,
         d_seat: crate::closed::ratio_gradient(rms, &d_rms, roles.seat_surface, roles.seat_base),
         d_stht: crate::closed::ratio_gradient(rms, &d_rms, roles.head, roles.seat_surface),
         d_rms,
@@ -221,6 +303,7 @@ fn fill_z(m: &ride_model::Matrices, omega: f64, z: &mut [C64]) {
 fn log_piece_with_errors(
     mats: &ride_model::Matrices,
     stamps: &[Stamp],
+    (channels, gains): (&[crate::Channel], &[GainTerms<'_>]),
     road: &TemporalRoadPsd,
     weighting: Option<&Weighting>,
     (ua, ub): (f64, f64),
@@ -234,10 +317,12 @@ fn log_piece_with_errors(
     let w = road.road().waviness();
     let half = 0.5 * (ub - ua);
     let mid = 0.5 * (ua + ub);
+    let nr = channels.len();
     let mut z = vec![C64::new(0.0, 0.0); n * n];
-    let mut inv = vec![C64::new(0.0, 0.0); n * n];
+    let mut inv = vec![C64::new(0.0, 0.0); (n + nr) * n];
     let mut col = vec![C64::new(0.0, 0.0); n];
     let mut h = vec![C64::new(0.0, 0.0); n];
+    let mut rv = vec![C64::new(0.0, 0.0); nr];
     for j in 0..15 {
         let (idx, sign) = if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
         let wg = if idx % 2 == 1 {
@@ -262,8 +347,76 @@ fn log_piece_with_errors(
                 abs_sum[p][d] += (WGK[idx] * v).abs();
             }
         }
+        if nr > 0 {
+            let base = half * coef * f.powf(1.0 - w);
+            let wsq = weighting.map_or(1.0, |wt| wt.magnitude_squared(f));
+            response_rows(channels, omega, &h, &mut inv, &mut rv, n);
+            for (r, ch) in channels.iter().enumerate() {
+                let sc = if ch.is_weighted() { base * wsq } else { base };
+                for (p, stamp) in stamps.iter().enumerate() {
+                    let dr = derivative(*stamp, omega, &h, &inv, n + r, n)
+                        + explicit(&gains[r], p, omega, &h, C64::new(1.0, 0.0));
+                    let v = sc * 2.0 * (rv[r].conj() * dr).re;
+                    piece_k[p][n + r] += WGK[idx] * v;
+                    piece_g[p][n + r] += wg * v;
+                    abs_sum[p][n + r] += (WGK[idx] * v).abs();
+                }
+            }
+        }
     }
     Ok(())
+}
+
+/// The responses at `ω` into `rv` and their adjoint rows `λ_R = Σ_d p_d(jω) (Z⁻¹)_{d,·}` into rows
+/// `n..` of `inv` (whose first `n` rows hold `Z⁻¹`).
+fn response_rows(
+    channels: &[crate::Channel],
+    omega: f64,
+    h: &[C64],
+    inv: &mut [C64],
+    rv: &mut [C64],
+    n: usize,
+) {
+    for (r, ch) in channels.iter().enumerate() {
+        rv[r] = ch.evaluate(omega, h);
+    }
+    adjoint_rows(channels, omega, inv, n);
+}
+
+/// Rows `n..` of `inv`: `Σ_d p_d(jω) inv[d, ·]` per response.
+fn adjoint_rows(channels: &[crate::Channel], omega: f64, inv: &mut [C64], n: usize) {
+    let (z, extra) = inv.split_at_mut(n * n);
+    for (r, ch) in channels.iter().enumerate() {
+        let row = &mut extra[r * n..(r + 1) * n];
+        row.fill(C64::new(0.0, 0.0));
+        for (d, p) in ch.dofs() {
+            let wd = crate::responses::at_jw(p, omega);
+            for i in 0..n {
+                row[i] += wd * z[d * n + i];
+            }
+        }
+    }
+}
+
+/// The explicit part of `∂R/∂p` (times `x`, the window's scale; 1 outside windows): the terms whose
+/// gain is parameter `p`, `(jω)^order·(h_a − h_b)` with `h` = `H` (or `H·x`) and the road's `x`.
+fn explicit(terms: &[(usize, &ride_model::Term)], p: usize, omega: f64, h: &[C64], x: C64) -> C64 {
+    let mut acc = C64::new(0.0, 0.0);
+    for (g, t) in terms {
+        if *g != p {
+            continue;
+        }
+        let node = |nd: Node| match nd {
+            Node::Dof(d) => h[d],
+            Node::Road => x,
+        };
+        let mut diff = node(t.plus);
+        if let Some(m) = t.minus {
+            diff -= node(m);
+        }
+        acc += C64::new(0.0, omega).powi(i32::from(t.order)) * diff;
+    }
+    acc
 }
 
 /// `Z(ω)⁻¹` column by column (Z is small) into `inv`, then `H = Z⁻¹ F` into `h`.
@@ -358,8 +511,14 @@ fn check_derivatives(
     abs_sum: &[Vec<f64>],
 ) -> Result<(), FreqError> {
     let mut worst: Option<(f64, usize, usize)> = None;
+    let all: Vec<f64> = result
+        .rms_m_s2
+        .iter()
+        .chain(&result.response_rms)
+        .copied()
+        .collect();
     for (p, param) in model.parameters().iter().enumerate() {
-        for (d, rms) in result.rms_m_s2.iter().enumerate() {
+        for (d, rms) in all.iter().enumerate() {
             let ms = rms * rms;
             // Error of ∂J/∂p: the quadrature's and the rounding of the sum over the nodes.
             let e = err[p][d] + ROUNDING * abs_sum[p][d];
@@ -385,7 +544,10 @@ fn check_derivatives(
             .unwrap_or((0, 0.0, 0.0));
         return Err(FreqError::UnresolvedDerivative {
             parameter: model.parameters()[p].name.clone(),
-            dof: model.dof_names()[d].to_string(),
+            dof: match model.dof_names().get(d) {
+                Some(name) => name.to_string(),
+                None => plan.responses()[d - model.len()].label().to_string(),
+            },
             relative_error: rel,
             frequency_hz,
             damping_ratio,

@@ -41,7 +41,7 @@ pub fn crate_reference(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
 }
 
 fn read_csv(path: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let mut lines = text
         .lines()
         .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
