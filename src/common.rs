@@ -59,6 +59,7 @@ pub fn flag(key: &'static str) -> String {
         "delay_s" => "--delay".into(),
         "duration_s" => "--duration".into(),
         "settle_s" => "--settle".into(),
+        "responses" => "--response".into(),
         k => format!("--{}", k.replace('_', "-")),
     }
 }
@@ -136,6 +137,16 @@ impl ModelArgs {
             e => e.into(),
         })
     }
+}
+
+/// `--response`, repeatable: the responses besides the accelerations.
+#[derive(Args, Debug, Clone, Default)]
+pub struct ResponseArgs {
+    /// A response besides the accelerations, [LABEL=]SPEC: acc:DOF, vel:DOF, disp:DOF, rel:A:B
+    /// (B may be road), force:E[+E...], or a name the model gives (e.g. suspension_travel);
+    /// repeatable. --weighting applies to acceleration responses only
+    #[arg(long = "response", value_name = "[LABEL=]SPEC")]
+    pub responses: Vec<String>,
 }
 
 /// Output format of summaries.

@@ -30,10 +30,10 @@ enum Command {
     Frf(cmd::frf::FrfArgs),
     /// RMS accelerations, SEAT and STHT on an ISO 8608 random road, from the PSD
     #[command(allow_negative_numbers = true)]
-    Spectral(cmd::spectral::SpectralArgs),
+    Spectral(cmd::spectral::SpectralCommand),
     /// Time response to a bump, pothole, half-sine, sine, ISO 8608 road or measured profile
     #[command(allow_negative_numbers = true)]
-    Simulate(cmd::simulate::SimulateArgs),
+    Simulate(cmd::simulate::SimulateCommand),
     /// Time-domain RMS on a synthesised ISO 8608 road against the spectral RMS, per DOF
     #[command(allow_negative_numbers = true)]
     Crosscheck(cmd::crosscheck::CrosscheckArgs),

@@ -15,7 +15,7 @@ use super::simulate::{
 };
 use super::spectral::{parse_band, RoadArgs};
 use crate::common::{
-    ensure_finite, print_json, CliError, CliResult, ForceArg, Format, ModelArgs, Num,
+    ensure_finite, print_json, CliError, CliResult, ForceArg, Format, ModelArgs, Num, ResponseArgs,
 };
 use crate::output::OutputPath;
 
@@ -69,6 +69,8 @@ pub struct CrosscheckArgs {
     #[arg(long, value_name = "N", default_value_t = 4096)]
     pub welch_segment: usize,
     #[command(flatten)]
+    pub responses: ResponseArgs,
+    #[command(flatten)]
     pub force: ForceArg,
 }
 
@@ -90,6 +92,7 @@ impl TryFrom<&CrosscheckArgs> for CrosscheckConfig {
             oversample: parse_oversample(&args.oversample)?,
             settle_s: args.settle,
             welch_segment: args.psd_out.as_ref().map(|_| args.welch_segment),
+            responses: args.responses.responses.clone(),
         })
     }
 }

@@ -8,7 +8,7 @@ use ride_analysis::frf::{self, Frf, FrfConfig, FrfMethod, Grid, GridSpec};
 use ride_analysis::{road, AnalysisError};
 use ride_iso::WeightingCurve;
 
-use crate::common::{CliError, CliResult, ForceArg, ModelArgs, Num};
+use crate::common::{CliError, CliResult, ForceArg, ModelArgs, Num, ResponseArgs};
 use crate::output::{self, OutputPath, Sink};
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,6 +69,8 @@ pub struct FrfArgs {
     #[arg(long, value_enum, default_value_t = MethodArg::Direct)]
     pub method: MethodArg,
     #[command(flatten)]
+    pub responses: ResponseArgs,
+    #[command(flatten)]
     pub force: ForceArg,
 }
 
@@ -125,6 +127,7 @@ impl TryFrom<&FrfArgs> for FrfConfig {
                 MethodArg::Direct => FrfMethod::Direct,
                 MethodArg::Modal => FrfMethod::Modal,
             },
+            responses: args.responses.responses.clone(),
         })
     }
 }

@@ -7,7 +7,7 @@ use ride_analysis::gradient::{self, GradientConfig};
 use ride_analysis::road;
 
 use crate::cmd::spectral::{parse_band, RoadArgs};
-use crate::common::{print_text, CliError, CliResult, ForceArg, ModelArgs};
+use crate::common::{print_text, CliError, CliResult, ForceArg, ModelArgs, ResponseArgs};
 use crate::output::OutputPath;
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,6 +38,8 @@ pub struct GradientArgs {
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
     #[command(flatten)]
+    pub responses: ResponseArgs,
+    #[command(flatten)]
     pub force: ForceArg,
 }
 
@@ -50,6 +52,7 @@ impl TryFrom<&GradientArgs> for GradientConfig {
             speed_kmh: args.speed_kmh,
             band: parse_band(&args.band)?,
             weighting: road::parse_weighting("weighting", &args.weighting)?,
+            responses: args.responses.responses.clone(),
         })
     }
 }

@@ -17,7 +17,9 @@ use ride_analysis::{SimulateRequest, Warning};
 use ride_time::{Amplitudes, Hold};
 
 use super::spectral::{parse_band, RoadArgs};
-use crate::common::{flag, print_json, say, CliError, CliResult, ForceArg, Format, ModelArgs, Num};
+use crate::common::{
+    flag, print_json, say, CliError, CliResult, ForceArg, Format, ModelArgs, Num, ResponseArgs,
+};
 use crate::output::{OutputPath, TempFile};
 
 /// The kind of road input.
@@ -290,6 +292,7 @@ impl TryFrom<&SimulateArgs> for SimulateConfig {
             weighting: road::parse_weighting("weighting", &args.weighting)?,
             weighting_method: args.weighting_method.map(WeightingMethod::method),
             oversample: parse_oversample(&args.oversample)?,
+            responses: Vec::new(),
         })
     }
 }
@@ -357,7 +360,11 @@ impl SeriesSink for CsvSeries {
             return;
         }
         let weighted = s.weighted_m_s2.unwrap_or(&[]);
-        let values = s.acceleration_m_s2.iter().chain(weighted);
+        let values = s
+            .acceleration_m_s2
+            .iter()
+            .chain(weighted)
+            .chain(s.responses);
         if !(s.road_m.is_finite() && values.clone().all(|a| a.is_finite())) {
             self.failed = Some(CsvFailure::NonFinite(s.index));
             return;
@@ -388,10 +395,23 @@ pub fn report_json(report: &impl serde::Serialize, warnings: &[Warning]) -> serd
     v
 }
 
-pub fn run(args: &SimulateArgs) -> CliResult {
+/// `ride simulate`: the analysis's flags (shared with the studies) and `--response`.
+#[derive(Args, Debug)]
+pub struct SimulateCommand {
+    #[command(flatten)]
+    pub args: SimulateArgs,
+    #[command(flatten)]
+    pub responses: ResponseArgs,
+}
+
+pub fn run(command: &SimulateCommand) -> CliResult {
+    let args = &command.args;
     let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
     let model = args.model.load()?;
-    let config = SimulateConfig::try_from(args)?;
+    let config = SimulateConfig {
+        responses: command.responses.responses.clone(),
+        ..SimulateConfig::try_from(args)?
+    };
     let simulation = Simulation::new(&model, &config)?;
     say_warnings(simulation.warnings());
     let report = match &out {

@@ -10,7 +10,7 @@ use ride_freq::Band;
 use ride_iso::{RoadPsd, TemporalRoadPsd};
 
 use crate::common::{
-    print_json, print_text, CliError, CliResult, ForceArg, Format, ModelArgs, Num,
+    print_json, print_text, CliError, CliResult, ForceArg, Format, ModelArgs, Num, ResponseArgs,
 };
 use crate::output::OutputPath;
 
@@ -94,6 +94,15 @@ pub struct SpectralArgs {
     pub force: ForceArg,
 }
 
+/// `ride spectral`: the analysis's flags (shared with the studies) and `--response`.
+#[derive(Args, Debug)]
+pub struct SpectralCommand {
+    #[command(flatten)]
+    pub args: SpectralArgs,
+    #[command(flatten)]
+    pub responses: ResponseArgs,
+}
+
 impl TryFrom<&SpectralArgs> for SpectralConfig {
     type Error = CliError;
 
@@ -104,19 +113,24 @@ impl TryFrom<&SpectralArgs> for SpectralConfig {
             band: parse_band(&args.band)?,
             weighting: road::parse_weighting("weighting", &args.weighting)?,
             tol: args.tol,
+            responses: Vec::new(),
         })
     }
 }
 
-pub fn run(args: &SpectralArgs) -> CliResult {
+pub fn run(command: &SpectralCommand) -> CliResult {
+    let args = &command.args;
     let psd_out = OutputPath::optional("--psd-out", args.psd_out.as_ref(), args.force.force)?;
     let model = args.model.load()?;
-    let config = SpectralConfig::try_from(args)?;
+    let config = SpectralConfig {
+        responses: command.responses.responses.clone(),
+        ..SpectralConfig::try_from(args)?
+    };
     let report = spectral::run(&model, &config)?;
     if let Some(path) = &psd_out {
         let mut curve = PsdCurve::new(&model, &config.request()?, args.psd_points)?;
         let mut file = path.create()?;
-        let mut csv = PsdCurve::header(&model).join(",");
+        let mut csv = curve.columns(&model).join(",");
         csv.push('\n');
         // Streamed row by row (up to 10⁶ rows).
         for i in 0..curve.len() {

@@ -126,7 +126,8 @@ impl Evaluator {
         let fast = match &analysis {
             Prepared::Spectral(r)
                 if r.options.band == ride_freq::Band::Full
-                    && r.road.white_velocity_level().is_some() =>
+                    && r.road.white_velocity_level().is_some()
+                    && r.responses.is_empty() =>
             {
                 ride_freq::closed::ChainEvaluator::new(&base, r.options.weighting)
                     .ok()

@@ -100,6 +100,13 @@ pub enum AnalysisError {
         /// Why.
         source: FreqError,
     },
+    /// A response request cannot be resolved on the model (`field` is `responses`).
+    Response {
+        /// The config key.
+        field: &'static str,
+        /// Why (it names the request).
+        source: Box<ride_model::ResponseError>,
+    },
     /// A frequency-domain computation failed on valid input.
     Freq(FreqError),
     /// A time-domain computation failed.
@@ -183,6 +190,11 @@ impl AnalysisError {
                 pole_re,
                 pole_im,
             },
+            FreqError::DivergentResponse { ref response, .. } => AnalysisError::FreqInput {
+                field: "responses",
+                value: response.clone(),
+                source: e,
+            },
             FreqError::LightlyDamped { .. }
             | FreqError::IllConditioned { .. }
             | FreqError::Overflow { .. }
@@ -230,6 +242,7 @@ impl AnalysisError {
             | AnalysisError::Model { field, .. }
             | AnalysisError::ModelFile { field, .. }
             | AnalysisError::FreqInput { field, .. }
+            | AnalysisError::Response { field, .. }
             | AnalysisError::Road { field, .. }
             | AnalysisError::Excitation { field, .. } => Some(field),
             AnalysisError::RampTooLong { .. } => Some("ramp_m"),
@@ -297,6 +310,7 @@ impl AnalysisError {
                 value,
                 source,
             } => format!("{} {value}: {source}", name(field)),
+            AnalysisError::Response { field, source } => format!("{}: {source}", name(field)),
             AnalysisError::Freq(e) => e.to_string(),
             AnalysisError::Time(e) => e.to_string(),
             AnalysisError::Profile(e) => format!("{} {e}", name("profile")),
@@ -321,6 +335,7 @@ impl std::error::Error for AnalysisError {
             AnalysisError::Model { source, .. } => Some(source),
             AnalysisError::ModelFile { source, .. } => Some(source.as_ref()),
             AnalysisError::FreqInput { source, .. } => Some(source),
+            AnalysisError::Response { source, .. } => Some(source.as_ref()),
             AnalysisError::Freq(e) => Some(e),
             AnalysisError::Time(e) => Some(e),
             AnalysisError::Road { source, .. } => Some(source),

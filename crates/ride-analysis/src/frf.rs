@@ -3,7 +3,7 @@
 //! 10⁷ frequencies need no more memory than ten; and the transmissibility plot.
 use num_complex::Complex64 as C64;
 use ride_freq::response::phase_deg;
-use ride_freq::{FreqError, FrequencyGrid, Method, ResponsePlan};
+use ride_freq::{Channel, FreqError, FrequencyGrid, Method, ResponsePlan};
 use ride_iso::{Weighting, WeightingCurve};
 use ride_model::Model;
 use serde::{Deserialize, Serialize};
@@ -226,6 +226,10 @@ pub struct FrfConfig {
     /// How `H` is computed.
     #[serde(default)]
     pub method: FrfMethod,
+    /// Responses besides the transmissibilities ([`crate::responses`]), per metre of road
+    /// displacement; the weighting applies to acceleration responses only.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub responses: Vec<String>,
 }
 
 /// A planned frequency response: the rows of `ride frf`'s CSV, a block at a time.
@@ -238,6 +242,7 @@ pub struct Frf {
     seat: Option<(usize, usize)>,
     model_name: String,
     names: Vec<String>,
+    channels: Vec<Channel>,
 }
 
 impl Frf {
@@ -263,7 +268,9 @@ impl Frf {
             )
         })?;
         let roles = model.roles();
+        let rs = crate::responses::resolve(model, &config.responses)?;
         Ok(Frf {
+            channels: Channel::all(model, &rs),
             grid,
             plan,
             weighting: config.weighting.map(Weighting::new),
@@ -281,7 +288,8 @@ impl Frf {
     }
 
     /// The column names: `frequency_hz`, `<dof>_mag,<dof>_phase_deg` per DOF, then `stht_mag` and
-    /// `seat_mag` when the model has those roles.
+    /// `seat_mag` when the model has those roles, then `<label>_mag,<label>_phase_deg` of every
+    /// response (per metre of road displacement: m/m, N/m, (m/s)/m, (m/s²)/m).
     pub fn header(&self) -> Vec<String> {
         let mut h = vec!["frequency_hz".to_string()];
         for n in &self.names {
@@ -293,6 +301,10 @@ impl Frf {
         }
         if self.seat.is_some() {
             h.push("seat_mag".into());
+        }
+        for c in &self.channels {
+            h.push(format!("{}_mag", c.label()));
+            h.push(format!("{}_phase_deg", c.label()));
         }
         h
     }
@@ -331,9 +343,22 @@ impl Frf {
             })?;
             for (i, &f) in freqs.iter().enumerate() {
                 let hi = &mut h[i * dofs..(i + 1) * dofs];
-                if let Some(w) = &self.weighting {
+                let omega = 2.0 * std::f64::consts::PI * f;
+                // Responses from the unweighted H; the weighting multiplies accelerations only.
+                let g = self.weighting.as_ref().map(|w| w.response(f));
+                let resp: Vec<C64> = self
+                    .channels
+                    .iter()
+                    .map(|c| {
+                        let r = c.evaluate(omega, hi);
+                        match g {
+                            Some(g) if c.is_weighted() => r * g,
+                            _ => r,
+                        }
+                    })
+                    .collect();
+                if let Some(g) = g {
                     // Weighted transmissibility W·H; the STHT and SEAT ratios are unchanged by it.
-                    let g = w.response(f);
                     hi.iter_mut().for_each(|v| *v *= g);
                 }
                 row.clear();
@@ -349,6 +374,12 @@ impl Frf {
                     row.push(hi[*a].norm() / hi[*b].norm());
                 }
                 ensure_finite("ride frf", row[ratios..].iter().copied())?;
+                for r in &resp {
+                    let (m, p) = (r.norm(), phase_deg(*r));
+                    ensure_finite("ride frf", [m, p])?;
+                    row.push(m);
+                    row.push(p);
+                }
                 sink(&row)?;
             }
             start = end;

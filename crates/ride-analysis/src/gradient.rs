@@ -4,10 +4,10 @@
 use std::fmt::Write as _;
 
 use ride_freq::closed::ChainEvaluator;
-use ride_freq::gradient::band_gradient;
-use ride_freq::{Band, SpectralOptions};
+use ride_freq::gradient::band_gradient_with_responses;
+use ride_freq::{Band, Divergence, FreqError, SpectralOptions};
 use ride_iso::WeightingCurve;
-use ride_model::Model;
+use ride_model::{Model, Response};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize, Serializer};
 
@@ -15,6 +15,7 @@ use crate::error::{AnalysisError, Result};
 use crate::input::require_stable;
 use crate::metrics::{Metrics, PerDof};
 use crate::number::{show, Num};
+use crate::responses::{self, PerResponse};
 use crate::road::{band_serde, check_band, weighting_serde, BandReport, RoadConfig, RoadReport};
 
 /// What `ride gradient` computes.
@@ -33,6 +34,10 @@ pub struct GradientConfig {
     /// ISO 2631-1 weighting of the accelerations.
     #[serde(with = "weighting_serde", default)]
     pub weighting: Option<WeightingCurve>,
+    /// Responses besides the accelerations ([`crate::responses`]); the weighting applies to
+    /// acceleration responses only.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub responses: Vec<String>,
 }
 
 fn default_speed() -> f64 {
@@ -50,6 +55,7 @@ impl Default for GradientConfig {
             speed_kmh: default_speed(),
             band: default_band(),
             weighting: None,
+            responses: Vec::new(),
         }
     }
 }
@@ -68,6 +74,12 @@ pub struct Gradients {
     pub d_stht: Option<Vec<f64>>,
     /// How they were computed.
     pub method: &'static str,
+    /// The responses, their RMS and `d_response_rms[p][r]` = ∂RMS_r/∂p.
+    pub responses: Vec<Response>,
+    /// RMS of every response, in its unit.
+    pub response_rms: Vec<f64>,
+    /// ∂RMS_r/∂p per parameter and response.
+    pub d_response_rms: Vec<Vec<f64>>,
 }
 
 /// The elasticity `(p/J)·dJ/dp` (0 at `p = 0` with a finite derivative).
@@ -84,6 +96,7 @@ pub fn gradients(model: &Model, config: &GradientConfig) -> Result<Gradients> {
     let road = config.road.at_speed_or_class_e(config.speed_kmh)?;
     let band = check_band(config.band)?;
     require_stable(model)?;
+    let rs = responses::resolve(model, &config.responses)?;
     Ok(match band {
         Band::Full => {
             if road.white_velocity_level().is_none() {
@@ -95,13 +108,27 @@ pub fn gradients(model: &Model, config: &GradientConfig) -> Result<Gradients> {
                     show(road.road().waviness()),
                 ));
             }
-            let ev = ChainEvaluator::new(model, config.weighting).map_err(|e| {
+            let ev = ChainEvaluator::with_responses(model, config.weighting, &rs).map_err(|e| {
                 AnalysisError::invalid("band", "full", format!("{e}; give a finite band"))
             })?;
             let r = ev
                 .gradient(ev.nominal(), &road)
                 .map_err(|e| AnalysisError::freq(model.name(), e))?;
+            if let Some(i) = r.metrics.response_rms.iter().position(|v| !v.is_finite()) {
+                let e = FreqError::DivergentResponse {
+                    response: rs[i].label().to_string(),
+                    reason: if rs[i].zero_static_gain() {
+                        Divergence::HighFrequency
+                    } else {
+                        Divergence::StaticGain
+                    },
+                };
+                return Err(AnalysisError::freq(model.name(), e));
+            }
             Gradients {
+                response_rms: r.metrics.response_rms.clone(),
+                d_response_rms: r.d_response_rms,
+                responses: rs,
                 metrics: r.metrics.into(),
                 d_rms: r.d_rms,
                 d_seat: r.d_seat,
@@ -116,9 +143,12 @@ pub fn gradients(model: &Model, config: &GradientConfig) -> Result<Gradients> {
                 rel_tol: 1e-10,
                 ..SpectralOptions::default()
             };
-            let r = band_gradient(model, &road, &options)
+            let r = band_gradient_with_responses(model, &road, &options, &rs)
                 .map_err(|e| AnalysisError::freq(model.name(), e))?;
             Gradients {
+                response_rms: r.result.response_rms.clone(),
+                d_response_rms: r.d_response_rms,
+                responses: rs,
                 metrics: r.result.into(),
                 d_rms: r.d_rms,
                 d_seat: r.d_seat,
@@ -146,6 +176,8 @@ pub struct ParameterGradient {
     pub stht: Option<(f64, f64)>,
     /// Elasticity of every DOF's RMS.
     pub elasticity_rms: PerDof<f64>,
+    /// ∂RMS/∂p and the elasticity of every response, by label (after the DOFs' keys).
+    pub responses: PerResponse<(f64, f64)>,
 }
 
 fn finite_or_none(v: f64) -> Option<f64> {
@@ -167,6 +199,12 @@ impl Serialize for ParameterGradient {
             }
         }
         for (n, e) in &self.elasticity_rms.0 {
+            m.serialize_entry(&format!("elasticity_rms_{n}"), &finite_or_none(*e))?;
+        }
+        for (n, (d, _)) in &self.responses.0 {
+            m.serialize_entry(&format!("d_rms_{n}"), &finite_or_none(*d))?;
+        }
+        for (n, (_, e)) in &self.responses.0 {
             m.serialize_entry(&format!("elasticity_rms_{n}"), &finite_or_none(*e))?;
         }
         m.end()
@@ -206,10 +244,26 @@ pub struct GradientReport {
     pub seat: Option<f64>,
     /// STHT.
     pub stht: Option<f64>,
+    /// The responses asked for: spec, unit, weighting and RMS by label (absent without).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub responses: Option<PerResponse<ResponseValue>>,
     /// Per parameter.
     pub parameters: ParameterGradients,
     /// How to read the numbers.
     pub note: &'static str,
+}
+
+/// A response's value in a gradient report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResponseValue {
+    /// The spec.
+    pub spec: String,
+    /// Its unit.
+    pub unit: &'static str,
+    /// The weighting of the value (`none` unless an acceleration with a weighting).
+    pub weighting: &'static str,
+    /// RMS over the band.
+    pub rms: f64,
 }
 
 /// Evaluates the gradients of `model` as `config` asks.
@@ -241,6 +295,13 @@ pub fn run(model: &Model, config: &GradientConfig) -> Result<GradientReport> {
                 &names,
                 (0..names.len()).map(|d| elasticity(p.value, g.d_rms[k][d], rms[d])),
             ),
+            responses: responses::per_response(
+                &g.responses,
+                g.d_response_rms[k]
+                    .iter()
+                    .zip(&g.response_rms)
+                    .map(|(d, r)| (*d, elasticity(p.value, *d, *r))),
+            ),
         })
         .collect();
     Ok(GradientReport {
@@ -252,6 +313,20 @@ pub fn run(model: &Model, config: &GradientConfig) -> Result<GradientReport> {
         rms_acceleration_m_s2: PerDof::new(&names, rms.iter().map(|v| finite_or_none(*v))),
         seat: g.metrics.seat,
         stht: g.metrics.stht,
+        responses: (!g.responses.is_empty()).then(|| {
+            responses::per_response(
+                &g.responses,
+                g.responses
+                    .iter()
+                    .zip(&g.response_rms)
+                    .map(|(r, v)| ResponseValue {
+                        spec: r.spec().to_string(),
+                        unit: r.unit(),
+                        weighting: responses::weighting_of(r, config.weighting),
+                        rms: *v,
+                    }),
+            )
+        }),
         parameters: ParameterGradients(parameters),
         note: "d_* are derivatives in metric units per parameter unit; elasticity = (p/J) dJ/dp; null marks a derivative that diverges (e.g. the unweighted full-band RMS of the unsprung mass with respect to a zero tire damper)",
     })
@@ -259,7 +334,8 @@ pub fn run(model: &Model, config: &GradientConfig) -> Result<GradientReport> {
 
 impl GradientReport {
     /// The CSV: one row per parameter, `parameter,value,d_rms_<dof>…,d_seat,d_stht,
-    /// elasticity_rms_<dof>…,elasticity_seat,elasticity_stht` (empty cells where undefined).
+    /// elasticity_rms_<dof>…,elasticity_seat,elasticity_stht` (empty cells where undefined), then
+    /// with responses `d_rms_<label>…,elasticity_rms_<label>…`.
     pub fn csv(&self) -> String {
         let names: Vec<&str> = self
             .rms_acceleration_m_s2
@@ -275,7 +351,19 @@ impl GradientReport {
         for n in &names {
             let _ = write!(csv, ",elasticity_rms_{n}");
         }
-        csv.push_str(",elasticity_seat,elasticity_stht\n");
+        csv.push_str(",elasticity_seat,elasticity_stht");
+        let labels: Vec<&str> = self
+            .responses
+            .iter()
+            .flat_map(|r| r.0.iter().map(|(l, _)| l.as_str()))
+            .collect();
+        for l in &labels {
+            let _ = write!(csv, ",d_rms_{l}");
+        }
+        for l in &labels {
+            let _ = write!(csv, ",elasticity_rms_{l}");
+        }
+        csv.push('\n');
         let cell = |v: Option<f64>| match v {
             Some(x) if x.is_finite() => Num(x).to_string(),
             _ => String::new(),
@@ -294,12 +382,19 @@ impl GradientReport {
             for e in p.elasticity_rms.values() {
                 let _ = write!(csv, ",{}", cell(Some(*e)));
             }
-            let _ = writeln!(
+            let _ = write!(
                 csv,
                 ",{},{}",
                 cell(p.seat.map(|s| s.1)),
                 cell(p.stht.map(|s| s.1))
             );
+            for (_, (d, _)) in &p.responses.0 {
+                let _ = write!(csv, ",{}", cell(Some(*d)));
+            }
+            for (_, (_, e)) in &p.responses.0 {
+                let _ = write!(csv, ",{}", cell(Some(*e)));
+            }
+            csv.push('\n');
         }
         csv
     }

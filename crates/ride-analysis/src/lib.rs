@@ -10,6 +10,7 @@
 //! - [`road`]: ISO 8608 roads at a speed, bands, weightings, the limits of the flags.
 //! - [`metrics`]: the shared vocabulary: [`Metrics`] (RMS per DOF, SEAT, STHT), [`PerDof`],
 //!   [`Comfort`], SEAT%.
+//! - [`responses`]: responses beyond acceleration (`--response`), resolved once per model.
 //! - [`spectral`]: `ride spectral`.
 //! - [`frf`]: `ride frf` (streamed rows, the transmissibility plot) and `ride weighting`'s rows.
 //! - [`modes`]: `ride modes`.
@@ -45,6 +46,7 @@ pub mod modes;
 pub mod number;
 pub mod paper;
 pub mod plot;
+pub mod responses;
 pub mod road;
 pub mod sampling;
 pub mod simulate;

@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{AnalysisError, Result};
 use crate::metrics::{ensure_finite, Comfort, Metrics, PerDof};
+use crate::responses::{self, PerResponse, ResponseRms};
 use crate::road::{band_serde, check_band, weighting_serde, BandReport, RoadConfig, RoadReport};
 
 /// What `ride spectral` computes.
@@ -35,6 +36,10 @@ pub struct SpectralConfig {
     /// Target relative error of each mean square.
     #[serde(default = "default_tol")]
     pub tol: f64,
+    /// Responses besides the accelerations, `[LABEL=]SPEC` or a name the model gives
+    /// ([`crate::responses`]); the weighting applies to acceleration responses only.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub responses: Vec<String>,
 }
 
 fn default_speed() -> f64 {
@@ -57,6 +62,7 @@ impl Default for SpectralConfig {
             band: default_band(),
             weighting: None,
             tol: default_tol(),
+            responses: Vec::new(),
         }
     }
 }
@@ -81,6 +87,7 @@ impl SpectralConfig {
                 weighting: self.weighting,
                 ..SpectralOptions::default()
             },
+            responses: self.responses.clone(),
         })
     }
 }
@@ -92,12 +99,29 @@ pub struct SpectralRequest {
     pub road: TemporalRoadPsd,
     /// Band, tolerance, weighting.
     pub options: SpectralOptions,
+    /// The response requests (resolved on each model).
+    pub responses: Vec<String>,
 }
 
 impl SpectralRequest {
-    /// Names of the metrics [`SpectralRequest::metrics`] returns ([`Metrics::names`]).
+    /// Names of the metrics [`SpectralRequest::metrics`] returns ([`Metrics::names`], then
+    /// `rms_<label>` of every response).
     pub fn metric_names(&self, model: &Model) -> Vec<String> {
-        Metrics::names(model)
+        let mut v = Metrics::names(model);
+        v.extend(self.labels(model).iter().map(|l| format!("rms_{l}")));
+        v
+    }
+
+    /// The labels of the responses on `model` (the default label of a request that does not
+    /// resolve: [`SpectralRequest::metrics`] refuses it).
+    fn labels(&self, model: &Model) -> Vec<String> {
+        self.responses
+            .iter()
+            .map(|q| match model.response(q) {
+                Ok(r) => r.label().to_string(),
+                Err(_) => ride_model::response::default_label(q),
+            })
+            .collect()
     }
 
     /// The metrics of one model, by the one spectral evaluation path ([`SpectralPlan::evaluate`]:
@@ -105,12 +129,15 @@ impl SpectralRequest {
     /// quadrature otherwise) that `ride spectral` reports too.
     pub fn metrics(&self, model: &Model) -> Result<Vec<f64>> {
         let freq = |e| AnalysisError::freq(model.name(), e);
-        let mut plan = SpectralPlan::new(model).map_err(freq)?;
-        let m: Metrics = plan
-            .evaluate(&self.road, &self.options)
-            .map_err(freq)?
-            .into();
-        m.vector(model.name())
+        let rs = responses::resolve(model, &self.responses)?;
+        let mut plan = SpectralPlan::with_responses(model, &rs).map_err(freq)?;
+        let result = plan.evaluate(&self.road, &self.options).map_err(freq)?;
+        let extra = result.response_rms.clone();
+        let m: Metrics = result.into();
+        let mut v = m.vector(model.name())?;
+        ensure_finite("the response metrics", extra.iter().copied())?;
+        v.extend(extra);
+        Ok(v)
     }
 }
 
@@ -143,18 +170,23 @@ pub struct SpectralReport {
     pub integration: &'static str,
     /// Frequencies at which `H` was evaluated.
     pub frequency_evaluations: usize,
-    /// True when every DOF met the tolerance.
+    /// True when every DOF (and every response) met the tolerance.
     pub converged: bool,
+    /// The responses asked for, by label (absent without).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub responses: Option<PerResponse<ResponseRms>>,
 }
 
 /// Evaluates `model` as `config` asks.
 pub fn run(model: &Model, config: &SpectralConfig) -> Result<SpectralReport> {
-    let SpectralRequest { road, options } = config.request()?;
+    let SpectralRequest { road, options, .. } = config.request()?;
+    let rs = responses::resolve(model, &config.responses)?;
     // The plan's modal form is the stability check: one eigen-decomposition per command.
     let freq = |e| AnalysisError::freq(model.name(), e);
-    let mut plan = SpectralPlan::new(model).map_err(freq)?;
+    let mut plan = SpectralPlan::with_responses(model, &rs).map_err(freq)?;
     let result = plan.evaluate(&road, &options).map_err(freq)?;
     ensure_finite("ride spectral", result.rms_m_s2.iter().copied())?;
+    ensure_finite("ride spectral", result.response_rms.iter().copied())?;
     // ISO 2631-1 evaluation at the seat surface: with the requested weighting, or Wk (vertical,
     // seat surface) when the accelerations above are unweighted.
     let iso = match options.weighting {
@@ -191,7 +223,15 @@ pub fn run(model: &Model, config: &SpectralConfig) -> Result<SpectralReport> {
             }
         },
         frequency_evaluations: result.evaluations,
-        converged: result.converged,
+        converged: result.converged && result.responses_converged,
+        responses: (!rs.is_empty()).then(|| {
+            responses::rms_report(
+                &rs,
+                options.weighting,
+                &result.response_rms,
+                &result.response_rel_error,
+            )
+        }),
     })
 }
 
@@ -255,6 +295,20 @@ impl SpectralReport {
                 c.dof, c.value_m_s2, c.label
             );
         }
+        if let Some(rs) = &self.responses {
+            let _ = writeln!(
+                s,
+                "responses (a weighting applies to accelerations only):\n{:>20} {:>16} {:>8} {:>16} {:>12} {:>9}",
+                "label", "spec", "unit", "RMS", "rel. error", "weighting"
+            );
+            for (label, r) in &rs.0 {
+                let _ = writeln!(
+                    s,
+                    "{label:>20} {:>16} {:>8} {:>16.6e} {:>12.1e} {:>9}",
+                    r.spec, r.unit, r.rms, r.rms_relative_error_estimate, r.weighting
+                );
+            }
+        }
         let _ = writeln!(
             s,
             "{}, {} frequency evaluations",
@@ -274,6 +328,8 @@ pub struct PsdCurve {
     f2_hz: f64,
     points: usize,
     psd: Vec<f64>,
+    /// The responses' PSD columns: label, unit suffix, weighted.
+    responses: Vec<(String, &'static str, bool)>,
 }
 
 /// Most rows of a PSD curve.
@@ -293,15 +349,38 @@ impl PsdCurve {
             Band::Hz { f1_hz, f2_hz } => (f1_hz, f2_hz),
             Band::Full => (0.01, 1000.0),
         };
+        let rs = responses::resolve(model, &request.responses)?;
         Ok(PsdCurve {
-            plan: SpectralPlan::new(model).map_err(AnalysisError::Freq)?,
+            plan: SpectralPlan::with_responses(model, &rs).map_err(AnalysisError::Freq)?,
             road: request.road,
             weighting: request.options.weighting.map(Weighting::new),
             f1_hz,
             f2_hz,
             points,
-            psd: vec![0.0; model.len()],
+            psd: vec![0.0; model.len() + rs.len()],
+            responses: rs
+                .iter()
+                .map(|r| {
+                    (
+                        r.label().to_string(),
+                        r.quantity().psd_suffix(),
+                        r.is_acceleration(),
+                    )
+                })
+                .collect(),
         })
+    }
+
+    /// The CSV header of this curve: [`PsdCurve::header`], then `psd_<label>_<unit>` of every
+    /// response (`psd_rel_s_u_m2_hz`, `psd_tire_force_n2_hz`).
+    pub fn columns(&self, model: &Model) -> Vec<String> {
+        let mut h = PsdCurve::header(model);
+        h.extend(
+            self.responses
+                .iter()
+                .map(|(label, unit, _)| format!("psd_{label}_{unit}")),
+        );
+        h
     }
 
     /// The CSV header: `frequency_hz,road_displacement_psd_m2_hz,psd_<dof>_m2_s4_hz…`.
@@ -331,12 +410,25 @@ impl PsdCurve {
 
     /// Row `i`: frequency (Hz), road displacement PSD (m²/Hz), then every DOF's acceleration PSD
     /// (m²/s⁴/Hz), weighted with the request's weighting.
+    ///
+    /// With responses, their PSDs follow (their unit squared per Hz; acceleration responses
+    /// weighted).
     pub fn row(&mut self, i: usize) -> Result<(f64, f64, &[f64])> {
         let f = FrequencyGrid::log_point(self.f1_hz, self.f2_hz, self.points, i);
-        self.plan.acceleration_psd(&self.road, f, &mut self.psd);
+        let n = self.psd.len() - self.responses.len();
+        let (dofs, rs) = self.psd.split_at_mut(n);
+        self.plan.acceleration_psd(&self.road, f, dofs);
+        if !rs.is_empty() {
+            self.plan.response_psd(&self.road, f, rs);
+        }
         if let Some(w) = &self.weighting {
             let g = w.magnitude_squared(f);
-            self.psd.iter_mut().for_each(|v| *v *= g);
+            dofs.iter_mut().for_each(|v| *v *= g);
+            for (v, (_, _, weighted)) in rs.iter_mut().zip(&self.responses) {
+                if *weighted {
+                    *v *= g;
+                }
+            }
         }
         ensure_finite("the PSD curve", self.psd.iter().copied())?;
         Ok((f, self.road.displacement_m2_hz(f), &self.psd))

@@ -101,7 +101,7 @@ pub enum ModelError {
         /// Its name.
         name: String,
         /// Why.
-        source: crate::ResponseError,
+        source: Box<crate::ResponseError>,
     },
     /// More DOFs than ride handles (dense matrices are `2n × 2n`).
     TooManyDofs {

@@ -455,7 +455,7 @@ impl ModelBuilder {
         for (name, spec) in &self.responses {
             let fail = |source: ResponseError| ModelError::Response {
                 name: name.clone(),
-                source,
+                source: Box::new(source),
             };
             check_name("response", name)?;
             if named.iter().any(|n| &n.name == name) {

@@ -67,6 +67,9 @@ pub struct Sample<'a> {
     pub index: usize,
     /// Road displacement `y_k`, m.
     pub road_m: f64,
+    /// Road velocity `ẏ_k` as the accelerations see it, m/s: the FOH slope (mean of the two
+    /// segments meeting at `t_k`, one-sided at the ends), 0 for ZOH.
+    pub road_velocity_m_s: f64,
     /// Absolute acceleration of every DOF at `t_k`, m/s², DOF order.
     pub acceleration_m_s2: &'a [f64],
     /// The state `x_k = [q; q̇ − M⁻¹ b_c y]` at `t_k` (see [`ride_model::StateSpace`]).
@@ -232,6 +235,7 @@ impl Discretised {
             sink(Sample {
                 index: k,
                 road_m: y,
+                road_velocity_m_s: slope,
                 acceleration_m_s2: &acc,
                 state: &x,
             });
@@ -404,6 +408,7 @@ impl<const S: usize, const P: usize> Fixed<S, P> {
             sink(Sample {
                 index: k,
                 road_m: y,
+                road_velocity_m_s: slope,
                 acceleration_m_s2: &acc[..self.p],
                 state: &x[..self.n],
             });

@@ -30,6 +30,8 @@
 //!   with a sink closure; an hour at 200 Hz of the 8-DOF chain takes 20–30 ms (`benches/step.rs`).
 //! - [`Excitation`] with [`Trapezoid`], [`HalfSine`], [`Sine`], [`RandomRoad`] ([`RoadSpec`]) and
 //!   [`Profile`].
+//! - [`ResponseOutputs`]: responses beyond acceleration (`rel:s:u`, `force:k_u+c_u`, …) as output
+//!   rows over the state, held as the accelerations are; [`ResponseMetrics`] → [`ResponseSummary`].
 //! - [`Metrics`] → [`Summary`] (max, min, RMS, VDV, crest factor, SEAT, STHT over a window) and
 //!   [`welch()`] / [`Welch`] → [`Psd`].
 //! - [`mod@weighting`], ISO 2631-1 in the time domain: [`WeightingFilter`] (the exact FOH
@@ -121,6 +123,7 @@ mod excitation;
 mod expm;
 mod linalg;
 mod metrics;
+pub mod outputs;
 pub mod profile;
 pub mod recording;
 pub mod road;
@@ -136,6 +139,7 @@ pub use evaluate::{
 pub use excitation::{Excitation, ExcitationError, HalfSine, Passage, Sine, Trapezoid};
 pub use expm::expm;
 pub use metrics::{Metrics, Summary};
+pub use outputs::{ResponseMetrics, ResponseOutputs, ResponseSummary};
 pub use profile::{Profile, ProfileError, ProfileErrorKind};
 pub use recording::{
     Channel, ReadOptions, RecordingError, RecordingErrorKind, RecordingInfo, RecordingReader,

@@ -22,14 +22,17 @@ mod report;
 use ride_freq::{Band, SpectralOptions, SpectralPlan};
 use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
 use ride_model::Model;
+use ride_model::{Node, Response};
 use ride_time::{
-    weight_fft, Amplitudes, Extension, Hold, Metrics, Psd, RandomRoad, RoadSpec, Sample,
-    SimulationOptions, WeightedMetrics, WeightedSimulation, Welch,
+    weight_fft, Amplitudes, Extension, Hold, Metrics, Psd, RandomRoad, ResponseOutputs, RoadSpec,
+    Sample, SimulationOptions, WeightedMetrics, WeightedSimulation, Welch,
 };
 use serde::{Deserialize, Serialize};
 
 pub use predict::warmup_samples;
-pub use report::{CrosscheckReport, DofComparison, PsdComparison, SpectralTime};
+pub use report::{
+    CrosscheckReport, DofComparison, PsdComparison, ResponseComparison, SpectralTime,
+};
 
 use crate::error::{AnalysisError, Result};
 use crate::input::require_stable;
@@ -87,6 +90,10 @@ pub struct CrosscheckConfig {
     /// Welch segment length in samples (even) of the PSD estimates; `None`: no estimate.
     #[serde(default)]
     pub welch_segment: Option<usize>,
+    /// Responses besides the accelerations ([`crate::responses`]), compared as the accelerations
+    /// are; the weighting applies to acceleration responses only.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub responses: Vec<String>,
 }
 
 fn default_duration() -> f64 {
@@ -119,6 +126,7 @@ impl CrosscheckConfig {
             oversample: Oversample::Auto,
             settle_s: None,
             welch_segment: None,
+            responses: Vec::new(),
         }
     }
 }
@@ -136,6 +144,7 @@ pub struct Crosscheck<'m> {
     sim: WeightedSimulation,
     warmup: usize,
     warnings: Vec<Warning>,
+    responses: Vec<Response>,
 }
 
 /// The outcome of [`Crosscheck::run`].
@@ -181,6 +190,7 @@ impl<'m> Crosscheck<'m> {
             check_stored(duration, fs, n, model.len(), "the FFT weighting's record")?;
         }
         require_stable(model)?;
+        let responses = crate::responses::resolve(model, &config.responses)?;
         let spec = RoadSpec {
             psd,
             speed_m_s: v,
@@ -231,6 +241,7 @@ impl<'m> Crosscheck<'m> {
             sim,
             warmup,
             warnings,
+            responses,
         })
     }
 
@@ -244,10 +255,12 @@ impl<'m> Crosscheck<'m> {
     pub fn run(self) -> Result<CrosscheckResult> {
         let time = self.simulate()?;
         let model = self.model;
-        let mut plan = SpectralPlan::new(model).map_err(|e| AnalysisError::FreqInput {
-            field: "model",
-            value: model.name().to_string(),
-            source: e,
+        let mut plan = SpectralPlan::with_responses(model, &self.responses).map_err(|e| {
+            AnalysisError::FreqInput {
+                field: "model",
+                value: model.name().to_string(),
+                source: e,
+            }
         })?;
         let (f1, f2) = self.band;
         let options = SpectralOptions {
@@ -264,7 +277,15 @@ impl<'m> Crosscheck<'m> {
             .map_err(AnalysisError::Freq)?;
         let continuous = self.choice.curve.map(Weighting::new);
         let predicted = predict::predicted_rms(&mut plan, &self, continuous.clone());
-        let report = CrosscheckReport::new(&self, &time, &spectral.into(), &predicted)?;
+        let mut report = CrosscheckReport::new(&self, &time, &spectral.clone().into(), &predicted)?;
+        if !self.responses.is_empty() {
+            report.responses = Some(report::response_comparison(
+                &self.responses,
+                self.choice.curve,
+                &spectral.response_rms,
+                &time.response_rms,
+            )?);
+        }
         let psd = match time.welch {
             Some(welch) => Some(PsdComparison::new(
                 model,
@@ -306,6 +327,25 @@ impl<'m> Crosscheck<'m> {
                 }
             }
         };
+        // Responses: unweighted from the state, except an acceleration with a weighting, which is
+        // its DOF's weighted acceleration (as the spectral side weights it).
+        let outputs = ResponseOutputs::new(model, &self.responses);
+        let nr = self.responses.len();
+        let weighted_dof: Vec<Option<usize>> = self
+            .responses
+            .iter()
+            .map(|r| match (r.terms(), self.choice.curve) {
+                ([t], Some(_)) if r.is_acceleration() && t.minus.is_none() => match t.plus {
+                    Node::Dof(d) => Some(d),
+                    Node::Road => None,
+                },
+                _ => None,
+            })
+            .collect();
+        let mut values = vec![0.0; nr];
+        let mut response_sum_sq = vec![0.0; nr];
+        let mut response_count = 0usize;
+        let mut stored: Vec<Vec<f64>> = vec![Vec::new(); nr];
         let road = &self.road;
         let fine_road = (0..self.sim.simulation_samples(warmup + n)).map(|j| road.sample(j));
         match self.choice.fft_curve() {
@@ -313,12 +353,19 @@ impl<'m> Crosscheck<'m> {
                 // Weight exactly one period of the steady state, circularly.
                 let mut road_m = Vec::with_capacity(n);
                 let mut acc: Vec<Vec<f64>> = vec![Vec::with_capacity(n); dofs];
+                stored.iter_mut().for_each(|st| st.reserve(n));
                 self.sim.simulate(fine_road, |s, _| {
                     metrics.observe(&s);
                     if s.index >= warmup {
                         road_m.push(s.road_m);
                         for (d, &a) in s.acceleration_m_s2.iter().enumerate() {
                             acc[d].push(a);
+                        }
+                        if nr > 0 {
+                            outputs.evaluate(&s, &mut values);
+                            for (st, v) in stored.iter_mut().zip(&values) {
+                                st.push(*v);
+                            }
                         }
                     }
                 });
@@ -334,12 +381,28 @@ impl<'m> Crosscheck<'m> {
                         aw[d] = series[d][i];
                     }
                     measure(warmup + i, y, &aw);
+                    if nr > 0 {
+                        response_count += 1;
+                        for r in 0..nr {
+                            let v = weighted_dof[r].map_or(stored[r][i], |d| aw[d]);
+                            response_sum_sq[r] += v * v;
+                        }
+                    }
                 }
             }
             None => {
                 self.sim.simulate(fine_road, |s: Sample<'_>, w| {
                     metrics.observe(&s);
-                    measure(s.index, s.road_m, w.unwrap_or(s.acceleration_m_s2));
+                    let acc = w.unwrap_or(s.acceleration_m_s2);
+                    measure(s.index, s.road_m, acc);
+                    if nr > 0 && s.index >= warmup {
+                        outputs.evaluate(&s, &mut values);
+                        response_count += 1;
+                        for r in 0..nr {
+                            let v = weighted_dof[r].map_or(values[r], |d| acc[d]);
+                            response_sum_sq[r] += v * v;
+                        }
+                    }
                 });
             }
         }
@@ -352,6 +415,10 @@ impl<'m> Crosscheck<'m> {
             rms_m_s2: weighted.map_or(summary.rms_m_s2, |w| w.rms_m_s2),
             road_rms_m: summary.road_rms_m,
             welch: welch.map(|w| w.iter().map(Welch::finish).collect()),
+            response_rms: response_sum_sq
+                .iter()
+                .map(|s| (s / response_count.max(1) as f64).sqrt())
+                .collect(),
         })
     }
 }
@@ -365,6 +432,8 @@ struct TimeSide {
     road_rms_m: f64,
     /// Welch PSDs, road first.
     welch: Option<Vec<Psd>>,
+    /// RMS of every response over the period (acceleration responses weighted with a weighting).
+    response_rms: Vec<f64>,
 }
 
 /// The warm-up in output samples: `settle_s` as given, or the model's transient from rest, then

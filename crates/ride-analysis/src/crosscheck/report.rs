@@ -95,6 +95,53 @@ pub struct CrosscheckReport {
     /// ISO 2631-1 Annex C at the seat surface on both sides, with a weighting.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub comfort: Option<SpectralTime<Option<Comfort>>>,
+    /// The responses asked for, by label (absent without).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub responses: Option<crate::responses::PerResponse<ResponseComparison>>,
+}
+
+/// One response compared in both domains.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResponseComparison {
+    /// The spec.
+    pub spec: String,
+    /// Its unit.
+    pub unit: &'static str,
+    /// The weighting of both values (`none` unless an acceleration with a weighting).
+    pub weighting: &'static str,
+    /// RMS over the band by the frequency domain.
+    pub spectral_rms: f64,
+    /// RMS over the measured period by the time domain.
+    pub time_rms: f64,
+    /// `(time − spectral)/spectral`.
+    pub relative_difference: f64,
+}
+
+/// The responses' comparison.
+pub(super) fn response_comparison(
+    responses: &[ride_model::Response],
+    weighting: Option<ride_iso::WeightingCurve>,
+    spectral: &[f64],
+    time: &[f64],
+) -> Result<crate::responses::PerResponse<ResponseComparison>> {
+    ensure_finite(
+        "ride crosscheck (responses)",
+        spectral.iter().chain(time).copied(),
+    )?;
+    Ok(crate::responses::per_response(
+        responses,
+        responses
+            .iter()
+            .enumerate()
+            .map(|(i, r)| ResponseComparison {
+                spec: r.spec().to_string(),
+                unit: r.unit(),
+                weighting: crate::responses::weighting_of(r, weighting),
+                spectral_rms: spectral[i],
+                time_rms: time[i],
+                relative_difference: (time[i] - spectral[i]) / spectral[i],
+            }),
+    ))
 }
 
 impl CrosscheckReport {
@@ -186,6 +233,7 @@ impl CrosscheckReport {
                 spectral: Comfort::at_seat(model, spectral_rms, c),
                 time: Comfort::at_seat(model, time_rms, c),
             }),
+            responses: None,
         })
     }
 

@@ -76,6 +76,10 @@ pub struct SimulateConfig {
     /// Simulate at `K·fs` and hand out every `K`-th sample.
     #[serde(default)]
     pub oversample: Oversample,
+    /// Responses besides the accelerations ([`crate::responses`]): a series column and max, min
+    /// and RMS each, unweighted (the weighting applies to the accelerations' own metrics).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub responses: Vec<String>,
 }
 
 fn default_delay() -> f64 {
@@ -101,6 +105,7 @@ impl SimulateConfig {
             weighting: None,
             weighting_method: None,
             oversample: Oversample::Auto,
+            responses: Vec::new(),
         }
     }
 }
@@ -220,12 +225,14 @@ pub struct Simulation<'m> {
     setup: Setup,
     sim: WeightedSimulation,
     warnings: Vec<Warning>,
+    responses: Vec<ride_model::Response>,
 }
 
 impl<'m> Simulation<'m> {
     /// Validates `config` for `model` and discretises the model (and the weighting filters).
     pub fn new(model: &'m Model, config: &SimulateConfig) -> Result<Self> {
         let setup = Setup::new(config, Purpose::Run { dofs: model.len() })?;
+        let responses = crate::responses::resolve(model, &config.responses)?;
         let sim = WeightedSimulation::new(model, &setup.filter_options()).map_err(|e| {
             AnalysisError::failed(format!(
                 "discretisation of model {}: {e}",
@@ -239,6 +246,7 @@ impl<'m> Simulation<'m> {
             setup,
             sim,
             warnings,
+            responses,
         })
     }
 
@@ -257,9 +265,11 @@ impl<'m> Simulation<'m> {
         self.setup.choice.curve.is_some()
     }
 
-    /// The series' column names ([`series_columns`]).
+    /// The series' column names ([`series_columns`]), then the label of every response.
     pub fn columns(&self) -> Vec<String> {
-        series_columns(self.model, self.weighted())
+        let mut v = series_columns(self.model, self.weighted());
+        v.extend(self.responses.iter().map(|r| r.label().to_string()));
+        v
     }
 
     /// Simulates the record, hands every output sample to `sink` and returns the report.
@@ -269,6 +279,7 @@ impl<'m> Simulation<'m> {
             setup,
             sim,
             warnings,
+            responses,
         } = self;
         let fs = setup.options.fs_hz;
         let n = setup.samples;
@@ -278,6 +289,9 @@ impl<'m> Simulation<'m> {
             setup.start,
             setup.choice.curve.is_some(),
             sink,
+        )
+        .with_responses(
+            (!responses.is_empty()).then(|| record::Responses::new(model, &responses, setup.start)),
         );
         let road = setup
             .excitation
@@ -293,14 +307,19 @@ impl<'m> Simulation<'m> {
         if let Some(w) = &weighted {
             report::check_weighted(w)?;
         }
-        Ok(SimulateReport::new(
+        let response_summary = rec.response_summary();
+        let mut report = SimulateReport::new(
             model,
             &setup,
             sim.simulation_fs_hz(),
             warnings,
             &summary,
             weighted.as_ref(),
-        ))
+        );
+        if let Some(rs) = &response_summary {
+            report.responses = Some(report::response_report(&responses, rs)?);
+        }
+        Ok(report)
     }
 }
 

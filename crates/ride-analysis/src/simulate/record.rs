@@ -4,8 +4,8 @@
 use ride_iso::{Weighting, WeightingCurve};
 use ride_model::Model;
 use ride_time::{
-    weight_fft, Extension, Metrics, Sample, Summary, WeightedMetrics, WeightedSimulation,
-    WeightedSummary,
+    weight_fft, Extension, Metrics, ResponseMetrics, ResponseOutputs, ResponseSummary, Sample,
+    Summary, WeightedMetrics, WeightedSimulation, WeightedSummary,
 };
 
 use crate::error::{AnalysisError, Result};
@@ -23,6 +23,8 @@ pub struct SeriesSample<'a> {
     pub acceleration_m_s2: &'a [f64],
     /// The weighted accelerations, with a weighting.
     pub weighted_m_s2: Option<&'a [f64]>,
+    /// The responses asked for (unweighted, each in its unit), in the order asked.
+    pub responses: &'a [f64],
 }
 
 /// Where the time series goes, sample by sample in time order. A sink that fails keeps its
@@ -54,11 +56,29 @@ pub fn series_columns(model: &Model, weighted: bool) -> Vec<String> {
     v
 }
 
+/// The responses of a run: their output rows, the values of the current sample and the metrics.
+pub(crate) struct Responses {
+    pub outputs: ResponseOutputs,
+    pub values: Vec<f64>,
+    pub metrics: ResponseMetrics,
+}
+
+impl Responses {
+    pub fn new(model: &Model, responses: &[ride_model::Response], start: usize) -> Self {
+        Responses {
+            outputs: ResponseOutputs::new(model, responses),
+            values: vec![0.0; responses.len()],
+            metrics: ResponseMetrics::new(responses.len(), start),
+        }
+    }
+}
+
 /// Metrics and the series sink over the samples of one run.
 pub(crate) struct Recorder<'s, S: SeriesSink + ?Sized> {
     pub fs: f64,
     pub metrics: Metrics,
     pub weighted: Option<WeightedMetrics>,
+    pub responses: Option<Responses>,
     pub sink: &'s mut S,
 }
 
@@ -76,22 +96,50 @@ impl<S: SeriesSink + ?Sized> Recorder<'_, S> {
             metrics: Metrics::new(dofs, start),
             weighted: weighted
                 .then(|| WeightedMetrics::new(dofs, start, fs).expect("fs checked > 0")),
+            responses: None,
             sink,
         }
     }
 
+    /// Records the responses too (their values from each sample's state).
+    pub fn with_responses(mut self, responses: Option<Responses>) -> Self {
+        self.responses = responses;
+        self
+    }
+
     pub fn record(&mut self, sample: &Sample<'_>, weighted: Option<&[f64]>) {
+        if let Some(r) = self.responses.as_mut() {
+            r.outputs.evaluate(sample, &mut r.values);
+        }
+        self.record_values(sample, weighted);
+    }
+
+    /// [`Recorder::record`] with the responses' values already in `self.responses`.
+    fn record_values(&mut self, sample: &Sample<'_>, weighted: Option<&[f64]>) {
         self.metrics.observe(sample);
         if let (Some(m), Some(w)) = (self.weighted.as_mut(), weighted) {
             m.observe(sample.index, w);
         }
+        let values: &[f64] = match self.responses.as_mut() {
+            Some(r) => {
+                r.metrics.observe(sample.index, &r.values);
+                &r.values
+            }
+            None => &[],
+        };
         self.sink.sample(&SeriesSample {
             index: sample.index,
             time_s: sample.index as f64 / self.fs,
             road_m: sample.road_m,
             acceleration_m_s2: sample.acceleration_m_s2,
             weighted_m_s2: weighted,
+            responses: values,
         });
+    }
+
+    /// The responses' summary, with responses.
+    pub fn response_summary(&self) -> Option<ResponseSummary> {
+        self.responses.as_ref().and_then(|r| r.metrics.summary())
     }
 
     /// The summaries of the window (`what` names the analysis in errors).
@@ -125,10 +173,19 @@ pub(crate) fn replay_fft<S: SeriesSink + ?Sized>(
     let dofs = sim.plan().dofs();
     let mut road_m = Vec::with_capacity(n);
     let mut acc: Vec<Vec<f64>> = vec![Vec::with_capacity(n); dofs];
+    // The responses are unweighted: kept from the first pass, where the state is known.
+    let nr = rec.responses.as_ref().map_or(0, |r| r.values.len());
+    let mut resp: Vec<Vec<f64>> = vec![Vec::with_capacity(n); nr];
     sim.simulate(road, |s, _| {
         road_m.push(s.road_m);
         for (d, &a) in s.acceleration_m_s2.iter().enumerate() {
             acc[d].push(a);
+        }
+        if let Some(r) = rec.responses.as_mut() {
+            r.outputs.evaluate(&s, &mut r.values);
+            for (series, v) in resp.iter_mut().zip(&r.values) {
+                series.push(*v);
+            }
         }
     });
     let w = Weighting::new(curve);
@@ -146,10 +203,16 @@ pub(crate) fn replay_fft<S: SeriesSink + ?Sized>(
         let sample = Sample {
             index: i,
             road_m: y,
+            road_velocity_m_s: 0.0,
             acceleration_m_s2: &a,
             state: &[],
         };
-        rec.record(&sample, Some(&aw));
+        if let Some(r) = rec.responses.as_mut() {
+            for (v, series) in r.values.iter_mut().zip(&resp) {
+                *v = series[i];
+            }
+        }
+        rec.record_values(&sample, Some(&aw));
     }
     Ok(())
 }

@@ -2,13 +2,14 @@
 use std::fmt::Write as _;
 
 use ride_model::Model;
-use ride_time::{Summary, WeightedSummary, MTVV_INTEGRATION_TIME_S};
+use ride_time::{ResponseSummary, Summary, WeightedSummary, MTVV_INTEGRATION_TIME_S};
 use serde::Serialize;
 
 use super::{ExcitationReport, Setup};
 use crate::error::Result;
 use crate::message::Warning;
 use crate::metrics::{ensure_finite, Comfort, PerDof};
+use crate::responses::{per_response, PerResponse};
 
 /// The running-RMS window of the MTVV.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -91,6 +92,45 @@ pub struct SimulateReport {
     /// The weighted metrics, with a weighting (their keys are absent otherwise).
     #[serde(flatten)]
     pub weighted: Option<WeightedReport>,
+    /// The responses asked for, by label (absent without): unweighted.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub responses: Option<PerResponse<TimeResponse>>,
+}
+
+/// One response's time metrics over the window.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TimeResponse {
+    /// The spec.
+    pub spec: String,
+    /// Its unit.
+    pub unit: &'static str,
+    /// Largest value.
+    pub max: f64,
+    /// Smallest value.
+    pub min: f64,
+    /// RMS.
+    pub rms: f64,
+}
+
+/// The responses' report from their summary.
+pub(super) fn response_report(
+    responses: &[ride_model::Response],
+    s: &ResponseSummary,
+) -> Result<PerResponse<TimeResponse>> {
+    ensure_finite(
+        "ride simulate (responses)",
+        s.max.iter().chain(&s.min).chain(&s.rms).copied(),
+    )?;
+    Ok(per_response(
+        responses,
+        responses.iter().enumerate().map(|(i, r)| TimeResponse {
+            spec: r.spec().to_string(),
+            unit: r.unit(),
+            max: s.max[i],
+            min: s.min[i],
+            rms: s.rms[i],
+        }),
+    ))
 }
 
 pub(super) fn check_summary(s: &Summary) -> Result<()> {
@@ -174,6 +214,7 @@ impl SimulateReport {
                 },
                 weighted_peak_m_s2: per(&w.peak_m_s2),
             }),
+            responses: None,
         }
     }
 
@@ -222,6 +263,20 @@ impl SimulateReport {
         }
         if let Some(w) = &self.weighted {
             self.weighted_table(w, &mut out);
+        }
+        if let Some(rs) = &self.responses {
+            let _ = writeln!(
+                out,
+                "responses (unweighted):\n{:>20} {:>16} {:>6} {:>14} {:>14} {:>14}",
+                "label", "spec", "unit", "max", "min", "RMS"
+            );
+            for (label, r) in &rs.0 {
+                let _ = writeln!(
+                    out,
+                    "{label:>20} {:>16} {:>6} {:>14.6e} {:>14.6e} {:>14.6e}",
+                    r.spec, r.unit, r.max, r.min, r.rms
+                );
+            }
         }
         out
     }

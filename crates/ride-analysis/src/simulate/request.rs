@@ -2,8 +2,8 @@
 //! model simulated into the metrics of [`SimulateRequest::metric_names`].
 use ride_model::Model;
 use ride_time::{
-    Excitation, Metrics, Sample, SimulationOptions, Summary, WeightedMetrics, WeightedSimulation,
-    WeightedSummary,
+    Excitation, Metrics, ResponseMetrics, ResponseOutputs, ResponseSummary, Sample,
+    SimulationOptions, Summary, WeightedMetrics, WeightedSimulation, WeightedSummary,
 };
 
 use super::{Purpose, Setup, SimulateConfig};
@@ -17,6 +17,7 @@ pub struct SimulateRequest {
     excitation: Excitation,
     samples: usize,
     start: usize,
+    responses: Vec<String>,
 }
 
 impl SimulateRequest {
@@ -29,11 +30,13 @@ impl SimulateRequest {
             excitation: setup.excitation,
             samples: setup.samples,
             start: setup.start,
+            responses: config.responses.clone(),
         })
     }
 
     /// `max_<dof>`, `rms_<dof>` for every DOF, then `seat`, `stht`; with a weighting also
-    /// `weighted_rms_<dof>` and `seat_percent`.
+    /// `weighted_rms_<dof>` and `seat_percent`; then `max_<label>`, `rms_<label>` of every
+    /// response (unweighted).
     pub fn metric_names(&self, model: &Model) -> Vec<String> {
         let dofs = model.dof_names();
         let mut v: Vec<String> = dofs.iter().map(|d| format!("max_{d}")).collect();
@@ -51,6 +54,16 @@ impl SimulateRequest {
                 v.push("seat_percent".into());
             }
         }
+        let labels: Vec<String> = self
+            .responses
+            .iter()
+            .map(|q| match model.response(q) {
+                Ok(r) => r.label().to_string(),
+                Err(_) => ride_model::response::default_label(q),
+            })
+            .collect();
+        v.extend(labels.iter().map(|l| format!("max_{l}")));
+        v.extend(labels.iter().map(|l| format!("rms_{l}")));
         v
     }
 
@@ -85,6 +98,19 @@ impl SimulateRequest {
 
     /// The unweighted and (with a weighting) weighted summaries of `model`'s response.
     pub fn summaries(&self, model: &Model) -> Result<(Summary, Option<WeightedSummary>)> {
+        let (s, w, _) = self.summaries_with_responses(model)?;
+        Ok((s, w))
+    }
+
+    /// [`SimulateRequest::summaries`] and the responses' summary (with responses).
+    fn summaries_with_responses(
+        &self,
+        model: &Model,
+    ) -> Result<(Summary, Option<WeightedSummary>, Option<ResponseSummary>)> {
+        let rs = crate::responses::resolve(model, &self.responses)?;
+        let outputs = ResponseOutputs::new(model, &rs);
+        let mut values = vec![0.0; rs.len()];
+        let mut rmetrics = ResponseMetrics::new(rs.len(), self.start);
         let dofs = model.len();
         let fs = self.options.fs_hz;
         let mut metrics = Metrics::new(dofs, self.start);
@@ -98,6 +124,10 @@ impl SimulateRequest {
             if let (Some(m), Some(w)) = (weighted.as_mut(), w) {
                 m.observe(s.index, w);
             }
+            if !values.is_empty() {
+                outputs.evaluate(&s, &mut values);
+                rmetrics.observe(s.index, &values);
+            }
         })?;
         let roles = model.roles();
         let empty = || AnalysisError::failed("empty metrics window");
@@ -106,12 +136,17 @@ impl SimulateRequest {
             Some(m) => Some(m.summary(roles).ok_or_else(empty)?),
             None => None,
         };
-        Ok((s, w))
+        let r = if rs.is_empty() {
+            None
+        } else {
+            Some(rmetrics.summary().ok_or_else(empty)?)
+        };
+        Ok((s, w, r))
     }
 
     /// Simulates `model` and returns the metrics named by [`SimulateRequest::metric_names`].
     pub fn metrics(&self, model: &Model) -> Result<Vec<f64>> {
-        let (s, w) = self.summaries(model)?;
+        let (s, w, r) = self.summaries_with_responses(model)?;
         let roles = model.roles();
         let undefined = |what: &str| AnalysisError::failed(what);
         let mut v = s.max_m_s2.clone();
@@ -136,6 +171,10 @@ impl SimulateRequest {
                         .ok_or_else(|| undefined("SEAT% undefined: the seat base does not move"))?,
                 );
             }
+        }
+        if let Some(r) = &r {
+            v.extend(&r.max);
+            v.extend(&r.rms);
         }
         if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
             return Err(AnalysisError::failed(format!(
