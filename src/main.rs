@@ -25,6 +25,9 @@ enum Command {
     /// Modes: natural frequencies, damping ratios and shapes
     #[command(allow_negative_numbers = true)]
     Modes(cmd::modes::ModesArgs),
+    /// The seated body's apparent mass, impedance and seat-to-head transmissibility (ISO 5982)
+    #[command(allow_negative_numbers = true)]
+    Biodynamics(cmd::biodynamics::BiodynamicsArgs),
     /// Frequency response (transmissibility) of every DOF, STHT and SEAT curves
     #[command(allow_negative_numbers = true)]
     Frf(cmd::frf::FrfArgs),
@@ -203,6 +206,7 @@ fn main() -> ExitCode {
         Command::CheckModel(a) => cmd::check_model::run(&a),
         Command::Paper(a) => cmd::paper::run(&a),
         Command::Modes(a) => cmd::modes::run(&a),
+        Command::Biodynamics(a) => cmd::biodynamics::run(&a),
         Command::Frf(a) => cmd::frf::run(&a),
         Command::Spectral(a) => cmd::spectral::run(&a),
         Command::Bench(a) => cmd::bench::run(&a),

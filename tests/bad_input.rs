@@ -177,6 +177,164 @@ fn cases() -> Vec<(Vec<&'static str>, Vec<&'static str>)> {
             &["check-model", "--preset", "quarter-car", "--set", "c_s=-1"],
             &["--set c_s=-1", ">= 0"],
         ),
+        // Issue 13: responses, in every command that takes them.
+        v(
+            &["frf", "--response", "rel:s:x", "--out", "out.csv"],
+            &[
+                "--response",
+                "\"rel:s:x\"",
+                "DOF \"x\" does not exist",
+                "known DOFs",
+            ],
+        ),
+        v(
+            &["spectral", "--response", "jerk:h"],
+            &["--response", "\"jerk:h\"", "unknown kind", "rel:A:B"],
+        ),
+        v(
+            &["spectral", "--response", "force:k_u+m_h"],
+            &["--response", "\"force:k_u+m_h\"", "not a spring or damper"],
+        ),
+        v(
+            &["spectral", "--response", "force:k_s+c_u"],
+            &["--response", "c_u does not join the same two ends as k_s"],
+        ),
+        v(
+            &[
+                "spectral",
+                "--response",
+                "a=rel:s:u",
+                "--response",
+                "a=rel:u:road",
+            ],
+            &["--response", "\"a=rel:u:road\"", "used twice"],
+        ),
+        v(
+            &["spectral", "--response", "h=rel:s:u"],
+            &["--response", "\"h=rel:s:u\"", "clash"],
+        ),
+        v(
+            &["spectral", "--response", "nothing"],
+            &["--response", "\"nothing\"", "suspension_travel"],
+        ),
+        v(
+            &[
+                "spectral",
+                "--band",
+                "full",
+                "--response",
+                "disp:s",
+                "--psd-out",
+                "p.csv",
+            ],
+            &["--response disp_s", "diverges", "static gain"],
+        ),
+        v(
+            &[
+                "spectral",
+                "--band",
+                "full",
+                "--weighting",
+                "wk",
+                "--set",
+                "c_u=300",
+                "--response",
+                "tire_force",
+            ],
+            &["--response tire_force", "diverges", "road damper"],
+        ),
+        v(
+            &[
+                "gradient",
+                "--band",
+                "full",
+                "--response",
+                "disp:h",
+                "--out",
+                "g.json",
+            ],
+            &["--response disp_h", "diverges"],
+        ),
+        v(
+            &["gradient", "--response", "rel:road:road"],
+            &["--response", "\"rel:road:road\"", "two different ends"],
+        ),
+        v(
+            &[
+                "simulate",
+                "--excitation",
+                "bump",
+                "--response",
+                "acc:road",
+                "--out",
+                "t.csv",
+            ],
+            &["--response", "\"acc:road\"", "give a DOF"],
+        ),
+        v(
+            &[
+                "crosscheck",
+                "--road-class",
+                "E",
+                "--speed-kmh",
+                "80",
+                "--response",
+                "vel:zz",
+            ],
+            &["--response", "\"vel:zz\"", "does not exist"],
+        ),
+        v(
+            &[
+                "frf",
+                "--preset",
+                "driver-rigid-seat",
+                "--response",
+                "suspension_travel",
+            ],
+            &["--response", "\"suspension_travel\"", "it names none"],
+        ),
+        // biodynamics
+        v(
+            &["biodynamics", "--preset", "quarter-car", "--out", "b.csv"],
+            &[
+                "model (--model/--preset/--set) quarter-car",
+                "no seat-surface role",
+            ],
+        ),
+        v(
+            &[
+                "biodynamics",
+                "--preset",
+                "seat-quarter-car",
+                "--format",
+                "json",
+            ],
+            &[
+                "seat-quarter-car",
+                "no DOF lies on the head side of the seat surface st",
+            ],
+        ),
+        v(
+            &["biodynamics", "--points", "1", "--plot", "b.svg"],
+            &["--points 1", "between 2 and"],
+        ),
+        v(
+            &["biodynamics", "--points", "2000000"],
+            &["--points 2000000", "at most 1000000"],
+        ),
+        v(&["biodynamics", "--fmin", "0"], &["--fmin 0", "from 1e-6"]),
+        v(
+            &["biodynamics", "--frequencies", "1,-2"],
+            &["--frequencies", "-2"],
+        ),
+        v(
+            &["biodynamics", "--out", "exist.csv"],
+            &["--out", "exist.csv", "--force"],
+        ),
+        v(
+            &["biodynamics", "--model", "floating.toml"],
+            &["floating.toml"],
+        ),
         // frf
         v(
             &["frf", "--points", "1", "--out", "out.csv"],
@@ -1269,6 +1427,7 @@ fn the_table_covers_every_command() {
         "merge",
         "paper",
         "bench",
+        "biodynamics",
     ] {
         assert!(covered.contains(c), "no bad input for ride {c}");
     }

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 pub mod bench;
+pub mod biodynamics;
 pub mod check_model;
 pub mod crosscheck;
 pub mod frf;

@@ -10,6 +10,7 @@
 //! - [`road`]: ISO 8608 roads at a speed, bands, weightings, the limits of the flags.
 //! - [`metrics`]: the shared vocabulary: [`Metrics`] (RMS per DOF, SEAT, STHT), [`PerDof`],
 //!   [`Comfort`], SEAT%.
+//! - [`biodynamics`]: `ride biodynamics`, the seated body's apparent mass, impedance and STHT.
 //! - [`responses`]: responses beyond acceleration (`--response`), resolved once per model.
 //! - [`spectral`]: `ride spectral`.
 //! - [`frf`]: `ride frf` (streamed rows, the transmissibility plot) and `ride weighting`'s rows.
@@ -34,6 +35,7 @@
 #![deny(missing_docs)]
 
 pub mod bench;
+pub mod biodynamics;
 pub mod check;
 pub mod crosscheck;
 pub mod error;
