@@ -44,6 +44,7 @@ fn check_model_of_each_data_file_equals_its_preset_and_ride_modes() {
             "modes",
             "metrics",
             "stable",
+            "responses",
         ] {
             assert_eq!(from_file[key], from_preset[key], "{p}: {key}");
         }

@@ -139,6 +139,9 @@ pub struct CheckReport {
     pub roles: RolesEntry,
     /// Defined metrics.
     pub metrics: MetricsEntry,
+    /// The responses the model names, usable as `--response NAME` (absent when none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub responses: Vec<NamedResponseEntry>,
     /// True when K and C are tridiagonal (the fast closed form applies).
     pub chain: bool,
     /// Oscillatory modes (empty when they could not be computed).
@@ -151,6 +154,17 @@ pub struct CheckReport {
     pub stable: Option<bool>,
     /// Notes.
     pub warnings: Vec<String>,
+}
+
+/// A response the model names.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NamedResponseEntry {
+    /// Its name.
+    pub name: String,
+    /// The spec it stands for.
+    pub spec: String,
+    /// Its unit.
+    pub unit: &'static str,
 }
 
 /// Where `spec`'s model came from, as `check-model` says it.
@@ -252,6 +266,17 @@ pub fn run(model: &Model, source: &str) -> CheckReport {
             seat_base: role(roles.seat_base),
         },
         metrics: MetricsEntry { seat, stht },
+        responses: model
+            .named_responses()
+            .iter()
+            .filter_map(|n| {
+                model.response(&n.name).ok().map(|r| NamedResponseEntry {
+                    name: n.name.clone(),
+                    spec: n.spec.clone(),
+                    unit: r.unit(),
+                })
+            })
+            .collect(),
         chain,
         modes: modes
             .as_ref()
@@ -335,6 +360,12 @@ impl CheckReport {
                 "omitted"
             }
         );
+        if !self.responses.is_empty() {
+            let _ = writeln!(t, "\nnamed responses (--response NAME):");
+            for r in &self.responses {
+                let _ = writeln!(t, "  {:<20} {:<16} {}", r.name, r.spec, r.unit);
+            }
+        }
         if let Some(real) = &self.real_poles_per_s {
             let _ = writeln!(t, "\nmodes:");
             let _ = writeln!(
