@@ -11,6 +11,8 @@
 //! - [`metrics`]: the shared vocabulary: [`Metrics`] (RMS per DOF, SEAT, STHT), [`PerDof`],
 //!   [`Comfort`], SEAT%.
 //! - [`biodynamics`]: `ride biodynamics`, the seated body's apparent mass, impedance and STHT.
+//! - [`triangle`]: the suspension design triangle (comfort, working space, road holding) for
+//!   `ride paper`.
 //! - [`responses`]: responses beyond acceleration (`--response`), resolved once per model.
 //! - [`spectral`]: `ride spectral`.
 //! - [`frf`]: `ride frf` (streamed rows, the transmissibility plot) and `ride weighting`'s rows.
@@ -53,6 +55,7 @@ pub mod road;
 pub mod sampling;
 pub mod simulate;
 pub mod spectral;
+pub mod triangle;
 
 pub use error::{AnalysisError, Result};
 pub use input::{model_digest, read_text, require_stable, ModelSource, ModelSpec};

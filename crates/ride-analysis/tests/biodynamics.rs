@@ -147,3 +147,44 @@ fn models_without_a_body_are_refused() {
         assert_eq!(e.field(), Some("model_spec"));
     }
 }
+
+#[test]
+fn the_design_triangle_trades_comfort_against_working_space_and_road_holding() {
+    use ride_analysis::triangle::{design_triangle, TriangleConfig, VALUES};
+    let m = presets::paper_8dof();
+    let t = design_triangle(&m, &TriangleConfig::default()).unwrap();
+    assert_eq!(t.tables.len(), 4);
+    // The nominal point is the middle value of every default sweep, and equals ride spectral's.
+    for table in &t.tables {
+        assert_eq!(table.points.len(), VALUES);
+        let mid = table.points[VALUES / 2];
+        assert!((mid.value / table.nominal - 1.0).abs() < 1e-15);
+        assert!((mid.working_space_rms_m / t.nominal.working_space_rms_m - 1.0).abs() < 1e-12);
+    }
+    let spectral = ride_analysis::spectral::run(
+        &m,
+        &ride_analysis::spectral::SpectralConfig {
+            weighting: Some(ride_iso::WeightingCurve::Wk),
+            responses: vec!["suspension_travel".into(), "tire_force".into()],
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let r = spectral.responses.unwrap();
+    assert!((r.0[0].1.rms / t.nominal.working_space_rms_m - 1.0).abs() < 1e-12);
+    assert!((r.0[1].1.rms / t.nominal.tire_load_rms_n - 1.0).abs() < 1e-12);
+    assert!(
+        (spectral.rms_acceleration_m_s2.get("st").unwrap() / t.nominal.seat_wk_rms_m_s2 - 1.0)
+            .abs()
+            < 1e-12
+    );
+    // The triangle: a softer suspension damper lets the body travel more.
+    let c_s = &t.tables[1];
+    assert_eq!(c_s.parameter, "c_s");
+    assert!(c_s.points[0].working_space_rms_m > c_s.points[VALUES - 1].working_space_rms_m);
+    assert!(
+        t.driver.apparent_mass_peak.frequency_hz > 3.0
+            && t.driver.apparent_mass_peak.frequency_hz < 6.0
+    );
+    assert!(c_s.svg(&t.nominal).contains("<svg"));
+}
