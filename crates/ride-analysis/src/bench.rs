@@ -138,6 +138,44 @@ pub fn run<E: From<AnalysisError>>(
             m * 1e6
         ))?;
     }
+    // Issue 13: the same evaluations with five responses besides the accelerations (the
+    // model's named ones where it has them).
+    let five: Vec<String> = if model.named_responses().len() >= 5 {
+        model.named_responses()[..5]
+            .iter()
+            .map(|r| r.name.clone())
+            .collect()
+    } else {
+        let names = model.dof_names();
+        (0..5)
+            .map(|i| format!("vel:{}", names[i % names.len()]))
+            .enumerate()
+            .map(|(i, s)| format!("r{i}={s}"))
+            .collect()
+    };
+    let responses = model.responses(&five).map_err(|e| fail(e.to_string()))?;
+    let mut with =
+        SpectralPlan::with_responses(model, &responses).map_err(|e| fail(e.to_string()))?;
+    for (label, tol) in [("1e-6", 1e-6), ("1e-8", 1e-8)] {
+        let options = SpectralOptions {
+            band: Band::DEFAULT,
+            rel_tol: tol,
+            ..SpectralOptions::default()
+        };
+        let evals = with
+            .evaluate(&road, &options)
+            .map(|r| r.evaluations)
+            .unwrap_or(0);
+        let (b, m) = time(repeats.max(50), || {
+            black_box(with.evaluate(black_box(&road), &options).ok());
+        });
+        emit(&format!(
+            "{:<44} {:>10.2} {:>10.2} µs/eval ({evals} points)",
+            format!("spectral + 5 responses, tol {label}"),
+            b * 1e6,
+            m * 1e6
+        ))?;
+    }
     let options = SpectralOptions {
         band: Band::Full,
         ..SpectralOptions::default()
@@ -148,6 +186,15 @@ pub fn run<E: From<AnalysisError>>(
     emit(&format!(
         "{:<44} {:>10.2} {:>10.2} µs/eval",
         "spectral full band, pole-residue closed form",
+        b * 1e6,
+        m * 1e6
+    ))?;
+    let (b, m) = time(repeats.max(50), || {
+        black_box(with.evaluate(black_box(&road), &options).ok());
+    });
+    emit(&format!(
+        "{:<44} {:>10.2} {:>10.2} µs/eval",
+        "spectral full band + 5 responses",
         b * 1e6,
         m * 1e6
     ))?;

@@ -85,11 +85,17 @@ impl Channel {
     /// `R(jω)` from `H(jω)` of every DOF.
     #[inline]
     pub fn evaluate(&self, omega: f64, h: &[C64]) -> C64 {
-        let mut acc = at_jw(&self.road, omega);
+        let w2 = omega * omega;
+        let r = &self.road;
+        let (mut re, mut im) = (r[0] - r[2] * w2, r[1] * omega);
         for (d, p) in &self.dofs {
-            acc += at_jw(p, omega) * h[*d];
+            // (c0 − c2 ω² + j c1 ω)·H_d, in real arithmetic.
+            let (a, b) = (p[0] - p[2] * w2, p[1] * omega);
+            let hd = h[*d];
+            re += a * hd.re - b * hd.im;
+            im += a * hd.im + b * hd.re;
         }
-        acc
+        C64::new(re, im)
     }
 
     /// `R(jω)·x` from `H(jω)·x` (inside a resonance window, `x = jω − λ` exact: see

@@ -782,12 +782,14 @@ impl SpectralPlan {
             self.nodes_omega[j] = two_pi * f;
             // f·(2πf)⁴·G·f^(−w), times |H|² below
             scale[j] = two_pi4 * coef * f.powf(5.0 - w);
+            if m > n {
+                // f·G_y(f) from the acceleration's scale (one powf per node, not two).
+                let w2 = self.nodes_omega[j] * self.nodes_omega[j];
+                base[j] = scale[j] / (w2 * w2);
+            }
             if let Some(wt) = weighting {
                 wsq[j] = wt.magnitude_squared(f);
                 scale[j] *= wsq[j];
-            }
-            if m > n {
-                base[j] = coef * f.powf(1.0 - w);
             }
         }
         self.solver
@@ -801,15 +803,14 @@ impl SpectralPlan {
                 k[d] += WGK[idx] * v;
                 g[d] += wg * v;
             }
+            let (wk, ww) = (WGK[idx] * base[j], wg * base[j]);
             for (c, ch) in self.channels.iter().enumerate() {
-                let sc = if ch.is_weighted() {
-                    base[j] * wsq[j]
-                } else {
-                    base[j]
-                };
-                let v = sc * ch.evaluate(self.nodes_omega[j], h).norm_sqr();
-                k[n + c] += WGK[idx] * v;
-                g[n + c] += wg * v;
+                let mut v = ch.evaluate(self.nodes_omega[j], h).norm_sqr();
+                if ch.is_weighted() {
+                    v *= wsq[j];
+                }
+                k[n + c] += wk * v;
+                g[n + c] += ww * v;
             }
         }
         for d in 0..m {
@@ -852,7 +853,8 @@ impl SpectralPlan {
                 .evaluate_times_pole(node.omega, pole, x, &mut self.h, &mut self.modal_g);
             let f = node.omega / two_pi;
             // (2πf)⁴ G f^(−w) per Hz, /2π per rad/s
-            let mut sc = node.omega.powi(4) * (coef * f.powf(-w)) / two_pi;
+            let gy = coef * f.powf(-w);
+            let mut sc = node.omega.powi(4) * gy / two_pi;
             let mut wsq = 1.0;
             if let Some(wt) = weighting {
                 wsq = wt.magnitude_squared(f);
@@ -864,7 +866,7 @@ impl SpectralPlan {
                 g[d] += node.gauss * v;
             }
             if m > n {
-                let base = coef * f.powf(-w) / two_pi;
+                let base = gy / two_pi;
                 for (c, ch) in self.channels.iter().enumerate() {
                     let rsc = if ch.is_weighted() { base * wsq } else { base };
                     let v = rsc * ch.evaluate_times(node.omega, &self.h, x).norm_sqr();
