@@ -242,22 +242,3 @@ pub fn print_text(text: &str) -> CliResult {
         .and_then(|()| out.flush())
         .map_err(crate::output::stdout_error)
 }
-
-/// Refuses a model whose response to a stationary road is unbounded (a pole on or right of the
-/// imaginary axis: an undamped mode), before a spectral computation would produce infinities.
-pub fn require_damped(model: &Model) -> CliResult {
-    let modal = ride_freq::ModalForm::new(model)
-        .map_err(|e| CliError::input(format!("model {}: {e}", model.name())))?;
-    if modal.is_stable() {
-        return Ok(());
-    }
-    let p = modal.least_damped_pole();
-    Err(CliError::input(format!(
-        "model {} (--model/--preset/--set): {}",
-        model.name(),
-        ride_freq::FreqError::Unstable {
-            pole_re: p.re,
-            pole_im: p.im
-        }
-    )))
-}

@@ -809,7 +809,7 @@ fn cases() -> Vec<(Vec<&'static str>, Vec<&'static str>)> {
             &[
                 "sweep", "--param", "k_s", "--from", "1", "--to", "1", "spectral",
             ],
-            &["--from 1 --to 1", "different"],
+            &["--from 1", "(--to 1)", "different"],
         ),
         v(
             &[

@@ -427,3 +427,83 @@ fn bad_study_inputs_exit_2_naming_the_flag() {
         );
     }
 }
+
+/// Issue 11: shards identify their analysis by its config as canonical JSON and the digest of the
+/// model's contents, not by a path or the order of `--set`: equivalent shards merge, a shard of a
+/// changed model is refused.
+#[test]
+fn shards_merge_by_what_they_evaluate_not_how_it_was_named() {
+    let dir = scratch_dir("signature");
+    std::fs::copy(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/quarter-car.toml"),
+        dir.join("qc.toml"),
+    )
+    .unwrap();
+    let shard = |i: &str, model: &str, sets: &[&str], out: &str| {
+        let mut a = vec![
+            "sobol",
+            "--params",
+            "k_s,c_s",
+            "--spread",
+            "0.1",
+            "--samples",
+            "16",
+            "--shard",
+            i,
+            "--out",
+            out,
+            "--quiet",
+            "spectral",
+            "--band",
+            "full",
+            "--model",
+            model,
+        ];
+        for s in sets {
+            a.extend(["--set", s]);
+        }
+        let out = Command::new(env!("CARGO_BIN_EXE_ride"))
+            .args(&a)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    let merge = |files: &[&str]| {
+        let mut a = vec!["merge"];
+        a.extend(files);
+        Command::new(env!("CARGO_BIN_EXE_ride"))
+            .args(&a)
+            .current_dir(&dir)
+            .output()
+            .unwrap()
+    };
+    shard("1/2", "./qc.toml", &["m_s=280", "k_u=150000"], "a.json");
+    shard("2/2", "qc.toml", &["k_u=150000", "m_s=280"], "b.json");
+    let ok = merge(&["a.json", "b.json"]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    // The same path, a changed model.
+    let text = std::fs::read_to_string(dir.join("qc.toml")).unwrap();
+    std::fs::write(
+        dir.join("qc.toml"),
+        text.replacen("mass_kg = 27.0", "mass_kg = 30.0", 1),
+    )
+    .unwrap();
+    shard("2/2", "qc.toml", &["k_u=150000", "m_s=280"], "c.json");
+    let refused = merge(&["a.json", "c.json"]);
+    assert_eq!(refused.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        err.contains("a different design, metric set or analysis"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

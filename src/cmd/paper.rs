@@ -972,7 +972,21 @@ pub fn run(args: &PaperArgs) -> CliResult {
         .map_err(CliError::failure)?;
     let sidx = indices(&part, 100, 0.95).map_err(|e| CliError::failure(e.to_string()))?;
     let body_names: Vec<String> = body.iter().map(|s| s.to_string()).collect();
-    let sobol_csv = crate::cmd::study::sobol_csv(&sobol_metrics, &body_names, &sidx);
+    let sobol_csv = ride_analysis::study::sobol::csv(&ride_analysis::study::sobol::Outputs(
+        sobol_metrics
+            .iter()
+            .zip(&sidx)
+            .map(|(m, x)| {
+                (
+                    m.clone(),
+                    ride_analysis::study::sobol::MetricIndices {
+                        parameters: body_names.clone(),
+                        indices: x.clone(),
+                    },
+                )
+            })
+            .collect(),
+    ));
     out.add("sobol.csv", sobol_csv);
     out.add(
         "plots/sobol.svg",

@@ -1,9 +1,8 @@
-//! `ride sweep`, `ride sobol`, `ride morris`, `ride merge`: sensitivity studies over any analysis.
+//! `ride sweep`, `ride sobol`, `ride morris`, `ride merge`: sensitivity studies over any analysis
+//! (`ride_analysis::study`).
 //!
 //! The analysis is a subcommand with exactly its own flags (`… spectral --road-class E --band full`);
-//! its model flags choose the base model. Every evaluation clones the base model, sets the study's
-//! parameters and runs the analysis.
-use std::fmt::Write as _;
+//! its model flags choose the base model.
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -11,19 +10,19 @@ use std::time::Instant;
 
 use clap::{Args, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use ride_model::Model;
-use ride_study::oat::{linspace, polyfit, summary, sweep, PAPER_STEPS, PAPER_TABLE5};
-use ride_study::sobol::{indices, merge, shard_rows, Partial, SobolDesign};
+use ride_analysis::simulate::SimulateConfig;
+use ride_analysis::spectral::SpectralConfig;
+use ride_analysis::study::morris::{self, MorrisConfig};
+use ride_analysis::study::sobol::{self, PartialFile, Shard, SobolConfig, PARTIAL_FORMAT};
+use ride_analysis::study::space::{ParameterSpace, Spread};
+use ride_analysis::study::sweep::{self, SweepConfig};
+use ride_analysis::study::{Study, StudyAnalysis};
 use ride_study::Distribution;
-use serde::{Deserialize, Serialize};
-use serde_json::{json, Map, Value};
 
 use crate::cmd::simulate::SimulateArgs;
 use crate::cmd::spectral::SpectralArgs;
-use crate::common::{print_text, require_damped, CliError, CliResult, ForceArg, Num};
+use crate::common::{print_text, CliError, CliResult, ForceArg};
 use crate::output::OutputPath;
-use ride_analysis::spectral::{SpectralConfig, SpectralRequest};
-use ride_analysis::SimulateRequest;
 
 /// The analysis a study runs.
 #[derive(Subcommand, Debug)]
@@ -36,22 +35,11 @@ pub enum Analysis {
     Simulate(SimulateArgs),
 }
 
-/// An analysis ready to evaluate models.
-enum Prepared {
-    Spectral(SpectralRequest),
-    Simulate(Box<SimulateRequest>),
-}
-
 impl Analysis {
-    fn base_model(&self) -> CliResult<Model> {
-        match self {
-            Analysis::Spectral(a) => a.model.load(),
-            Analysis::Simulate(a) => a.model.load(),
-        }
-    }
-
-    fn prepare(&self) -> CliResult<Prepared> {
-        Ok(match self {
+    /// The base model and the analysis as ride-analysis takes them; a study's analysis writes no
+    /// file, so its own `--psd-out`, `--out` and `--force` are refused.
+    fn study(&self) -> CliResult<Study> {
+        let (model, analysis) = match self {
             Analysis::Spectral(a) => {
                 if let Some(p) = &a.psd_out {
                     return Err(CliError::input(format!(
@@ -64,7 +52,10 @@ impl Analysis {
                         "--force: a study's analysis writes no file; give --force to the study, before the analysis (ride sweep --force --out FILE ... spectral ...)",
                     ));
                 }
-                Prepared::Spectral(SpectralConfig::try_from(a)?.request()?)
+                (
+                    a.model.load()?,
+                    StudyAnalysis::Spectral(SpectralConfig::try_from(a)?),
+                )
             }
             Analysis::Simulate(a) => {
                 if a.force.force {
@@ -72,112 +63,19 @@ impl Analysis {
                         "--force: a study's analysis writes no file; give --force to the study, before the analysis (ride sweep --force --out FILE ... simulate ...)",
                     ));
                 }
-                Prepared::Simulate(Box::new(SimulateRequest::try_from(a)?))
+                if let Some(out) = &a.out {
+                    return Err(CliError::input(format!(
+                        "--out {}: a study's simulate analysis writes no time series; give --out to the study",
+                        out.display()
+                    )));
+                }
+                (
+                    a.model.load()?,
+                    StudyAnalysis::Simulate(SimulateConfig::try_from(a)?),
+                )
             }
-        })
-    }
-
-    /// What was evaluated, so that only shards of the same study merge.
-    fn signature(&self) -> String {
-        format!("{self:?}")
-    }
-}
-
-impl Prepared {
-    fn names(&self, model: &Model) -> Vec<String> {
-        match self {
-            Prepared::Spectral(r) => r.metric_names(model),
-            Prepared::Simulate(r) => r.metric_names(model),
-        }
-    }
-
-    fn metrics(&self, model: &Model) -> Result<Vec<f64>, String> {
-        match self {
-            Prepared::Spectral(r) => r.metrics(model).map_err(|e| e.to_string()),
-            Prepared::Simulate(r) => r.metrics(model).map_err(|e| e.to_string()),
-        }
-    }
-}
-
-/// A model evaluator over parameter vectors (names fixed at construction).
-struct Evaluator {
-    base: Model,
-    params: Vec<usize>,
-    analysis: Prepared,
-    /// For a full-band spectral analysis of a chain with waviness 2: the exact evaluator, used
-    /// directly on parameter vectors (no model rebuilt per evaluation).
-    fast: Option<(ride_freq::closed::ChainEvaluator, ride_iso::TemporalRoadPsd)>,
-}
-
-impl Evaluator {
-    fn new(analysis: &Analysis, params: &[String]) -> CliResult<Self> {
-        let base = analysis.base_model()?;
-        if matches!(analysis, Analysis::Spectral(_)) {
-            require_damped(&base)?;
-        }
-        let params = params
-            .iter()
-            .map(|p| {
-                base.parameter_index(p)
-                    .map_err(|e| CliError::input(format!("--params {p}: {e}")))
-            })
-            .collect::<CliResult<Vec<usize>>>()?;
-        let analysis = analysis.prepare()?;
-        let fast = match &analysis {
-            Prepared::Spectral(r)
-                if r.options.band == ride_freq::Band::Full
-                    && r.road.white_velocity_level().is_some() =>
-            {
-                ride_freq::closed::ChainEvaluator::new(&base, r.options.weighting)
-                    .ok()
-                    .map(|ev| (ev, r.road))
-            }
-            _ => None,
         };
-        Ok(Evaluator {
-            analysis,
-            base,
-            params,
-            fast,
-        })
-    }
-
-    fn names(&self) -> Vec<String> {
-        self.analysis.names(&self.base)
-    }
-
-    fn eval(&self, x: &[f64]) -> Result<Vec<f64>, String> {
-        if let Some((ev, road)) = &self.fast {
-            // The same numbers as the general path (SpectralRequest::metrics uses this evaluator
-            // too), without cloning the model: only the parameters' ranges are checked here, so the
-            // general path below also runs when a parameter would unground the model.
-            let mut p = ev.nominal().to_vec();
-            for (&i, &v) in self.params.iter().zip(x) {
-                p[i] = v;
-            }
-            let grounded = self.params.iter().zip(x).all(|(&i, &v)| {
-                self.base.parameters()[i].kind != ride_model::ParameterKind::Stiffness || v > 0.0
-            });
-            if grounded {
-                let m = ev.evaluate(&p, road).map_err(|e| e.to_string())?;
-                return ride_analysis::Metrics::from(m)
-                    .vector(self.base.name())
-                    .map_err(|e| e.to_string());
-            }
-        }
-        let mut m = self.base.clone();
-        for (&i, &v) in self.params.iter().zip(x) {
-            m.set_index(i, v).map_err(|e| e.to_string())?;
-        }
-        self.analysis.metrics(&m).map_err(|e| {
-            let at: Vec<String> = self
-                .params
-                .iter()
-                .zip(x)
-                .map(|(&i, v)| format!("{} = {v}", self.base.parameters()[i].name))
-                .collect();
-            format!("at {}: {e}", at.join(", "))
-        })
+        Ok(Study::new(model, analysis)?)
     }
 }
 
@@ -275,123 +173,30 @@ pub struct SweepArgs {
 
 pub fn run_sweep(args: &SweepArgs) -> CliResult {
     let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
-    let plan: Vec<(String, f64, f64, usize)> = if args.paper_table5 {
-        PAPER_TABLE5
-            .iter()
-            .map(|s| (s.parameter.to_string(), s.from, s.to, PAPER_STEPS))
-            .collect()
+    let config = if args.paper_table5 {
+        SweepConfig::PaperTable5
     } else {
-        let p = args.param.clone().expect("clap requires --param");
-        let from = args
-            .from
-            .ok_or_else(|| CliError::input("--from: required with --param"))?;
-        let to = args
-            .to
-            .ok_or_else(|| CliError::input("--to: required with --param"))?;
-        if !(from.is_finite() && to.is_finite() && from != to) {
-            return Err(CliError::input(format!(
-                "--from {from} --to {to}: need two different finite values"
-            )));
+        SweepConfig::Parameter {
+            param: args.param.clone().expect("clap requires --param"),
+            from: args
+                .from
+                .ok_or_else(|| CliError::input("--from: required with --param"))?,
+            to: args
+                .to
+                .ok_or_else(|| CliError::input("--to: required with --param"))?,
+            steps: args.steps,
         }
-        if args.steps < 2 || args.steps > 1_000_000 {
-            return Err(CliError::input(format!(
-                "--steps {}: must be between 2 and 1000000",
-                args.steps
-            )));
-        }
-        vec![(p, from, to, args.steps)]
     };
-    let base = args.analysis.base_model()?;
-    let mut notes = Vec::new();
-    for (p, from, to, _) in &plan {
-        let i = base
-            .parameter_index(p)
-            .map_err(|e| CliError::input(format!("--param {p}: {e}")))?;
-        let v = base.parameters()[i].value;
-        let (lo, hi) = (from.min(*to), from.max(*to));
-        if v < lo || v > hi {
-            notes.push(format!(
-                "{p}: the model's value {v} lies outside the swept range [{lo}, {hi}]"
-            ));
-        }
-    }
-    if args.paper_table5 {
-        notes.push("damping sweeps: 21 evenly spaced values from 400 to 5000 N s/m have increment 230; the paper prints 220".into());
-    }
-    let total: usize = plan.iter().map(|p| p.3).sum();
+    let total = sweep::evaluations(&config)?;
+    let study = args.analysis.study()?;
     let progress = Progress::new(total as u64, args.quiet);
-    let mut results = Vec::new();
-    for (p, from, to, steps) in &plan {
-        let ev = Evaluator::new(&args.analysis, std::slice::from_ref(p))?;
-        let values = linspace(*from, *to, *steps);
-        let rows = sweep(&values, |v| {
-            let r = ev.eval(&[v]);
-            progress.tick();
-            r
-        })
-        .map_err(|e| CliError::input(format!("--param {p}: {e}")))?;
-        results.push((p.clone(), values, rows, ev.names()));
-    }
+    let report = sweep::run(&study, &config, &|| progress.tick())?;
     progress.finish();
     let text = match args.format {
-        StudyFormat::Csv => {
-            let mut csv = String::new();
-            let names = &results[0].3;
-            if args.paper_table5 {
-                csv.push_str("parameter,");
-            }
-            csv.push_str("value");
-            for n in names {
-                let _ = write!(csv, ",{n}");
-            }
-            csv.push('\n');
-            for (p, values, rows, _) in &results {
-                for (v, r) in values.iter().zip(rows) {
-                    if args.paper_table5 {
-                        let _ = write!(csv, "{p},");
-                    }
-                    let _ = write!(csv, "{}", Num(*v));
-                    for x in r {
-                        let _ = write!(csv, ",{}", Num(*x));
-                    }
-                    csv.push('\n');
-                }
-            }
-            csv
-        }
-        StudyFormat::Json => {
-            let sweeps: Vec<Value> = results
-                .iter()
-                .map(|(p, values, rows, names)| {
-                    let mut metrics = Map::new();
-                    for (k, n) in names.iter().enumerate() {
-                        let y: Vec<f64> = rows.iter().map(|r| r[k]).collect();
-                        let lin = polyfit(values, &y, 1);
-                        let quad = polyfit(values, &y, 2);
-                        metrics.insert(
-                            n.clone(),
-                            json!({
-                                "values": y,
-                                "summary": summary(&y),
-                                "linear_fit": lin,
-                                "quadratic_fit": quad,
-                            }),
-                        );
-                    }
-                    json!({"parameter": p, "values": values, "metrics": metrics})
-                })
-                .collect();
-            let v = json!({
-                "analysis": args.analysis.signature(),
-                "sweeps": sweeps,
-                "notes": notes,
-                "fits": "coefficients in ascending powers of the parameter; r_squared of the least-squares fit",
-                "summary": "min, max, range (Table 7), median, range/midrange (the paper's Figures 14-15), range/median",
-            });
-            serde_json::to_string_pretty(&v).expect("plain JSON") + "\n"
-        }
+        StudyFormat::Csv => report.csv(args.paper_table5),
+        StudyFormat::Json => serde_json::to_string_pretty(&report).expect("plain JSON") + "\n",
     };
-    for n in &notes {
+    for n in &report.notes {
         if !args.quiet {
             crate::common::say(&format!("note: {n}"));
         }
@@ -420,42 +225,26 @@ pub struct ParamSpace {
     pub distributions: Option<PathBuf>,
 }
 
-#[derive(Deserialize)]
-struct DistFile(std::collections::BTreeMap<String, Distribution>);
+/// Largest `--distributions` file, bytes.
+const MAX_DISTRIBUTIONS_BYTES: usize = 1 << 20;
 
 impl ParamSpace {
-    fn resolve(&self, base: &Model) -> CliResult<(Vec<String>, Vec<Distribution>)> {
-        let names: Vec<String> = self
+    /// The parameter space as ride-analysis takes it (the `--distributions` file read and parsed).
+    fn space(&self) -> CliResult<ParameterSpace> {
+        let params: Vec<String> = self
             .params
             .split(',')
             .map(|s| s.trim().to_string())
             .filter(|s| !s.is_empty())
             .collect();
-        if names.is_empty() {
+        if params.is_empty() {
             return Err(CliError::input(format!(
                 "--params {:?}: give at least one parameter name",
                 self.params
             )));
         }
-        for (i, n) in names.iter().enumerate() {
-            base.parameter_index(n)
-                .map_err(|e| CliError::input(format!("--params {}: {e}", self.params)))?;
-            if names[..i].contains(n) {
-                return Err(CliError::input(format!(
-                    "--params {}: {n} is repeated",
-                    self.params
-                )));
-            }
-        }
-        let dists = match (&self.spread, &self.distributions) {
-            (Some(f), _) => names
-                .iter()
-                .map(|n| {
-                    let v = base.get(n).expect("checked");
-                    Distribution::spread(v, *f)
-                        .map_err(|e| CliError::input(format!("--spread {f}: {e} (for {n} = {v})")))
-                })
-                .collect::<CliResult<Vec<_>>>()?,
+        let spread = match (&self.spread, &self.distributions) {
+            (Some(f), _) => Spread::Relative(*f),
             (None, Some(path)) => {
                 let text = crate::output::read_input(
                     "--distributions",
@@ -463,30 +252,29 @@ impl ParamSpace {
                     MAX_DISTRIBUTIONS_BYTES,
                     "distributions file",
                 )?;
-                let file: DistFile = toml::from_str(&text).map_err(|e| {
+                let map: std::collections::BTreeMap<String, Distribution> = toml::from_str(&text)
+                    .map_err(|e| {
                     CliError::input(format!("--distributions {}: {e}", path.display()))
                 })?;
-                names
-                    .iter()
-                    .map(|n| {
-                        let d = file.0.get(n).ok_or_else(|| {
-                            CliError::input(format!(
-                                "--distributions {}: no table [{n}] for parameter {n}",
-                                path.display()
-                            ))
-                        })?;
-                        d.validated().map_err(|e| {
-                            CliError::input(format!(
-                                "--distributions {}: [{n}] {e}",
-                                path.display()
-                            ))
-                        })
-                    })
-                    .collect::<CliResult<Vec<_>>>()?
+                Spread::Distributions(map)
             }
             (None, None) => unreachable!("clap requires --spread or --distributions"),
         };
-        Ok((names, dists))
+        Ok(ParameterSpace { params, spread })
+    }
+}
+
+/// A `--distributions` error names the file.
+fn name_file(e: ride_analysis::AnalysisError, path: Option<&PathBuf>) -> CliError {
+    match (&e, path) {
+        (
+            ride_analysis::AnalysisError::Missing {
+                field: "distributions",
+                rule,
+            },
+            Some(p),
+        ) => CliError::input(format!("--distributions {}: {rule}", p.display())),
+        _ => e.into(),
     }
 }
 
@@ -524,142 +312,40 @@ pub struct SobolArgs {
     pub analysis: Analysis,
 }
 
-/// What a shard writes.
-#[derive(Serialize, Deserialize)]
-struct PartialFile {
-    format: String,
-    bootstrap: usize,
-    partial: Partial,
-}
-
-const PARTIAL_FORMAT: &str = "ride-sobol-partial-1";
-
-fn parse_shard(text: &str) -> CliResult<(usize, usize)> {
-    let bad = || {
-        CliError::input(format!(
-            "--shard {text}: expected i/N with 1 <= i <= N, e.g. 3/8"
-        ))
-    };
-    let (i, n) = text.split_once('/').ok_or_else(bad)?;
-    let (i, n): (usize, usize) = (
-        i.trim().parse().map_err(|_| bad())?,
-        n.trim().parse().map_err(|_| bad())?,
-    );
-    if i == 0 || i > n {
-        return Err(bad());
-    }
-    Ok((i - 1, n))
-}
-
-/// Sobol indices as CSV: one row per metric and parameter (`indices[metric][parameter]`).
-pub fn sobol_csv(
-    metrics: &[String],
-    params: &[String],
-    indices: &[Vec<ride_study::sobol::SobolIndex>],
-) -> String {
-    let mut csv = String::from(
-        "metric,parameter,first_order,first_order_ci_low,first_order_ci_high,total,total_ci_low,total_ci_high\n",
-    );
-    for (m, metric) in metrics.iter().enumerate() {
-        for (i, p) in params.iter().enumerate() {
-            let x = indices[m][i];
-            let _ = writeln!(
-                csv,
-                "{metric},{p},{},{},{},{},{},{}",
-                x.first_order,
-                x.first_order_ci[0],
-                x.first_order_ci[1],
-                x.total,
-                x.total_ci[0],
-                x.total_ci[1]
-            );
-        }
-    }
-    csv
-}
-
-fn sobol_output(part: &Partial, bootstrap: usize, format: StudyFormat) -> CliResult<String> {
-    let idx = indices(part, bootstrap, 0.95).map_err(|e| CliError::input(e.to_string()))?;
-    let names = &part.design.parameters;
-    Ok(match format {
-        StudyFormat::Json => {
-            let mut outputs = Map::new();
-            for (m, metric) in part.metrics.iter().enumerate() {
-                let mut per = Map::new();
-                for (i, p) in names.iter().enumerate() {
-                    let x = idx[m][i];
-                    per.insert(
-                        p.clone(),
-                        json!({"first_order": x.first_order, "first_order_ci": x.first_order_ci, "total": x.total, "total_ci": x.total_ci}),
-                    );
-                }
-                outputs.insert(metric.clone(), Value::Object(per));
-            }
-            let v = json!({
-                "evaluations": part.design.evaluations(),
-                "samples": part.design.samples,
-                "seed": part.design.seed,
-                "bootstrap": bootstrap,
-                "confidence": 0.95,
-                "parameters": names,
-                "distributions": part.design.distributions,
-                "estimators": "Saltelli 2010 (first order, outputs centred by the mean of f(A) and f(B)), Jansen 1999 (total); Owen-scrambled Sobol design",
-                "analysis": part.signature,
-                "outputs": outputs,
-            });
-            serde_json::to_string_pretty(&v).expect("plain JSON") + "\n"
-        }
-        StudyFormat::Csv => sobol_csv(&part.metrics, names, &idx),
-    })
-}
-
 pub fn run_sobol(args: &SobolArgs) -> CliResult {
     let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
-    let base = args.analysis.base_model()?;
-    let (names, dists) = args.space.resolve(&base)?;
-    let design = SobolDesign::new(names.clone(), dists, args.samples, args.seed)
-        .map_err(|e| CliError::input(e.to_string()))?;
-    if args.bootstrap > 100_000 {
-        return Err(CliError::input(format!(
-            "--bootstrap {}: at most 100000",
-            args.bootstrap
-        )));
-    }
-    let rows = match &args.shard {
-        Some(s) => {
-            let (i, n) = parse_shard(s)?;
-            if n > design.samples {
-                return Err(CliError::input(format!(
-                    "--shard {s}: more shards than --samples {}",
-                    design.samples
-                )));
-            }
-            shard_rows(design.samples, i, n)
-        }
-        None => 0..design.samples,
+    let config = SobolConfig {
+        space: args.space.space()?,
+        samples: args.samples,
+        seed: args.seed,
+        bootstrap: args.bootstrap,
+        shard: args.shard.as_deref().map(Shard::parse).transpose()?,
     };
-    let ev = Evaluator::new(&args.analysis, &names)?;
+    let study = args.analysis.study()?;
+    let (_, rows) = sobol::design(&study, &config)
+        .map_err(|e| name_file(e, args.space.distributions.as_ref()))?;
     let progress = Progress::new((rows.end - rows.start) as u64, args.quiet);
-    let part = design
-        .run(
-            rows,
-            ev.names(),
-            args.analysis.signature(),
-            |x| ev.eval(x),
-            || progress.tick(),
-        )
-        .map_err(|e| CliError::input(format!("sobol evaluation: {e}")))?;
+    let part = sobol::run(&study, &config, &|| progress.tick())?;
     progress.finish();
-    if args.shard.is_some() {
+    if config.shard.is_some() {
         let file = PartialFile {
             format: PARTIAL_FORMAT.into(),
             bootstrap: args.bootstrap,
             partial: part,
         };
-        let text = serde_json::to_string(&file).expect("plain JSON");
-        return emit(&out, &text);
+        return emit(&out, &serde_json::to_string(&file).expect("plain JSON"));
     }
-    emit(&out, &sobol_output(&part, args.bootstrap, args.format)?)
+    emit(
+        &out,
+        &sobol_output(&sobol::report(&part, args.bootstrap)?, args.format),
+    )
+}
+
+fn sobol_output(report: &sobol::SobolReport, format: StudyFormat) -> String {
+    match format {
+        StudyFormat::Json => serde_json::to_string_pretty(report).expect("plain JSON") + "\n",
+        StudyFormat::Csv => report.csv(),
+    }
 }
 
 #[derive(Args, Debug)]
@@ -677,44 +363,31 @@ pub struct MergeArgs {
     pub force: ForceArg,
 }
 
-/// Largest `--distributions` file, bytes.
-const MAX_DISTRIBUTIONS_BYTES: usize = 1 << 20;
-
 /// Largest partial file `ride merge` reads, bytes (65536 rows of 34 points × 40 metrics fit).
 const MAX_PARTIAL_BYTES: usize = 1 << 31;
 
 pub fn run_merge(args: &MergeArgs) -> CliResult {
     let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
-    let mut parts = Vec::new();
-    let mut bootstrap = None;
-    for path in &args.files {
-        let text = crate::output::read_input("merge", path, MAX_PARTIAL_BYTES, "partial file")?;
-        let f: PartialFile = serde_json::from_str(&text).map_err(|e| {
-            CliError::input(format!(
-                "{}: not a ride sobol partial file: {e}",
-                path.display()
-            ))
-        })?;
-        if f.format != PARTIAL_FORMAT {
-            return Err(CliError::input(format!(
-                "{}: format {:?}, expected {PARTIAL_FORMAT}",
-                path.display(),
-                f.format
-            )));
-        }
-        if *bootstrap.get_or_insert(f.bootstrap) != f.bootstrap {
-            return Err(CliError::input(format!(
-                "{}: --bootstrap {} differs from the other shards",
-                path.display(),
-                f.bootstrap
-            )));
-        }
-        parts.push(f.partial);
-    }
-    let whole = merge(parts).map_err(|e| CliError::input(format!("ride merge: {e}")))?;
+    let files = args
+        .files
+        .iter()
+        .map(|path| {
+            let text = crate::output::read_input("merge", path, MAX_PARTIAL_BYTES, "partial file")?;
+            Ok((crate::common::show_path(path), text))
+        })
+        .collect::<CliResult<Vec<_>>>()?;
+    let (whole, bootstrap) = sobol::merge_partials(&files).map_err(|e| match e {
+        // A file's problem is named by the file.
+        ride_analysis::AnalysisError::Invalid {
+            field: "partial",
+            value,
+            rule,
+        } => CliError::input(format!("{value}: {rule}")),
+        e => CliError::input(e.to_string()),
+    })?;
     emit(
         &out,
-        &sobol_output(&whole, bootstrap.unwrap_or(0), args.format)?,
+        &sobol_output(&sobol::report(&whole, bootstrap)?, args.format),
     )
 }
 
@@ -751,58 +424,25 @@ pub struct MorrisArgs {
 
 pub fn run_morris(args: &MorrisArgs) -> CliResult {
     let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
-    let base = args.analysis.base_model()?;
-    let (names, dists) = args.space.resolve(&base)?;
-    if args.trajectories > 100_000 {
-        return Err(CliError::input(format!(
-            "--trajectories {}: at most 100000",
-            args.trajectories
-        )));
-    }
-    let ev = Evaluator::new(&args.analysis, &names)?;
-    let progress = Progress::new((args.trajectories * (names.len() + 1)) as u64, args.quiet);
-    let res = ride_study::morris::morris(&dists, args.trajectories, args.levels, args.seed, |x| {
-        let r = ev.eval(x);
-        progress.tick();
-        r
-    })
-    .map_err(|e| CliError::input(e.to_string()))?
-    .map_err(|e| CliError::input(format!("morris evaluation: {e}")))?;
+    let config = MorrisConfig {
+        space: args.space.space()?,
+        trajectories: args.trajectories,
+        levels: args.levels,
+        seed: args.seed,
+    };
+    let study = args.analysis.study()?;
+    let k = config
+        .space
+        .resolve(study.base())
+        .map_err(|e| name_file(e, args.space.distributions.as_ref()))?
+        .0
+        .len();
+    let progress = Progress::new((args.trajectories * (k + 1)) as u64, args.quiet);
+    let report = morris::run(&study, &config, &|| progress.tick())?;
     progress.finish();
-    let metrics = ev.names();
     let text = match args.format {
-        StudyFormat::Json => {
-            let mut outputs = Map::new();
-            for (m, metric) in metrics.iter().enumerate() {
-                let mut per = Map::new();
-                for (i, p) in names.iter().enumerate() {
-                    per.insert(p.clone(), json!(res[m][i]));
-                }
-                outputs.insert(metric.clone(), Value::Object(per));
-            }
-            serde_json::to_string_pretty(&json!({
-                "evaluations": args.trajectories * (names.len() + 1),
-                "trajectories": args.trajectories,
-                "levels": args.levels,
-                "seed": args.seed,
-                "parameters": names,
-                "distributions": dists,
-                "analysis": args.analysis.signature(),
-                "outputs": outputs,
-            }))
-            .expect("plain JSON")
-                + "\n"
-        }
-        StudyFormat::Csv => {
-            let mut csv = String::from("metric,parameter,mu_star,mu,sigma\n");
-            for (m, metric) in metrics.iter().enumerate() {
-                for (i, p) in names.iter().enumerate() {
-                    let x = res[m][i];
-                    let _ = writeln!(csv, "{metric},{p},{},{},{}", x.mu_star, x.mu, x.sigma);
-                }
-            }
-            csv
-        }
+        StudyFormat::Json => serde_json::to_string_pretty(&report).expect("plain JSON") + "\n",
+        StudyFormat::Csv => report.csv(),
     };
     emit(&out, &text)
 }

@@ -49,6 +49,7 @@ pub mod road;
 pub mod sampling;
 pub mod simulate;
 pub mod spectral;
+pub mod study;
 
 pub use error::{AnalysisError, Result};
 pub use input::{model_digest, read_text, require_stable, ModelSource, ModelSpec};
