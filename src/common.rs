@@ -59,6 +59,8 @@ pub fn flag(key: &'static str) -> String {
         "delay_s" => "--delay".into(),
         "duration_s" => "--duration".into(),
         "settle_s" => "--settle".into(),
+        "obstacle_duration_s" => "--obstacle-duration".into(),
+        "crosscheck_duration_s" => "--crosscheck-duration".into(),
         k => format!("--{}", k.replace('_', "-")),
     }
 }
@@ -113,6 +115,14 @@ impl ModelArgs {
             })
             .collect::<CliResult<Vec<_>>>()?;
         Ok(ride_analysis::ModelSpec { source, set })
+    }
+
+    /// The model flags as given (`--preset NAME` or `--model FILE`), for messages.
+    pub fn given(&self) -> String {
+        match &self.model {
+            Some(p) => format!("--model {}", show_path(p)),
+            None => format!("--preset {}", sanitize(&self.preset)),
+        }
     }
 
     /// Loads the model and applies every `--set`.
