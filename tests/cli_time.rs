@@ -691,3 +691,281 @@ fn weighted_crosscheck_on_the_600_s_class_e_road_within_3_percent() {
     assert!(stderr.starts_with("warning: weighting wk"), "{stderr}");
     assert!(f(&v["dofs"]["u"]["relative_difference"]) < -0.03);
 }
+
+// Issue 11: the time domain warns when the sampling rate does not resolve the model or the
+// obstacle, says which rate would, and the cross-check reports it.
+
+/// Runs `args` (JSON output) and checks that the JSON `warnings` are the `warning:` lines of
+/// stderr; returns the JSON and the resolution warnings.
+fn warned(args: &[&str]) -> (Value, Vec<String>) {
+    let (v, stderr) = json_and_stderr(args);
+    let json: Vec<String> = v["warnings"]
+        .as_array()
+        .expect("a warnings array")
+        .iter()
+        .map(|w| w.as_str().expect("text").to_string())
+        .collect();
+    let said: Vec<String> = stderr
+        .lines()
+        .map(|l| l.strip_prefix("warning: ").expect("a warning").to_string())
+        .collect();
+    assert_eq!(json, said, "ride {args:?}");
+    let resolution = json
+        .into_iter()
+        .filter(|w| w.starts_with("resolution: "))
+        .collect();
+    (v, resolution)
+}
+
+/// The flags a resolution warning suggests: `--fs N` and, beyond 10⁶ Hz, `--oversample K`.
+fn suggested(warning: &str) -> Vec<String> {
+    let use_at = warning.rfind("use --fs ").expect("a suggested --fs") + 4;
+    let words: Vec<&str> = warning[use_at..].split_whitespace().collect();
+    let mut v = vec!["--fs".to_string(), words[1].to_string()];
+    if words.get(2) == Some(&"with") {
+        v.extend(["--oversample".to_string(), words[4].to_string()]);
+    }
+    v
+}
+
+/// The suggestion of the warning that needs the highest rate.
+fn strictest(warnings: &[String]) -> Vec<String> {
+    let rate = |s: &[String]| {
+        let fs: f64 = s[1].parse().unwrap();
+        fs * s.get(3).map_or(1.0, |k| k.parse::<f64>().unwrap())
+    };
+    warnings
+        .iter()
+        .map(|w| suggested(w))
+        .max_by(|a, b| rate(a).total_cmp(&rate(b)))
+        .expect("a warning")
+}
+
+fn with(base: &[&str], extra: &[String]) -> Vec<String> {
+    base.iter()
+        .map(|s| s.to_string())
+        .chain(extra.iter().cloned())
+        .collect()
+}
+
+fn strs(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
+#[test]
+fn issue_11_a_road_damper_the_rate_does_not_resolve_warns_and_the_suggested_rate_agrees() {
+    // c_u = 1000 (c/m = 37 1/s) is -21 % at 200 Hz; c_u = 1e6 gives 68 times the spectral RMS.
+    for (c_u, duration, below) in [("c_u=1000", "120", -0.15), ("c_u=1e6", "20", 10.0)] {
+        let base = [
+            "crosscheck",
+            "--preset",
+            "quarter-car",
+            "--set",
+            c_u,
+            "--road-class",
+            "E",
+            "--speed-kmh",
+            "80",
+            "--duration",
+            duration,
+            "--format",
+            "json",
+        ];
+        let (v, warnings) = warned(&base);
+        let u = f(&v["dofs"]["u"]["relative_difference"]);
+        assert!(
+            if below < 0.0 { u < below } else { u > below },
+            "{c_u}: {u}"
+        );
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.starts_with("resolution: u: its road damper feeds c/m = ")),
+            "{c_u}: {warnings:?}"
+        );
+        let r = &v["resolution"];
+        assert!(r["findings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|f| f["kind"] == "velocity_feed_through" && f["dof"] == "u"));
+        // The sampled prediction explains the difference: the time domain computes its samples
+        // exactly; what it misses is the sampling.
+        let s = &r["sampled"]["u"];
+        assert!((f(&s["sampling_error"]) - u).abs() < 1e-3 * u.abs().max(1.0));
+        assert!(f(&s["time_vs_prediction"]).abs() < 1e-9, "{s}");
+        // At the suggested rate nothing is left to warn about, and both domains agree.
+        let again = with(&base, &strictest(&warnings));
+        let (v, warnings) = warned(&strs(&again));
+        assert!(warnings.is_empty(), "{again:?}: {warnings:?}");
+        assert_eq!(v["resolution"]["findings"], serde_json::json!([]));
+        for d in ["s", "u"] {
+            let r = f(&v["dofs"][d]["relative_difference"]);
+            assert!(r.abs() < 0.02, "{again:?} {d}: {r}");
+        }
+    }
+}
+
+#[test]
+fn issue_11_simulate_warns_for_a_fast_road_damper_and_converges_at_the_suggested_rate() {
+    // The bump's kinks off the sample grid, so that the simulation rate matters at 1 MHz too.
+    let base = [
+        "simulate",
+        "--preset",
+        "quarter-car",
+        "--set",
+        "c_u=1e6",
+        "--excitation",
+        "bump",
+        "--delay",
+        "0.50000037",
+        "--format",
+        "json",
+    ];
+    let (at_200, warnings) = warned(&base);
+    assert!(
+        warnings.iter().any(|w| w.contains("c/m = 37037 1/s")),
+        "{warnings:?}"
+    );
+    let fix = strictest(&warnings);
+    assert_eq!(fix, ["--fs", "1000000", "--oversample", "2"]);
+    let (v, warnings) = warned(&strs(&with(&base, &fix)));
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let reference = json(&strs(&with(
+        &base,
+        &["--fs", "1000000", "--oversample", "16"].map(String::from),
+    )));
+    let rms = |v: &Value| f(&v["rms_acceleration_m_s2"]["u"]);
+    assert!(rms(&at_200) > 5.0 * rms(&reference), "{}", rms(&at_200));
+    assert!(
+        (rms(&v) / rms(&reference) - 1.0).abs() < 0.02,
+        "{} vs {}",
+        rms(&v),
+        rms(&reference)
+    );
+}
+
+#[test]
+fn issue_11_a_light_mass_on_a_1e10_road_damper_cannot_be_resolved_in_the_time_domain() {
+    for command in [
+        &[
+            "crosscheck",
+            "--road-class",
+            "E",
+            "--speed-kmh",
+            "80",
+            "--duration",
+            "20",
+        ][..],
+        &["simulate", "--excitation", "bump"][..],
+    ] {
+        let mut a = command.to_vec();
+        a.extend([
+            "--preset",
+            "quarter-car",
+            "--set",
+            "m_u=1",
+            "--set",
+            "c_u=1e10",
+            "--format",
+            "json",
+        ]);
+        let (_, warnings) = warned(&a);
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.contains("the time domain cannot resolve this model")),
+            "{a:?}: {warnings:?}"
+        );
+    }
+}
+
+#[test]
+fn issue_11_an_obstacle_shorter_than_a_sample_warns_and_the_suggested_rate_makes_it_independent_of_the_delay(
+) {
+    let at = |delay: &str, fs: &[String]| {
+        let a = with(
+            &[
+                "simulate",
+                "--excitation",
+                "bump",
+                "--length",
+                "0.001",
+                "--ramp",
+                "0",
+                "--duration",
+                "2",
+                "--delay",
+                delay,
+                "--format",
+                "json",
+            ],
+            fs,
+        );
+        let (v, warnings) = warned(&strs(&a));
+        (f(&v["max_acceleration_m_s2"]["h"]), warnings)
+    };
+    // At 200 Hz the 0.12 ms bump falls between samples or on one: 0 or 0.10.
+    let (a, warnings) = at("0.5", &[]);
+    let (b, _) = at("0.5025", &[]);
+    assert!(a > 0.05 && b == 0.0, "{a} {b}");
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("0.0240 samples"), "{}", warnings[0]);
+    let fix = suggested(&warnings[0]);
+    assert_eq!(fix, ["--fs", "16667"]);
+    let (a, warnings) = at("0.5", &fix);
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let (b, _) = at("0.5025", &fix);
+    let (fine, _) = at("0.5025", &["--fs", "200000"].map(String::from));
+    assert!((a / b - 1.0).abs() < 1e-6, "{a} {b}");
+    assert!((a / fine - 1.0).abs() < 0.01, "{a} {fine}");
+}
+
+#[test]
+fn issue_11_the_paper_model_at_200_hz_does_not_warn() {
+    for exc in [
+        &["--excitation", "bump"][..],
+        &["--excitation", "pothole"][..],
+        &["--excitation", "halfsine"][..],
+        &["--excitation", "sine", "--duration", "5"][..],
+        &[
+            "--excitation",
+            "road",
+            "--road-class",
+            "E",
+            "--duration",
+            "30",
+        ][..],
+    ] {
+        let mut a = vec!["simulate", "--format", "json"];
+        a.extend_from_slice(exc);
+        let (v, stderr) = json_and_stderr(&a);
+        assert!(stderr.is_empty(), "{a:?}: {stderr}");
+        assert_eq!(v["warnings"], serde_json::json!([]));
+    }
+    let (v, stderr) = json_and_stderr(&[
+        "crosscheck",
+        "--road-class",
+        "E",
+        "--speed-kmh",
+        "80",
+        "--duration",
+        "120",
+        "--format",
+        "json",
+    ]);
+    assert!(stderr.is_empty(), "{stderr}");
+    assert_eq!(v["warnings"], serde_json::json!([]));
+    let r = &v["resolution"];
+    assert_eq!(r["findings"], serde_json::json!([]));
+    assert_eq!(r["required_fs_hz"], Value::Null);
+    assert_eq!(f(&r["fs_within_tolerance_hz"]), 200.0);
+    for d in DOFS {
+        let s = &r["sampled"][d];
+        // The prediction with the hold's images is exact, u included (the hold-only prediction
+        // of "dofs" misses u by 3.8 %).
+        assert!(f(&s["time_vs_prediction"]).abs() < 1e-10, "{d}: {s}");
+        let diff = f(&v["dofs"][d]["relative_difference"]);
+        assert!((f(&s["sampling_error"]) - diff).abs() < 1e-4, "{d}");
+    }
+}

@@ -13,6 +13,8 @@
 //! - [`spectral`]: `ride spectral`.
 //! - [`simulate`]: `ride simulate` (and the studies' simulate analysis, [`SimulateRequest`]).
 //! - [`crosscheck`]: `ride crosscheck`, the time domain against the frequency domain.
+//! - [`resolution`]: whether a sampling rate resolves a model and an excitation (the warnings of
+//!   `simulate` and `crosscheck`), and the exact response of the sampled model.
 //! - [`sampling`]: what the time-domain analyses share (rate, hold, weighting method, limits).
 //! - [`message`]: text that names config fields ([`Phrase`]) and [`Warning`]s.
 //! - [`error`]: [`AnalysisError`], which names the config field and the value.
@@ -33,6 +35,7 @@ pub mod input;
 pub mod message;
 pub mod metrics;
 pub mod number;
+pub mod resolution;
 pub mod road;
 pub mod sampling;
 pub mod simulate;

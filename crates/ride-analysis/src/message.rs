@@ -50,6 +50,12 @@ impl Phrase {
         self.0.extend(other.0);
     }
 
+    /// `self` followed by every piece of `other`.
+    pub fn append(mut self, other: Phrase) -> Self {
+        self.extend(other);
+        self
+    }
+
     /// The text with every field shown by `name`.
     pub fn render(&self, name: Namer<'_>) -> String {
         self.0

@@ -29,17 +29,21 @@ use ride_time::{
 use serde::{Deserialize, Serialize};
 
 pub use predict::warmup_samples;
-pub use report::{CrosscheckReport, DofComparison, PsdComparison, SpectralTime};
+pub use report::{
+    CrosscheckReport, CrosscheckResolution, DofComparison, PsdComparison, SampledDof, SpectralTime,
+};
 
 use crate::error::{AnalysisError, Result};
 use crate::input::require_stable;
 use crate::message::{Phrase, Warning};
+use crate::resolution::{remedy, Resolution, SAMPLING_TOLERANCE};
 use crate::road::{band_serde, positive, speed_m_s, weighting_serde, RoadConfig};
 use crate::sampling::{
     amplitudes_serde, check_stored, hold_serde, nyquist_remedy, samples, sampling_rate, Oversample,
     WeightingChoice, WeightingMethod, MAX_STEPS,
 };
 use crate::simulate::synthesis_band;
+use predict::{Predictor, SampledRms, TimeWeighting};
 
 /// Longest Welch segment: every DOF keeps a few segments in memory, and the PSD table has one row
 /// per bin (half a segment).
@@ -135,6 +139,7 @@ pub struct Crosscheck<'m> {
     road: RandomRoad,
     sim: WeightedSimulation,
     warmup: usize,
+    resolution: Resolved,
     warnings: Vec<Warning>,
 }
 
@@ -180,7 +185,7 @@ impl<'m> Crosscheck<'m> {
         if choice.fft_curve().is_some() {
             check_stored(duration, fs, n, model.len(), "the FFT weighting's record")?;
         }
-        require_stable(model)?;
+        let modal = require_stable(model)?;
         let spec = RoadSpec {
             psd,
             speed_m_s: v,
@@ -214,12 +219,14 @@ impl<'m> Crosscheck<'m> {
                 crate::sanitize(model.name())
             ))
         })?;
-        let warnings = sim
+        let mut warnings: Vec<Warning> = sim
             .warnings()
             .iter()
             .map(|w| Warning(nyquist_remedy(w)))
             .collect();
         let warmup = warmup(config.settle_s, &sim, duration, n, k)?;
+        let resolution = resolve(model, &modal, &road, &sim, config, choice);
+        warnings.extend(resolution.warnings(fs, k));
         Ok(Crosscheck {
             model,
             config: config.clone(),
@@ -230,6 +237,7 @@ impl<'m> Crosscheck<'m> {
             road,
             sim,
             warmup,
+            resolution,
             warnings,
         })
     }
@@ -293,7 +301,13 @@ impl<'m> Crosscheck<'m> {
                 .map(|_| Welch::new(fs, segment).expect("segment length checked"))
                 .collect()
         });
+        // One road sample past the period, simulated but not measured, so that the period's last
+        // sample has the centred road slope of every other (a damper to the road feeds it in).
+        let end = warmup + n;
         let mut measure = |index: usize, road_m: f64, values: &[f64]| {
+            if index >= end {
+                return;
+            }
             if let Some(m) = weighted.as_mut() {
                 m.observe(index, values);
             }
@@ -307,13 +321,16 @@ impl<'m> Crosscheck<'m> {
             }
         };
         let road = &self.road;
-        let fine_road = (0..self.sim.simulation_samples(warmup + n)).map(|j| road.sample(j));
+        let fine_road = (0..self.sim.simulation_samples(end + 1)).map(|j| road.sample(j));
         match self.choice.fft_curve() {
             Some(curve) => {
                 // Weight exactly one period of the steady state, circularly.
                 let mut road_m = Vec::with_capacity(n);
                 let mut acc: Vec<Vec<f64>> = vec![Vec::with_capacity(n); dofs];
                 self.sim.simulate(fine_road, |s, _| {
+                    if s.index >= end {
+                        return;
+                    }
                     metrics.observe(&s);
                     if s.index >= warmup {
                         road_m.push(s.road_m);
@@ -338,7 +355,9 @@ impl<'m> Crosscheck<'m> {
             }
             None => {
                 self.sim.simulate(fine_road, |s: Sample<'_>, w| {
-                    metrics.observe(&s);
+                    if s.index < end {
+                        metrics.observe(&s);
+                    }
                     measure(s.index, s.road_m, w.unwrap_or(s.acceleration_m_s2));
                 });
             }
@@ -406,5 +425,102 @@ fn warmup(
                 + sim.filter().map_or(0, |f| warmup_samples(f.phi(), cap));
             Ok(fine.div_ceil(k))
         }
+    }
+}
+
+/// What the cross-check knows of the resolution before it runs: the criterion, the sampled
+/// prediction over the record's harmonics, and the rate that keeps it within tolerance.
+#[derive(Debug, Clone)]
+struct Resolved {
+    names: Vec<String>,
+    criterion: Resolution,
+    sampled: SampledRms,
+    /// The lowest simulation rate keeping every DOF within [`SAMPLING_TOLERANCE`] (the current
+    /// one when it does; `None` when no rate ride offers does).
+    within_tolerance_hz: Option<f64>,
+}
+
+impl Resolved {
+    /// The criterion's warnings, and one for the prediction when it needs a higher rate than
+    /// the criterion does.
+    fn warnings(&self, fs: f64, k: usize) -> Vec<Warning> {
+        let mut v = self.criterion.warnings(fs, k, true);
+        let fine_fs = self.criterion.simulation_fs_hz;
+        let errors = self.sampled.errors();
+        let Some((worst, err)) = errors
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        else {
+            return v;
+        };
+        if err.abs() <= SAMPLING_TOLERANCE {
+            return v;
+        }
+        let needed = self.within_tolerance_hz;
+        let criterion = self.criterion.required_fs_hz.unwrap_or(0.0);
+        if needed.is_some_and(|r| r <= criterion) {
+            return v;
+        }
+        let head = Phrase::text(format!(
+            "resolution: at the simulation rate {} Hz the samples move the time RMS of {} by {} % \
+             from the continuous response on this road (predicted from the model's poles with the \
+             hold and its images; the largest of every DOF); ",
+            crate::show(fine_fs),
+            self.names[worst],
+            crate::show((1000.0 * err).round() / 10.0)
+        ));
+        v.push(Warning(match needed {
+            Some(rate) => head
+                .then(format!(
+                    "every DOF is within {} % from a rate of {} Hz: ",
+                    100.0 * SAMPLING_TOLERANCE,
+                    crate::show(rate.ceil())
+                ))
+                .append(remedy(rate, fs, k, true)),
+            None => head.then(format!(
+                "no rate up to {} Hz brings every DOF within {} %: the time domain cannot \
+                 resolve this model on this road",
+                crate::show(crate::resolution::max_simulation_fs_hz()),
+                100.0 * SAMPLING_TOLERANCE
+            )),
+        }));
+        v
+    }
+}
+
+/// The criterion at the simulation rate and the sampled prediction of this record.
+fn resolve(
+    model: &Model,
+    modal: &ride_freq::ModalForm,
+    road: &RandomRoad,
+    sim: &WeightedSimulation,
+    config: &CrosscheckConfig,
+    choice: WeightingChoice,
+) -> Resolved {
+    let fine_fs = sim.simulation_fs_hz();
+    let predictor = Predictor {
+        modal,
+        ss: model.state_space(),
+        harmonics: road.harmonics(),
+        hold: config.hold,
+        weighting: match (choice.filter_curve(), choice.fft_curve()) {
+            (Some(c), _) => TimeWeighting::Filter(c),
+            (None, Some(c)) => TimeWeighting::Fft(Weighting::new(c)),
+            (None, None) => TimeWeighting::None,
+        },
+        continuous: choice.curve.map(Weighting::new),
+    };
+    let sampled = predictor.at(fine_fs);
+    let within_tolerance_hz = if sampled.max_abs_error() <= SAMPLING_TOLERANCE {
+        Some(fine_fs)
+    } else {
+        predictor.rate_within(fine_fs, SAMPLING_TOLERANCE)
+    };
+    Resolved {
+        names: model.dof_names().iter().map(|n| n.to_string()).collect(),
+        criterion: Resolution::new(model, Some(modal), fine_fs),
+        sampled,
+        within_tolerance_hz,
     }
 }

@@ -1,12 +1,16 @@
 //! What the cross-check expects of the time side: the warm-up that lets the transient from rest
-//! decay ([`warmup_samples`]) and the prediction of the time RMS from the analytic response at the
-//! record's harmonics.
-use ride_freq::SpectralPlan;
+//! decay ([`warmup_samples`]), the prediction of the time RMS from the analytic response at the
+//! record's harmonics with the hold's attenuation (the report's `predicted_time_rms`), and the
+//! exact prediction of the sampled model with the hold's images ([`SampledResponse`]), from which
+//! the cross-check states what the sampling does and which rate keeps it within tolerance.
+use num_complex::Complex64 as C64;
+use ride_freq::{ModalForm, SpectralPlan};
 use ride_iso::Weighting;
-use ride_model::Matrix;
-use ride_time::Hold;
+use ride_model::{Matrix, StateSpace};
+use ride_time::{Harmonic, Hold, WeightingFilter};
 
 use super::Crosscheck;
+use crate::resolution::SampledResponse;
 
 fn matmul(a: &Matrix, b: &Matrix) -> Matrix {
     let n = a.rows();
@@ -79,4 +83,114 @@ pub(super) fn predicted_rms(
         }
     }
     predicted_ms.iter().map(|m| m.sqrt()).collect()
+}
+
+/// How the time side weights its samples at the simulation rate (for the prediction).
+#[derive(Debug, Clone)]
+pub(super) enum TimeWeighting {
+    /// Unweighted.
+    None,
+    /// The exact FOH discretisation of the curve at the simulation rate.
+    Filter(ride_iso::WeightingCurve),
+    /// `W(j2πf)` itself (FFT of the measured period).
+    Fft(Weighting),
+}
+
+/// The time RMS of every DOF that the sampled model gives over the record's harmonics
+/// ([`SampledResponse`], images of the hold included), and the continuous response's RMS over the
+/// same harmonics, each weighted as its side is.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct SampledRms {
+    pub time: Vec<f64>,
+    pub continuous: Vec<f64>,
+}
+
+impl SampledRms {
+    /// `time/continuous − 1` per DOF.
+    pub fn errors(&self) -> Vec<f64> {
+        self.time
+            .iter()
+            .zip(&self.continuous)
+            .map(|(t, c)| t / c - 1.0)
+            .collect()
+    }
+
+    /// The largest `|time/continuous − 1|`.
+    pub fn max_abs_error(&self) -> f64 {
+        self.errors().iter().fold(0.0f64, |m, e| m.max(e.abs()))
+    }
+}
+
+/// The model's sampled prediction at `fine_fs` (see [`SampledRms`]).
+pub(super) struct Predictor<'a> {
+    pub modal: &'a ModalForm,
+    pub ss: StateSpace,
+    pub harmonics: &'a [Harmonic],
+    pub hold: Hold,
+    pub weighting: TimeWeighting,
+    pub continuous: Option<Weighting>,
+}
+
+impl Predictor<'_> {
+    pub fn at(&self, fine_fs: f64) -> SampledRms {
+        let n = self.modal.dofs();
+        let np = self.modal.poles().len();
+        let response = SampledResponse::new(self.modal, &self.ss, fine_fs, self.hold);
+        let filter = match &self.weighting {
+            TimeWeighting::Filter(c) => WeightingFilter::new(*c, fine_fs, Hold::Foh).ok(),
+            _ => None,
+        };
+        let zero = C64::new(0.0, 0.0);
+        let (mut p, mut x, mut h, mut inv) =
+            (vec![zero; n], vec![zero; np], vec![zero; n], vec![zero; np]);
+        let (mut time, mut continuous) = (vec![0.0; n], vec![0.0; n]);
+        for harmonic in self.harmonics {
+            let f = harmonic.frequency_hz;
+            let a2 = 0.5 * harmonic.amplitude_m * harmonic.amplitude_m;
+            response.evaluate_with(f, &mut p, &mut x);
+            let omega = 2.0 * std::f64::consts::PI * f;
+            self.modal.evaluate_with(omega, &mut h, &mut inv);
+            let wc = self
+                .continuous
+                .as_ref()
+                .map_or(1.0, |w| w.magnitude_squared(f));
+            let wt = match (&self.weighting, &filter) {
+                (TimeWeighting::None, _) => 1.0,
+                (TimeWeighting::Filter(_), Some(filter)) => filter.discrete_response(f).norm_sqr(),
+                (TimeWeighting::Filter(_), None) => wc,
+                (TimeWeighting::Fft(w), _) => w.magnitude_squared(f),
+            };
+            let w4 = omega.powi(4);
+            for d in 0..n {
+                time[d] += p[d].norm_sqr() * wt * a2;
+                continuous[d] += h[d].norm_sqr() * w4 * wc * a2;
+            }
+        }
+        SampledRms {
+            time: time.iter().map(|v| v.sqrt()).collect(),
+            continuous: continuous.iter().map(|v| v.sqrt()).collect(),
+        }
+    }
+
+    /// The lowest simulation rate above `fine_fs` on the ladder `fine_fs·2^(j/4)` from which two
+    /// consecutive rates keep every DOF within `tolerance`, up to the highest rate ride offers.
+    pub fn rate_within(&self, fine_fs: f64, tolerance: f64) -> Option<f64> {
+        let top = crate::resolution::max_simulation_fs_hz();
+        let mut candidate: Option<f64> = None;
+        for j in 1.. {
+            let rate = fine_fs * 2f64.powf(j as f64 / 4.0);
+            if rate > top {
+                return None;
+            }
+            if self.at(rate).max_abs_error() <= tolerance {
+                match candidate {
+                    Some(c) => return Some(c),
+                    None => candidate = Some(rate),
+                }
+            } else {
+                candidate = None;
+            }
+        }
+        None
+    }
 }

@@ -40,6 +40,37 @@ pub struct DofComparison {
     pub relative_difference_to_prediction: f64,
 }
 
+/// What the sampling does to one DOF, predicted from the model's poles.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SampledDof {
+    /// The time RMS the sampled model gives over the record's harmonics (the hold and its images
+    /// included, weighted as the time side is), m/s².
+    pub predicted_time_rms: f64,
+    /// The continuous response's RMS over the same harmonics, m/s².
+    pub continuous_rms: f64,
+    /// `predicted/continuous − 1`: what the sampling does.
+    pub sampling_error: f64,
+    /// `time/predicted − 1`: how exactly the time domain computes its samples.
+    pub time_vs_prediction: f64,
+}
+
+/// Whether the simulation rate resolves the model on this road.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CrosscheckResolution {
+    /// The criterion of [`crate::resolution`] at the simulation rate.
+    #[serde(flatten)]
+    pub criterion: crate::resolution::Resolution,
+    /// Per DOF, the sampled prediction.
+    pub sampled: PerDof<SampledDof>,
+    /// The largest `|sampling_error|`.
+    pub max_abs_sampling_error: f64,
+    /// The tolerance of the sampling error.
+    pub tolerance: f64,
+    /// The lowest simulation rate that keeps every DOF within it (the current one when it does;
+    /// `null` when no rate ride offers does), Hz.
+    pub fs_within_tolerance_hz: Option<f64>,
+}
+
 /// The result of `ride crosscheck` (its JSON, key for key).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CrosscheckReport {
@@ -95,6 +126,8 @@ pub struct CrosscheckReport {
     /// ISO 2631-1 Annex C at the seat surface on both sides, with a weighting.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub comfort: Option<SpectralTime<Option<Comfort>>>,
+    /// Whether the simulation rate resolves the model on this road.
+    pub resolution: CrosscheckResolution,
 }
 
 impl CrosscheckReport {
@@ -186,6 +219,7 @@ impl CrosscheckReport {
                 spectral: Comfort::at_seat(model, spectral_rms, c),
                 time: Comfort::at_seat(model, time_rms, c),
             }),
+            resolution: resolution(xc, time_rms, &names),
         })
     }
 
@@ -232,6 +266,27 @@ impl CrosscheckReport {
             self.max_abs_relative_difference
         );
         s
+    }
+}
+
+fn resolution(xc: &Crosscheck<'_>, time_rms: &[f64], names: &[&str]) -> CrosscheckResolution {
+    let r = &xc.resolution;
+    let sampled = &r.sampled;
+    let errors = sampled.errors();
+    CrosscheckResolution {
+        criterion: r.criterion.clone(),
+        sampled: PerDof::new(
+            names,
+            (0..names.len()).map(|d| SampledDof {
+                predicted_time_rms: sampled.time[d],
+                continuous_rms: sampled.continuous[d],
+                sampling_error: errors[d],
+                time_vs_prediction: time_rms[d] / sampled.time[d] - 1.0,
+            }),
+        ),
+        max_abs_sampling_error: sampled.max_abs_error(),
+        tolerance: crate::resolution::SAMPLING_TOLERANCE,
+        fs_within_tolerance_hz: r.within_tolerance_hz,
     }
 }
 

@@ -4,7 +4,8 @@
 //!
 //! [`SimulateConfig`] is what a user asks; [`Simulation::new`] validates it against a model,
 //! discretises the model once and collects the [`Warning`]s (a profile record that dilutes its
-//! metrics, a weighting above Nyquist); [`Simulation::run`] streams the record through a [`SeriesSink`] into a
+//! metrics, a weighting above Nyquist, a simulation rate that does not resolve the model or the
+//! obstacle: [`crate::resolution`]); [`Simulation::run`] streams the record through a [`SeriesSink`] into a
 //! [`SimulateReport`], whose JSON is what `ride simulate --format json` prints.
 //! [`SimulateRequest`] is the same analysis as the studies evaluate it, once per parameter set.
 mod describe;
@@ -35,6 +36,7 @@ pub use request::SimulateRequest;
 
 use crate::error::{AnalysisError, Result};
 use crate::message::{Phrase, Warning};
+use crate::resolution::Resolution;
 use crate::road::{non_negative, positive, weighting_serde};
 use crate::sampling::{
     check_steps, check_stored, hold_serde, nyquist_remedy, samples, sampling_rate, Oversample,
@@ -234,6 +236,20 @@ impl<'m> Simulation<'m> {
         })?;
         let mut warnings = setup.warnings.clone();
         warnings.extend(sim.warnings().iter().map(|w| Warning(nyquist_remedy(w))));
+        // Without poles (a model whose modes cannot be computed) only the feed-through and the
+        // obstacle are checked.
+        let modal = ride_freq::ModalForm::new(model).ok();
+        let resolution = Resolution::new(model, modal.as_ref(), sim.simulation_fs_hz())
+            .with_excitation(&setup.report);
+        let band_limited = matches!(
+            setup.report,
+            ExcitationReport::Sine(_) | ExcitationReport::Road(_)
+        );
+        warnings.extend(resolution.warnings(
+            setup.options.fs_hz,
+            setup.choice.oversample,
+            band_limited,
+        ));
         Ok(Simulation {
             model,
             setup,
