@@ -221,6 +221,7 @@ pub struct Simulation<'m> {
     model: &'m Model,
     setup: Setup,
     sim: WeightedSimulation,
+    resolution: Resolution,
     warnings: Vec<Warning>,
 }
 
@@ -254,6 +255,7 @@ impl<'m> Simulation<'m> {
             model,
             setup,
             sim,
+            resolution,
             warnings,
         })
     }
@@ -261,6 +263,12 @@ impl<'m> Simulation<'m> {
     /// What the user should know about the results before they are computed.
     pub fn warnings(&self) -> &[Warning] {
         &self.warnings
+    }
+
+    /// What the simulation rate resolves of the model and the excitation (its findings are among
+    /// the warnings).
+    pub fn resolution(&self) -> &Resolution {
+        &self.resolution
     }
 
     /// Output samples of the record.
@@ -285,6 +293,7 @@ impl<'m> Simulation<'m> {
             setup,
             sim,
             warnings,
+            ..
         } = self;
         let fs = setup.options.fs_hz;
         let n = setup.samples;
