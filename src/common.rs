@@ -45,6 +45,8 @@ pub type CliResult<T = ()> = Result<T, CliError>;
 pub fn flag(key: &'static str) -> String {
     match key {
         "road_level" => "--road-class, --gd0 or --phi0".into(),
+        "grid" => "--frequencies/--fmin/--fmax".into(),
+        "model_spec" => "model (--model/--preset/--set)".into(),
         "gd0_m3" => "--gd0".into(),
         "phi0_m3" => "--phi0".into(),
         "fs_hz" => "--fs".into(),
@@ -170,16 +172,6 @@ impl std::fmt::Display for Num {
     }
 }
 
-/// A number as a message shows it: shortest round-trip digits, in exponent form when very large
-/// or very small (`1e300`, not three hundred digits).
-pub fn show(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-5..1e9).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
-
 /// Text from a user or a file made safe for a terminal: control characters (other than newline
 /// and tab) are shown as `\u{..}` escapes instead of reaching the terminal.
 pub fn sanitize(text: &str) -> String {
@@ -211,25 +203,6 @@ pub fn say(line: &str) {
     let mut err = std::io::stderr().lock();
     let _ = writeln!(err, "{}", sanitize(line));
     let _ = err.flush();
-}
-
-/// Parses a comma-separated list of finite numbers given to `flag`.
-pub fn number_list(flag: &str, text: &str) -> CliResult<Vec<f64>> {
-    text.split(',')
-        .map(|t| {
-            let v: f64 = t.trim().parse().map_err(|_| {
-                CliError::input(format!(
-                    "{flag} {text}: {:?} is not a number; expected comma-separated numbers",
-                    t.trim()
-                ))
-            })?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(CliError::input(format!("{flag} {text}: {v} is not finite")))
-            }
-        })
-        .collect()
 }
 
 /// Checks that every number about to be written is finite (no NaN or infinity ever reaches a file).
@@ -268,30 +241,4 @@ pub fn print_text(text: &str) -> CliResult {
     out.write_all(text.as_bytes())
         .and_then(|()| out.flush())
         .map_err(crate::output::stdout_error)
-}
-
-/// Highest frequency any flag may give, Hz: far above every mode of a ride model, and low enough
-/// that `(2πf)⁴` stays finite in every PSD.
-pub const MAX_FREQUENCY_HZ: f64 = 1e6;
-
-/// Lowest frequency of a log grid, Hz: `fmax/fmin` stays finite.
-pub const MIN_LOG_FREQUENCY_HZ: f64 = 1e-6;
-
-/// Refuses a model whose response to a stationary road is unbounded (a pole on or right of the
-/// imaginary axis: an undamped mode), before a spectral computation would produce infinities.
-pub fn require_damped(model: &Model) -> CliResult {
-    let modal = ride_freq::ModalForm::new(model)
-        .map_err(|e| CliError::input(format!("model {}: {e}", model.name())))?;
-    if modal.is_stable() {
-        return Ok(());
-    }
-    let p = modal.least_damped_pole();
-    Err(CliError::input(format!(
-        "model {} (--model/--preset/--set): {}",
-        model.name(),
-        ride_freq::FreqError::Unstable {
-            pole_re: p.re,
-            pole_im: p.im
-        }
-    )))
 }

@@ -4,11 +4,10 @@ use std::io::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
-use ride_analysis::road::{self, RoadConfig, RoadLevel, RoadReport};
+use ride_analysis::road::{self, RoadConfig, RoadLevel};
 use ride_analysis::spectral::{self, PsdCurve, SpectralConfig};
 use ride_freq::Band;
 use ride_iso::{RoadPsd, TemporalRoadPsd};
-use serde_json::Value;
 
 use crate::common::{
     print_json, print_text, CliError, CliResult, ForceArg, Format, ModelArgs, Num,
@@ -57,11 +56,6 @@ impl RoadArgs {
     pub fn require(&self) -> CliResult<RoadPsd> {
         Ok(self.config()?.require()?)
     }
-}
-
-/// JSON description of a road at a speed.
-pub fn road_json(road: &TemporalRoadPsd) -> Value {
-    serde_json::to_value(RoadReport::new(road)).expect("plain JSON")
 }
 
 /// Parses `--band F1,F2` or `--band full`.

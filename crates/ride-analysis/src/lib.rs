@@ -11,6 +11,11 @@
 //! - [`metrics`]: the shared vocabulary: [`Metrics`] (RMS per DOF, SEAT, STHT), [`PerDof`],
 //!   [`Comfort`], SEAT%.
 //! - [`spectral`]: `ride spectral`.
+//! - [`frf`]: `ride frf` (streamed rows, the transmissibility plot) and `ride weighting`'s rows.
+//! - [`modes`]: `ride modes`.
+//! - [`gradient`]: `ride gradient`: one gradient type with elasticities.
+//! - [`bench`](mod@bench): `ride bench`, the kernels' throughput.
+//! - [`check`]: `ride check-model`.
 //! - [`simulate`]: `ride simulate` (and the studies' simulate analysis, [`SimulateRequest`]).
 //! - [`crosscheck`]: `ride crosscheck`, the time domain against the frequency domain.
 //! - [`resolution`]: whether a sampling rate resolves a model and an excitation (the warnings of
@@ -29,17 +34,25 @@
 //! `ride-time`; it compares the two domains (the cross-check) but neither depends on the other.
 #![deny(missing_docs)]
 
+pub mod bench;
+pub mod check;
 pub mod crosscheck;
 pub mod error;
+pub mod frf;
+pub mod gradient;
 pub mod input;
 pub mod message;
 pub mod metrics;
+pub mod modes;
 pub mod number;
+pub mod paper;
+pub mod plot;
 pub mod resolution;
 pub mod road;
 pub mod sampling;
 pub mod simulate;
 pub mod spectral;
+pub mod study;
 
 pub use error::{AnalysisError, Result};
 pub use input::{model_digest, read_text, require_stable, ModelSource, ModelSpec};
