@@ -14,10 +14,12 @@
 //! - [`frf`]: `ride frf` (streamed rows, the transmissibility plot) and `ride weighting`'s rows.
 //! - [`modes`]: `ride modes`.
 //! - [`gradient`]: `ride gradient`: one gradient type with elasticities.
-//! - [`bench`]: `ride bench`, the kernels' throughput.
+//! - [`bench`](mod@bench): `ride bench`, the kernels' throughput.
 //! - [`check`]: `ride check-model`.
 //! - [`simulate`]: `ride simulate` (and the studies' simulate analysis, [`SimulateRequest`]).
 //! - [`crosscheck`]: `ride crosscheck`, the time domain against the frequency domain.
+//! - [`resolution`]: whether a sampling rate resolves a model and an excitation (the warnings of
+//!   `simulate` and `crosscheck`), and the exact response of the sampled model.
 //! - [`sampling`]: what the time-domain analyses share (rate, hold, weighting method, limits).
 //! - [`message`]: text that names config fields ([`Phrase`]) and [`Warning`]s.
 //! - [`error`]: [`AnalysisError`], which names the config field and the value.
@@ -45,6 +47,7 @@ pub mod modes;
 pub mod number;
 pub mod paper;
 pub mod plot;
+pub mod resolution;
 pub mod road;
 pub mod sampling;
 pub mod simulate;
