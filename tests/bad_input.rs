@@ -2,9 +2,10 @@
 //! flag or field, the value and what is allowed; no panic reaches the user and no output file is
 //! created. One table over all commands; each case runs in its own scratch directory holding the
 //! fixtures below, and the directory must be unchanged afterwards.
+mod common;
+
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 const QUARTER_CAR: &str = include_str!("../data/quarter-car.toml");
 
@@ -1206,8 +1207,7 @@ fn every_bad_input_exits_2_naming_the_flag_and_writes_nothing() {
     for (i, (args, names)) in cases().iter().enumerate() {
         let dir = scratch(i);
         let before = listing(&dir);
-        let out = Command::new(env!("CARGO_BIN_EXE_ride"))
-            .args(args)
+        let out = common::command(args)
             .current_dir(&dir)
             .output()
             .expect("run ride");

@@ -1,44 +1,7 @@
 //! End-to-end tests of the frequency-domain CLI contract (`ride modes`, `ride frf`, `ride spectral`).
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-struct Run {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn ride(args: &[&str]) -> Run {
-    let out = Command::new(env!("CARGO_BIN_EXE_ride"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run ride");
-    Run {
-        code: out.status.code().unwrap_or(-1),
-        stdout: String::from_utf8(out.stdout).unwrap(),
-        stderr: String::from_utf8(out.stderr).unwrap(),
-    }
-}
-
-/// Runs `ride`, expects success and returns stdout.
-#[track_caller]
-fn check(args: &[&str]) -> String {
-    let r = ride(args);
-    assert_eq!(r.code, 0, "ride {args:?} failed: {}", r.stderr);
-    r.stdout
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    serde_json::from_str(&check(args)).expect("valid JSON")
-}
-
-fn scratch_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ride-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::{check, json, ride, scratch as scratch_dir};
 
 /// Numeric rows of a reference CSV in tests/data (comment lines start with #, then a header).
 fn reference_rows(name: &str) -> Vec<Vec<f64>> {

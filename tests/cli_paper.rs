@@ -1,19 +1,12 @@
 //! `ride paper`: the whole study in one command. The tables are checked against the individual
 //! commands (an independent path through the CLI), the files against the contract.
+mod common;
+
 use std::path::PathBuf;
-use std::process::Command;
 
 fn ride(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ride"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run ride");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    let r = common::ride(args);
+    (r.code, r.stdout, r.stderr)
 }
 
 fn csv(path: &PathBuf) -> (Vec<String>, Vec<Vec<String>>) {

@@ -1,41 +1,15 @@
 //! End-to-end tests of the study commands: sweep, sobol (with shards and merge), morris.
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 
 fn ride_env(args: &[&str], env: &[(&str, &str)]) -> (i32, String, String) {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_ride"));
-    c.args(args).current_dir(env!("CARGO_MANIFEST_DIR"));
-    for (k, v) in env {
-        c.env(k, v);
-    }
-    let out = c.output().expect("run ride");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    let r = common::ride_in(&common::root(), args, env);
+    (r.code, r.stdout, r.stderr)
 }
 
-#[track_caller]
-fn check(args: &[&str]) -> String {
-    let (code, out, err) = ride_env(args, &[]);
-    assert_eq!(code, 0, "ride {args:?}: {err}");
-    out
-}
-
-fn scratch_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ride-study-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn rows(csv: &str) -> Vec<Vec<f64>> {
-    csv.lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect()
-}
+use common::{check, rows, scratch as scratch_dir};
 
 #[test]
 fn spectral_sweep_equals_direct_calls() {

@@ -2,26 +2,12 @@
 //! ISO 2631-1 evaluation in the time domain.
 use std::f64::consts::SQRT_2;
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 use serde_json::Value;
 
-fn ride(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ride"))
-        .args(args)
-        .output()
-        .expect("run ride")
-}
+mod common;
 
-fn json(args: &[&str]) -> Value {
-    let out = ride(args);
-    assert!(
-        out.status.success(),
-        "ride {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
-}
+use common::{json, output as ride};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("ride-cli-time-{}", std::process::id()));

@@ -1,25 +1,10 @@
 //! Issue 8: `ride check-model`, the presets shipped in data/, and the sample measured profile.
-use std::process::Command;
 
 use serde_json::Value;
 
-fn ride(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_ride"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
-}
+mod common;
 
-fn json(args: &[&str]) -> Value {
-    let out = ride(args);
-    assert!(
-        out.status.success(),
-        "ride {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+use common::{json, output as ride};
 
 const PRESETS: [&str; 4] = [
     "paper-8dof",

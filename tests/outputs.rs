@@ -1,19 +1,16 @@
 //! Issue 8, "nothing lost": outputs are published whole or not at all (an interrupt leaves no
 //! partial or temporary file and exits 130), an existing file is replaced only with --force, the
 //! paper's report directory follows its own rule, and the long outputs stream in bounded memory.
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn ride() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ride"))
-}
+mod common;
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ride-outputs-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+use common::scratch;
+
+fn ride() -> Command {
+    common::command(&[])
 }
 
 fn names(dir: &Path) -> Vec<String> {

@@ -1,25 +1,8 @@
 //! Regression tests named after the issue they guard.
-use std::process::{Command, Output};
 
-use serde_json::Value;
+mod common;
 
-fn ride(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ride"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = ride(args);
-    assert!(
-        out.status.success(),
-        "ride {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+use common::{json, output as ride};
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()

@@ -35,6 +35,11 @@ pub fn command(args: &[&str]) -> Command {
     c
 }
 
+/// Runs `ride args…` from the repository root and returns the raw output.
+pub fn output(args: &[&str]) -> Output {
+    command(args).output().expect("run ride")
+}
+
 /// Runs `ride args…` from the repository root.
 pub fn ride(args: &[&str]) -> Run {
     command(args).output().expect("run ride").into()
