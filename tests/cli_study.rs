@@ -2,7 +2,6 @@
 mod common;
 
 use std::path::PathBuf;
-use std::process::Command;
 
 fn ride_env(args: &[&str], env: &[(&str, &str)]) -> (i32, String, String) {
     let r = common::ride_in(&common::root(), args, env);
@@ -436,11 +435,7 @@ fn shards_merge_by_what_they_evaluate_not_how_it_was_named() {
         for s in sets {
             a.extend(["--set", s]);
         }
-        let out = Command::new(env!("CARGO_BIN_EXE_ride"))
-            .args(&a)
-            .current_dir(&dir)
-            .output()
-            .unwrap();
+        let out = common::command(&a).current_dir(&dir).output().unwrap();
         assert!(
             out.status.success(),
             "{}",
@@ -450,11 +445,7 @@ fn shards_merge_by_what_they_evaluate_not_how_it_was_named() {
     let merge = |files: &[&str]| {
         let mut a = vec!["merge"];
         a.extend(files);
-        Command::new(env!("CARGO_BIN_EXE_ride"))
-            .args(&a)
-            .current_dir(&dir)
-            .output()
-            .unwrap()
+        common::command(&a).current_dir(&dir).output().unwrap()
     };
     shard("1/2", "./qc.toml", &["m_s=280", "k_u=150000"], "a.json");
     shard("2/2", "qc.toml", &["k_u=150000", "m_s=280"], "b.json");
