@@ -32,6 +32,36 @@
 //!
 //! **Architecture invariant:** this crate is the only one that sees both `ride-freq` and
 //! `ride-time`; it compares the two domains (the cross-check) but neither depends on the other.
+//!
+//! ## Example
+//! What `ride spectral --road-class E --format json` prints, as a value: the seed paper's class E
+//! road at 80 km/h on its 8-DOF model, and the same analysis in a one-parameter sweep.
+//! ```
+//! use ride_analysis::road::{RoadConfig, RoadLevel};
+//! use ride_analysis::spectral::{self, SpectralConfig};
+//! use ride_analysis::study::sweep::{self, SweepConfig};
+//! use ride_analysis::study::{Study, StudyAnalysis};
+//! use ride_analysis::ModelSpec;
+//!
+//! let model = ModelSpec::preset("paper-8dof").load()?;
+//! let config = SpectralConfig {
+//!     road: RoadConfig { level: Some(RoadLevel::Class(ride_iso::RoadClass::E)), waviness: 2.0 },
+//!     ..SpectralConfig::default()
+//! };
+//! let report = spectral::run(&model, &config)?;
+//! let head = *report.rms_acceleration_m_s2.get("h").unwrap();
+//! assert!((head - 5.9548).abs() < 1e-4);
+//! let json = serde_json::to_value(&report).unwrap();
+//! assert_eq!(json["rms_acceleration_m_s2"]["h"], head);
+//!
+//! // The study evaluates the same path: at the model's own k_tp the sweep gives the same bits.
+//! let study = Study::new(model.clone(), StudyAnalysis::Spectral(config))?;
+//! let k_tp = model.get("k_tp").unwrap();
+//! let plan = SweepConfig::Parameter { param: "k_tp".into(), from: k_tp, to: 2.0 * k_tp, steps: 2 };
+//! let swept = sweep::run(&study, &plan, &|| {})?;
+//! assert_eq!(swept.sweeps[0].rows[0][0].to_bits(), head.to_bits());
+//! # Ok::<(), ride_analysis::AnalysisError>(())
+//! ```
 #![deny(missing_docs)]
 
 pub mod bench;

@@ -48,6 +48,30 @@
 //!   refused when an elasticity is not known to [`gradient::MAX_ELASTICITY_ERROR`] (1e-6)
 //!   ([`FreqError::UnresolvedDerivative`]: with respect to a mass or a stiffness below `ζ ≈ 1e-9`);
 //!   the exact full-band gradient of a chain has no such limit.
+//!
+//! ## Example
+//! `H(jω)` of the seed paper's 8-DOF chain, both ways, and its class E spectral metrics:
+//! ```
+//! use ride_freq::{Band, FrequencyGrid, FrequencyResponse, Method, SpectralOptions, SpectralPlan};
+//! use ride_iso::{RoadClass, RoadPsd};
+//!
+//! let model = ride_model::presets::by_name("paper-8dof").unwrap();
+//! let grid = FrequencyGrid::log(0.1, 100.0, 50);
+//! let direct = FrequencyResponse::compute(&model, &grid, Method::Direct).unwrap();
+//! let modal = FrequencyResponse::compute(&model, &grid, Method::Modal).unwrap();
+//! for i in 0..50 {
+//!     let (a, b) = (direct.at(i, 0), modal.at(i, 0)); // the head
+//!     assert!((a - b).norm() <= 1e-9 * a.norm());
+//! }
+//! let road = RoadPsd::from_class(RoadClass::E, 2.0).unwrap().at_speed(80.0 / 3.6).unwrap();
+//! let mut plan = SpectralPlan::new(&model).unwrap();
+//! let band = plan.evaluate(&road, &SpectralOptions::default()).unwrap();
+//! let full = plan
+//!     .evaluate(&road, &SpectralOptions { band: Band::Full, ..SpectralOptions::default() })
+//!     .unwrap();
+//! // 0.5–80 Hz holds almost all of the head's mean square.
+//! assert!(band.rms_m_s2[0] < full.rms_m_s2[0] && band.rms_m_s2[0] > 0.99 * full.rms_m_s2[0]);
+//! ```
 #![deny(missing_docs)]
 
 pub mod closed;

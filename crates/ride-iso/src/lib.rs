@@ -15,6 +15,22 @@
 //!   upper limit or the arithmetic midpoint; ride does not.
 //! - At speed `v` the temporal displacement PSD is `G_y(f) = Gd(f/v)/v` (m²/Hz). For `w = 2` the road
 //!   velocity is white: `G_ẏ = (2π)²·Gd(n0)·n0²·v` (m²/s² per Hz).
+//!
+//! ## Example
+//! The seed paper's class E road at 80 km/h, and the Wk weighting at 1 Hz (ISO 2631-1 Table 3:
+//! 0.4825; ISO 8041-1 Annex B: 0.4826):
+//! ```
+//! use ride_iso::{RoadClass, RoadPsd, Weighting, WeightingCurve};
+//!
+//! let road = RoadPsd::from_class(RoadClass::E, 2.0).unwrap();
+//! assert_eq!(road.gd0_m3(), 4096e-6);
+//! let at_80 = road.at_speed(80.0 / 3.6).unwrap();
+//! // G_y(f) = Gd(f/v)/v: at f = v·n0 the spatial PSD is at its reference level.
+//! let v = 80.0 / 3.6;
+//! assert!((at_80.displacement_m2_hz(0.1 * v) - 4096e-6 / v).abs() < 1e-15);
+//! let wk = Weighting::new(WeightingCurve::Wk);
+//! assert!((wk.magnitude(1.0) - 0.4826).abs() < 5e-4);
+//! ```
 #![deny(missing_docs)]
 
 pub mod iso2631;

@@ -19,6 +19,23 @@
 //! collected in design order, and every sum of the estimators runs in an order fixed by the data
 //! (not by the threads), so a result is bit-identical for a seed whatever the thread count, and a
 //! sharded study merged equals the single run.
+//!
+//! ## Example
+//! Sobol indices of `f(x) = x₀ + 2x₁` with both inputs uniform on [0, 1]: the variances are 1/12
+//! and 4/12, so `S₀ = S_T0 = 0.2` and `S₁ = S_T1 = 0.8` exactly (an additive function). The same
+//! closure could run a ride model; the study never sees it.
+//! ```
+//! use ride_study::sobol::{indices, SobolDesign};
+//! use ride_study::Distribution;
+//!
+//! let u = Distribution::Uniform { low: 0.0, high: 1.0 };
+//! let design = SobolDesign::new(vec!["x0".into(), "x1".into()], vec![u, u], 1024, 7).unwrap();
+//! let f = |x: &[f64]| Ok::<_, String>(vec![x[0] + 2.0 * x[1]]);
+//! let part = design.run(0..1024, vec!["f".into()], "x0 + 2 x1".into(), f, || {}).unwrap();
+//! let s = indices(&part, 100, 0.95).unwrap();
+//! assert!((s[0][0].first_order - 0.2).abs() < 0.02 && (s[0][1].total - 0.8).abs() < 0.02);
+//! assert!(s[0][1].first_order_ci[0] < 0.8 && 0.8 < s[0][1].first_order_ci[1]);
+//! ```
 #![deny(missing_docs)]
 
 pub mod dist;

@@ -252,11 +252,8 @@ impl<'m> Crosscheck<'m> {
     pub fn run(self) -> Result<CrosscheckResult> {
         let time = self.simulate()?;
         let model = self.model;
-        let mut plan = SpectralPlan::new(model).map_err(|e| AnalysisError::FreqInput {
-            field: "model",
-            value: model.name().to_string(),
-            source: e,
-        })?;
+        let mut plan =
+            SpectralPlan::new(model).map_err(|e| AnalysisError::freq(model.name(), e))?;
         let (f1, f2) = self.band;
         let options = SpectralOptions {
             band: Band::Hz {
@@ -269,7 +266,7 @@ impl<'m> Crosscheck<'m> {
         };
         let spectral = plan
             .evaluate(&self.temporal, &options)
-            .map_err(AnalysisError::Freq)?;
+            .map_err(|e| AnalysisError::freq(model.name(), e))?;
         let continuous = self.choice.curve.map(Weighting::new);
         let predicted = predict::predicted_rms(&mut plan, &self, continuous.clone());
         let report = CrosscheckReport::new(&self, &time, &spectral.into(), &predicted)?;
@@ -523,4 +520,9 @@ fn resolve(
         sampled,
         within_tolerance_hz,
     }
+}
+
+/// Cross-checks `model` as `config` asks ([`Crosscheck::new`], then [`Crosscheck::run`]).
+pub fn run(model: &Model, config: &CrosscheckConfig) -> Result<CrosscheckResult> {
+    Crosscheck::new(model, config)?.run()
 }
