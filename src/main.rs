@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 
 mod cmd;
 mod common;
+mod flags;
 mod output;
 
 /// ride: ride comfort of lumped-parameter vehicle-seat-occupant models

@@ -10,16 +10,21 @@ use clap::Args;
 use ride_analysis::crosscheck::{Crosscheck, CrosscheckConfig, PsdComparison};
 use ride_analysis::road;
 
-use super::simulate::{
-    parse_oversample, report_json, say_warnings, AmplitudesArg, HoldArg, WeightingMethod,
-};
+use super::simulate::{report_json, say_warnings};
 use super::spectral::{parse_band, RoadArgs};
 use crate::common::{
     ensure_finite, print_json, CliError, CliResult, ForceArg, Format, ModelArgs, Num,
 };
+use crate::flags::{parse_oversample, RandomRoadArgs, SamplingArgs, WeightingMethod};
 use crate::output::OutputPath;
 
 #[derive(Args, Debug)]
+#[command(
+    mut_arg("weighting", |a| a.help("ISO 2631-1 weighting of both sides: none, wb, wc, wd, we, wf, wj, wk")),
+    mut_arg("weighting_method", |a| a.help("How the time side is weighted [default: filter]; fft weights the measured period (circular)")),
+    mut_arg("oversample", |a| a.help("Simulate at K fs and measure every K-th sample; auto: K = ceil(800 Hz / fs) when a filter weighting's f2 is at or above fs/2, else 1")),
+    mut_arg("seed", |a| a.help("Seed of the road's random phases (Xoshiro256++; same seed, same road)")),
+)]
 pub struct CrosscheckArgs {
     #[command(flatten)]
     pub model: ModelArgs,
@@ -31,31 +36,13 @@ pub struct CrosscheckArgs {
     /// Record length (one period of the synthesised road), s
     #[arg(long, value_name = "S", default_value_t = 600.0)]
     pub duration: f64,
-    /// Seed of the road's random phases
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
+    #[command(flatten)]
+    pub random: RandomRoadArgs,
     /// Band F1,F2 in Hz: spectral RMS from F1 to F2, road generated from F1/v to F2/v cycles/m
     #[arg(long, default_value = "0.5,80", allow_hyphen_values = true)]
     pub band: String,
-    /// Sampling rate, Hz
-    #[arg(long, value_name = "HZ", default_value_t = 200.0)]
-    pub fs: f64,
-    /// Road between samples
-    #[arg(long, value_enum, default_value_t = HoldArg::Foh)]
-    pub hold: HoldArg,
-    /// Harmonic amplitudes of the road
-    #[arg(long, value_enum, default_value_t = AmplitudesArg::Deterministic)]
-    pub amplitudes: AmplitudesArg,
-    /// ISO 2631-1 weighting of both sides: none, wb, wc, wd, we, wf, wj, wk
-    #[arg(long, default_value = "none", value_name = "none|wb|wc|wd|we|wf|wj|wk")]
-    pub weighting: String,
-    /// How the time side is weighted [default: filter]; fft weights the measured period (circular)
-    #[arg(long, value_enum)]
-    pub weighting_method: Option<WeightingMethod>,
-    /// Simulate at K fs and measure every K-th sample; auto: K = ceil(800 Hz / fs) when a filter
-    /// weighting's f2 is at or above fs/2, else 1
-    #[arg(long, value_name = "auto|K", default_value = "auto")]
-    pub oversample: String,
+    #[command(flatten)]
+    pub sampling: SamplingArgs,
     /// Warm-up before the measured period, s [default: until the transient from rest is < 1e-9]
     #[arg(long, value_name = "S")]
     pub settle: Option<f64>,
@@ -80,14 +67,14 @@ impl TryFrom<&CrosscheckArgs> for CrosscheckConfig {
             road: args.road.config()?,
             speed_kmh: args.speed_kmh,
             duration_s: args.duration,
-            seed: args.seed,
+            seed: args.random.seed,
             band: parse_band(&args.band)?,
-            fs_hz: args.fs,
-            hold: args.hold.hold(),
-            amplitudes: args.amplitudes.amplitudes(),
-            weighting: road::parse_weighting("weighting", &args.weighting)?,
-            weighting_method: args.weighting_method.map(WeightingMethod::method),
-            oversample: parse_oversample(&args.oversample)?,
+            fs_hz: args.sampling.fs,
+            hold: args.sampling.hold.hold(),
+            amplitudes: args.random.amplitudes.amplitudes(),
+            weighting: road::parse_weighting("weighting", &args.sampling.weighting)?,
+            weighting_method: args.sampling.weighting_method.map(WeightingMethod::method),
+            oversample: parse_oversample(&args.sampling.oversample)?,
             settle_s: args.settle,
             welch_segment: args.psd_out.as_ref().map(|_| args.welch_segment),
         })

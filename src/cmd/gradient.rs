@@ -17,20 +17,14 @@ pub enum GradientFormat {
 }
 
 #[derive(Args, Debug)]
+#[command(mut_arg("band", |a| a.help("Band F1,F2 in Hz, or full (exact closed form; needs waviness 2 and a chain model)")))]
 pub struct GradientArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     #[command(flatten)]
     pub road: RoadArgs,
-    /// Vehicle speed, km/h
-    #[arg(long, value_name = "V", default_value_t = 80.0)]
-    pub speed_kmh: f64,
-    /// Band F1,F2 in Hz, or full (exact closed form; needs waviness 2 and a chain model)
-    #[arg(long, default_value = "0.5,80", allow_hyphen_values = true)]
-    pub band: String,
-    /// ISO 2631-1 weighting of the accelerations
-    #[arg(long, default_value = "none", value_name = "none|wb|wc|wd|we|wf|wj|wk")]
-    pub weighting: String,
+    #[command(flatten)]
+    pub spectral: crate::flags::SpectralFlags,
     /// Output format
     #[arg(long, value_enum, default_value_t = GradientFormat::Json)]
     pub format: GradientFormat,
@@ -47,9 +41,9 @@ impl TryFrom<&GradientArgs> for GradientConfig {
     fn try_from(args: &GradientArgs) -> CliResult<Self> {
         Ok(GradientConfig {
             road: args.road.config()?,
-            speed_kmh: args.speed_kmh,
-            band: parse_band(&args.band)?,
-            weighting: road::parse_weighting("weighting", &args.weighting)?,
+            speed_kmh: args.spectral.speed_kmh,
+            band: parse_band(&args.spectral.band)?,
+            weighting: road::parse_weighting("weighting", &args.spectral.weighting)?,
         })
     }
 }

@@ -7,17 +7,16 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use ride_analysis::road;
-use ride_analysis::sampling::{self, Oversample};
 use ride_analysis::simulate::{
     ExcitationConfig, ProfileSource, SeriesSample, SeriesSink, SimulateConfig, Simulation,
     SineFrequency, BUMP_HEIGHT_M, BUMP_LENGTH_M, POTHOLE_DEPTH_M, RAMP_M, SINE_AMPLITUDE_M,
     SINE_FREQUENCY_HZ,
 };
 use ride_analysis::{SimulateRequest, Warning};
-use ride_time::{Amplitudes, Hold};
 
 use super::spectral::{parse_band, RoadArgs};
 use crate::common::{flag, print_json, say, CliError, CliResult, ForceArg, Format, ModelArgs, Num};
+use crate::flags::{parse_oversample, RandomRoadArgs, SamplingArgs, WeightingMethod};
 use crate::output::{OutputPath, TempFile};
 
 /// The kind of road input.
@@ -35,77 +34,6 @@ pub enum ExcitationKind {
     Road,
     /// Measured profile from CSV distance_m,height_m (or height_mm) (--profile)
     Profile,
-}
-
-/// The hold of the road between samples.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum HoldArg {
-    /// Road linear between samples (exact for piecewise-linear roads)
-    Foh,
-    /// Road constant between samples
-    Zoh,
-}
-
-impl HoldArg {
-    pub fn hold(self) -> Hold {
-        match self {
-            HoldArg::Foh => Hold::Foh,
-            HoldArg::Zoh => Hold::Zoh,
-        }
-    }
-}
-
-/// How an ISO 2631-1 weighting is applied to the simulated accelerations.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum WeightingMethod {
-    /// Exact FOH discretisation of the weighting's state space, stepped with the simulation
-    /// (streaming; oversampled by --oversample auto when fs <= 2 f2)
-    Filter,
-    /// FFT of the recorded series, times W(j2 pi f), inverse FFT (stores the record)
-    Fft,
-}
-
-impl WeightingMethod {
-    pub fn method(self) -> sampling::WeightingMethod {
-        match self {
-            WeightingMethod::Filter => sampling::WeightingMethod::Filter,
-            WeightingMethod::Fft => sampling::WeightingMethod::Fft,
-        }
-    }
-}
-
-/// Amplitudes of the random road's harmonics.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum AmplitudesArg {
-    /// Fixed by the PSD: the record's RMS equals the band's spectral RMS
-    Deterministic,
-    /// Rayleigh-distributed (a Gaussian road; RMS matches on average)
-    Rayleigh,
-}
-
-impl AmplitudesArg {
-    pub fn amplitudes(self) -> Amplitudes {
-        match self {
-            AmplitudesArg::Deterministic => Amplitudes::Deterministic,
-            AmplitudesArg::Rayleigh => Amplitudes::Rayleigh,
-        }
-    }
-}
-
-/// Parses `--oversample auto|K`.
-pub fn parse_oversample(text: &str) -> CliResult<Oversample> {
-    if text.trim().eq_ignore_ascii_case("auto") {
-        return Ok(Oversample::Auto);
-    }
-    text.trim()
-        .parse::<usize>()
-        .map(Oversample::Factor)
-        .map_err(|_| {
-            CliError::input(format!(
-                "--oversample {text}: must be auto or an integer from 1 to {}",
-                ride_time::MAX_OVERSAMPLE
-            ))
-        })
 }
 
 #[derive(Args, Debug)]
@@ -138,15 +66,11 @@ pub struct SimulateArgs {
     pub wavelength: Option<f64>,
     #[command(flatten)]
     pub road: RoadArgs,
-    /// Seed of the random road's phases (Xoshiro256++; same seed, same road)
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
+    #[command(flatten)]
+    pub random: RandomRoadArgs,
     /// Band F1,F2 (Hz) of the random road, generated over the spatial band [F1/v, F2/v]
     #[arg(long, default_value = "0.5,80", allow_hyphen_values = true)]
     pub band: String,
-    /// Harmonic amplitudes of the random road
-    #[arg(long, value_enum, default_value_t = AmplitudesArg::Deterministic)]
-    pub amplitudes: AmplitudesArg,
     /// Measured profile CSV (distance_m,height_m or distance_m,height_mm)
     #[arg(long, value_name = "FILE.csv")]
     pub profile: Option<PathBuf>,
@@ -159,25 +83,11 @@ pub struct SimulateArgs {
     /// Record length, s [default: 5 for obstacles, 30 for sine, 600 for road, delay + profile + 3 s]
     #[arg(long, value_name = "S")]
     pub duration: Option<f64>,
-    /// Sampling rate, Hz
-    #[arg(long, value_name = "HZ", default_value_t = 200.0)]
-    pub fs: f64,
-    /// Road between samples
-    #[arg(long, value_enum, default_value_t = HoldArg::Foh)]
-    pub hold: HoldArg,
+    #[command(flatten)]
+    pub sampling: SamplingArgs,
     /// Metrics exclude t < settle, s
     #[arg(long, value_name = "S", default_value_t = 0.0)]
     pub settle: f64,
-    /// ISO 2631-1 weighting of every DOF's acceleration: none, wb, wc, wd, we, wf, wj, wk
-    #[arg(long, default_value = "none", value_name = "none|wb|wc|wd|we|wf|wj|wk")]
-    pub weighting: String,
-    /// How the weighting is applied [default: filter]
-    #[arg(long, value_enum)]
-    pub weighting_method: Option<WeightingMethod>,
-    /// Simulate at K fs and hand out every K-th sample; auto: K = ceil(800 Hz / fs) when a filter
-    /// weighting's f2 is at or above fs/2, else 1
-    #[arg(long, value_name = "auto|K", default_value = "auto")]
-    pub oversample: String,
     /// Write the time series (time_s,road_m,acc_DOF..., with a weighting also acc_w_DOF...) to this CSV
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
@@ -263,8 +173,8 @@ fn excitation(args: &SimulateArgs) -> CliResult<ExcitationConfig> {
         K::Road => ExcitationConfig::Road {
             road: args.road.config()?,
             band: parse_band(&args.band)?,
-            seed: args.seed,
-            amplitudes: args.amplitudes.amplitudes(),
+            seed: args.random.seed,
+            amplitudes: args.random.amplitudes.amplitudes(),
         },
         K::Profile => ExcitationConfig::Profile {
             profile: ProfileSource::File(args.profile.clone().ok_or_else(|| {
@@ -284,12 +194,12 @@ impl TryFrom<&SimulateArgs> for SimulateConfig {
             speed_kmh: args.speed_kmh,
             delay_s: args.delay,
             duration_s: args.duration,
-            fs_hz: args.fs,
-            hold: args.hold.hold(),
+            fs_hz: args.sampling.fs,
+            hold: args.sampling.hold.hold(),
             settle_s: args.settle,
-            weighting: road::parse_weighting("weighting", &args.weighting)?,
-            weighting_method: args.weighting_method.map(WeightingMethod::method),
-            oversample: parse_oversample(&args.oversample)?,
+            weighting: road::parse_weighting("weighting", &args.sampling.weighting)?,
+            weighting_method: args.sampling.weighting_method.map(WeightingMethod::method),
+            oversample: parse_oversample(&args.sampling.oversample)?,
         })
     }
 }

@@ -69,15 +69,8 @@ pub struct SpectralArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub road: RoadArgs,
-    /// Vehicle speed, km/h (default: the seed paper's 80 km/h)
-    #[arg(long, value_name = "V", default_value_t = 80.0)]
-    pub speed_kmh: f64,
-    /// Frequency band F1,F2 in Hz, or full for (0, inf)
-    #[arg(long, default_value = "0.5,80", allow_hyphen_values = true)]
-    pub band: String,
-    /// ISO 2631-1 weighting of the accelerations: none, wb, wc, wd, we, wf, wj, wk
-    #[arg(long, default_value = "none", value_name = "none|wb|wc|wd|we|wf|wj|wk")]
-    pub weighting: String,
+    #[command(flatten)]
+    pub spectral: crate::flags::SpectralFlags,
     /// Target relative error of each mean square
     #[arg(long, default_value_t = 1e-8)]
     pub tol: f64,
@@ -100,9 +93,9 @@ impl TryFrom<&SpectralArgs> for SpectralConfig {
     fn try_from(args: &SpectralArgs) -> CliResult<Self> {
         Ok(SpectralConfig {
             road: args.road.config()?,
-            speed_kmh: args.speed_kmh,
-            band: parse_band(&args.band)?,
-            weighting: road::parse_weighting("weighting", &args.weighting)?,
+            speed_kmh: args.spectral.speed_kmh,
+            band: parse_band(&args.spectral.band)?,
+            weighting: road::parse_weighting("weighting", &args.spectral.weighting)?,
             tol: args.tol,
         })
     }
