@@ -32,7 +32,7 @@ pub enum Analysis {
     Spectral(SpectralArgs),
     /// Time-domain metrics (max, RMS per DOF, SEAT, STHT) of a simulated excitation
     #[command(allow_negative_numbers = true)]
-    Simulate(SimulateArgs),
+    Simulate(Box<SimulateArgs>),
 }
 
 impl Analysis {
@@ -71,7 +71,7 @@ impl Analysis {
                 }
                 (
                     a.model.load()?,
-                    StudyAnalysis::Simulate(SimulateConfig::try_from(a)?),
+                    StudyAnalysis::Simulate(SimulateConfig::try_from(a.as_ref())?),
                 )
             }
         };
