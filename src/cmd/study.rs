@@ -29,7 +29,7 @@ use crate::output::OutputPath;
 pub enum Analysis {
     /// Spectral metrics (RMS per DOF, SEAT, STHT) on an ISO 8608 road
     #[command(allow_negative_numbers = true)]
-    Spectral(SpectralArgs),
+    Spectral(Box<SpectralArgs>),
     /// Time-domain metrics (max, RMS per DOF, SEAT, STHT) of a simulated excitation
     #[command(allow_negative_numbers = true)]
     Simulate(Box<SimulateArgs>),
@@ -54,7 +54,7 @@ impl Analysis {
                 }
                 (
                     a.model.load()?,
-                    StudyAnalysis::Spectral(SpectralConfig::try_from(a)?),
+                    StudyAnalysis::Spectral(SpectralConfig::try_from(a.as_ref())?),
                 )
             }
             Analysis::Simulate(a) => {
