@@ -327,7 +327,9 @@ impl ChainEvaluator {
         };
         let d = s.d.clone();
         let deg = d.len() - 1;
-        let lu = Lu::hurwitz(&d)?;
+        let mut h = Vec::with_capacity(d.len() * d.len());
+        hurwitz_matrix(&d, &mut h);
+        let lu = crate::linalg::RealLu::factor(d.len() - 1, h).ok_or(FreqError::Defective)?;
         let u = lu.solve(&{
             let mut e0 = vec![0.0; deg];
             e0[0] = 1.0;
@@ -877,7 +879,7 @@ fn hurwitz_matrix<T: Scalar>(d: &[T], h: &mut Vec<T>) {
 /// Solves `H u = e_0` for the Hurwitz matrix `H_{rc} = d_{2c+1−r}` of the descending coefficients `d`
 /// (LU with partial pivoting on the values). Fails if `D` is not stable enough to pivot. The
 /// factors stay in `h` (unit-lower multipliers below the diagonal, rows interchanged as a whole)
-/// and the interchanges in `piv`, for [`solve_factored`].
+/// and the interchanges in `piv`, for [`crate::linalg::solve_factored`].
 fn hurwitz_first_column<T: Scalar>(
     d: &[T],
     h: &mut Vec<T>,
@@ -890,68 +892,7 @@ fn hurwitz_first_column<T: Scalar>(
     rhs.clear();
     rhs.resize(n, zero);
     rhs[0] = T::constant(1.0);
-    piv.clear();
-    for k in 0..n {
-        let mut p = k;
-        for i in k + 1..n {
-            if h[i * n + k].value().abs() > h[p * n + k].value().abs() {
-                p = i;
-            }
-        }
-        if h[p * n + k].value() == 0.0 {
-            return Err(FreqError::Defective);
-        }
-        piv.push(p);
-        if p != k {
-            for j in 0..n {
-                h.swap(k * n + j, p * n + j);
-            }
-            rhs.swap(k, p);
-        }
-        let pivot = h[k * n + k];
-        for i in k + 1..n {
-            let f = h[i * n + k] / pivot;
-            if f.value() == 0.0 {
-                continue;
-            }
-            for j in k + 1..n {
-                h[i * n + j] = h[i * n + j] - f * h[k * n + j];
-            }
-            rhs[i] = rhs[i] - f * rhs[k];
-            h[i * n + k] = f;
-        }
-    }
-    for k in (0..n).rev() {
-        let mut s = rhs[k];
-        for j in k + 1..n {
-            s = s - h[k * n + j] * rhs[j];
-        }
-        rhs[k] = s / h[k * n + k];
-    }
-    Ok(())
-}
-
-/// `H x = b` with the factors of [`hurwitz_first_column`] (values only), in place.
-fn solve_factored<T: Scalar>(h: &[T], piv: &[usize], x: &mut [f64]) {
-    let n = x.len();
-    for (k, &p) in piv.iter().enumerate() {
-        x.swap(k, p);
-    }
-    for i in 0..n {
-        let mut acc = x[i];
-        for (k, l) in h[i * n..i * n + i].iter().enumerate() {
-            acc -= l.value() * x[k];
-        }
-        x[i] = acc;
-    }
-    for k in (0..n).rev() {
-        let row = &h[k * n..(k + 1) * n];
-        let mut acc = x[k];
-        for j in k + 1..n {
-            acc -= row[j].value() * x[j];
-        }
-        x[k] = acc / row[k].value();
-    }
+    crate::linalg::gepp_in_place(n, h, rhs, piv)
 }
 
 /// The probe of the Hurwitz solve's conditioning: `y = H⁻¹ (σ ∘ |H||u|)` with alternating signs
@@ -974,7 +915,7 @@ fn condition_probe<T: Scalar>(d: &[T], h: &[T], piv: &[usize], u: &[T], y: &mut 
         }
         y.push(if r % 2 == 0 { acc } else { -acc });
     }
-    solve_factored(h, piv, y);
+    crate::linalg::solve_factored(h, piv, y);
 }
 
 /// `c = a * b` (convolution).
@@ -1008,82 +949,5 @@ fn corr_add(c_bar: &[f64], b: &[f64], a_bar: &mut [f64], scale: f64) {
 fn add(a: &mut [f64], b: &[f64]) {
     for (x, y) in a.iter_mut().zip(b) {
         *x += y;
-    }
-}
-
-/// LU factors with partial pivoting of the Hurwitz matrix, for solves with `H` and `Hᵀ`.
-struct Lu {
-    n: usize,
-    lu: Vec<f64>,
-    perm: Vec<usize>,
-}
-
-impl Lu {
-    fn hurwitz(d: &[f64]) -> Result<Self, FreqError> {
-        let n = d.len() - 1;
-        let mut lu = Vec::with_capacity(n * n);
-        hurwitz_matrix(d, &mut lu);
-        let mut perm: Vec<usize> = (0..n).collect();
-        for k in 0..n {
-            let p = (k..n)
-                .max_by(|&a, &b| lu[a * n + k].abs().total_cmp(&lu[b * n + k].abs()))
-                .unwrap_or(k);
-            if lu[p * n + k] == 0.0 {
-                return Err(FreqError::Defective);
-            }
-            if p != k {
-                for j in 0..n {
-                    lu.swap(k * n + j, p * n + j);
-                }
-                perm.swap(k, p);
-            }
-            for i in k + 1..n {
-                let f = lu[i * n + k] / lu[k * n + k];
-                lu[i * n + k] = f;
-                for j in k + 1..n {
-                    lu[i * n + j] -= f * lu[k * n + j];
-                }
-            }
-        }
-        Ok(Lu { n, lu, perm })
-    }
-
-    /// `H x = b` (P H = L U).
-    fn solve(&self, b: &[f64]) -> Vec<f64> {
-        let n = self.n;
-        let mut x: Vec<f64> = self.perm.iter().map(|&i| b[i]).collect();
-        for i in 0..n {
-            for j in 0..i {
-                x[i] -= self.lu[i * n + j] * x[j];
-            }
-        }
-        for i in (0..n).rev() {
-            for j in i + 1..n {
-                x[i] -= self.lu[i * n + j] * x[j];
-            }
-            x[i] /= self.lu[i * n + i];
-        }
-        x
-    }
-
-    /// `Hᵀ x = b`: `Uᵀ Lᵀ P x = b`, into `x`.
-    fn solve_transposed_into(&self, b: &[f64], x: &mut [f64], y: &mut Vec<f64>) {
-        let n = self.n;
-        y.clear();
-        y.extend_from_slice(b);
-        for i in 0..n {
-            for j in 0..i {
-                y[i] -= self.lu[j * n + i] * y[j];
-            }
-            y[i] /= self.lu[i * n + i];
-        }
-        for i in (0..n).rev() {
-            for j in i + 1..n {
-                y[i] -= self.lu[j * n + i] * y[j];
-            }
-        }
-        for (k, &pk) in self.perm.iter().enumerate() {
-            x[pk] = y[k];
-        }
     }
 }

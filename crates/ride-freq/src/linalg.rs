@@ -1,5 +1,13 @@
-//! Small dense complex linear algebra: LU with partial pivoting on caller-provided storage.
+//! ride-freq's one dense linear-algebra module, on caller-provided row-major storage: complex LU
+//! with partial pivoting (the direct solver of a general network, [`lu_solve_in_place`]), real LU
+//! with solves by `A` and `Aᵀ` ([`RealLu`], the reverse-mode gradient's Hurwitz solves) and the same
+//! elimination generic over dual numbers ([`gepp_in_place`], forward-mode derivatives). The
+//! Lyapunov route ([`crate::lyapunov`]) keeps its own Kronecker solve on purpose: it is the
+//! independent oracle of both closed forms. n is at most tens here: plain loops, no blocking.
 use num_complex::Complex64 as C64;
+
+use crate::closed::Scalar;
+use crate::FreqError;
 
 /// Solves `A x = b` in place for an `n × n` complex matrix stored row-major in `a` (overwritten by its
 /// LU factors) and right-hand side `b` (overwritten by `x`). Returns `false` when a pivot is exactly
@@ -48,4 +56,154 @@ pub fn lu_solve_in_place(n: usize, a: &mut [C64], b: &mut [C64]) -> bool {
         b[k] = s / a[k * n + k];
     }
     true
+}
+
+/// Gaussian elimination with partial pivoting on the values of `h` (`n × n`, row-major) and one
+/// right-hand side `rhs`, both in place, generic over plain numbers and the dual numbers of
+/// [`crate::closed`]: `rhs` becomes the solution, `h` holds the unit-lower multipliers below the
+/// diagonal and `U` on and above it (rows interchanged as a whole), `piv` the interchanges, for
+/// [`solve_factored`]. [`FreqError::Defective`] when a pivot is exactly zero.
+pub fn gepp_in_place<T: Scalar>(
+    n: usize,
+    h: &mut [T],
+    rhs: &mut [T],
+    piv: &mut Vec<usize>,
+) -> Result<(), FreqError> {
+    piv.clear();
+    for k in 0..n {
+        let mut p = k;
+        for i in k + 1..n {
+            if h[i * n + k].value().abs() > h[p * n + k].value().abs() {
+                p = i;
+            }
+        }
+        if h[p * n + k].value() == 0.0 {
+            return Err(FreqError::Defective);
+        }
+        piv.push(p);
+        if p != k {
+            for j in 0..n {
+                h.swap(k * n + j, p * n + j);
+            }
+            rhs.swap(k, p);
+        }
+        let pivot = h[k * n + k];
+        for i in k + 1..n {
+            let f = h[i * n + k] / pivot;
+            if f.value() == 0.0 {
+                continue;
+            }
+            for j in k + 1..n {
+                h[i * n + j] = h[i * n + j] - f * h[k * n + j];
+            }
+            rhs[i] = rhs[i] - f * rhs[k];
+            h[i * n + k] = f;
+        }
+    }
+    for k in (0..n).rev() {
+        let mut s = rhs[k];
+        for j in k + 1..n {
+            s = s - h[k * n + j] * rhs[j];
+        }
+        rhs[k] = s / h[k * n + k];
+    }
+    Ok(())
+}
+
+/// `H x = b` with the factors of [`gepp_in_place`] (values only), in place.
+pub fn solve_factored<T: Scalar>(h: &[T], piv: &[usize], x: &mut [f64]) {
+    let n = x.len();
+    for (k, &p) in piv.iter().enumerate() {
+        x.swap(k, p);
+    }
+    for i in 0..n {
+        let mut acc = x[i];
+        for (k, l) in h[i * n..i * n + i].iter().enumerate() {
+            acc -= l.value() * x[k];
+        }
+        x[i] = acc;
+    }
+    for k in (0..n).rev() {
+        let row = &h[k * n..(k + 1) * n];
+        let mut acc = x[k];
+        for j in k + 1..n {
+            acc -= row[j].value() * x[j];
+        }
+        x[k] = acc / row[k].value();
+    }
+}
+
+/// Real LU factors with partial pivoting (`P A = L U`), for solves with `A` and `Aᵀ`.
+pub struct RealLu {
+    n: usize,
+    lu: Vec<f64>,
+    perm: Vec<usize>,
+}
+
+impl RealLu {
+    /// Factors the `n × n` row-major matrix `lu` (consumed); `None` when a pivot is exactly zero.
+    pub fn factor(n: usize, mut lu: Vec<f64>) -> Option<Self> {
+        let mut perm: Vec<usize> = (0..n).collect();
+        for k in 0..n {
+            let p = (k..n)
+                .max_by(|&a, &b| lu[a * n + k].abs().total_cmp(&lu[b * n + k].abs()))
+                .unwrap_or(k);
+            if lu[p * n + k] == 0.0 {
+                return None;
+            }
+            if p != k {
+                for j in 0..n {
+                    lu.swap(k * n + j, p * n + j);
+                }
+                perm.swap(k, p);
+            }
+            for i in k + 1..n {
+                let f = lu[i * n + k] / lu[k * n + k];
+                lu[i * n + k] = f;
+                for j in k + 1..n {
+                    lu[i * n + j] -= f * lu[k * n + j];
+                }
+            }
+        }
+        Some(RealLu { n, lu, perm })
+    }
+
+    /// `H x = b` (P H = L U).
+    pub fn solve(&self, b: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let mut x: Vec<f64> = self.perm.iter().map(|&i| b[i]).collect();
+        for i in 0..n {
+            for j in 0..i {
+                x[i] -= self.lu[i * n + j] * x[j];
+            }
+        }
+        for i in (0..n).rev() {
+            for j in i + 1..n {
+                x[i] -= self.lu[i * n + j] * x[j];
+            }
+            x[i] /= self.lu[i * n + i];
+        }
+        x
+    }
+
+    /// `Hᵀ x = b`: `Uᵀ Lᵀ P x = b`, into `x`.
+    pub fn solve_transposed_into(&self, b: &[f64], x: &mut [f64], y: &mut Vec<f64>) {
+        let n = self.n;
+        y.clear();
+        y.extend_from_slice(b);
+        for i in 0..n {
+            for j in 0..i {
+                y[i] -= self.lu[j * n + i] * y[j];
+            }
+            y[i] /= self.lu[i * n + i];
+        }
+        for i in (0..n).rev() {
+            for j in i + 1..n {
+                y[i] -= self.lu[j * n + i] * y[j];
+            }
+        }
+        for (k, &pk) in self.perm.iter().enumerate() {
+            x[pk] = y[k];
+        }
+    }
 }

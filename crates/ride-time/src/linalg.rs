@@ -1,5 +1,7 @@
-//! Small dense kernels on row-major `n × n` slices: product, 1-norm, LU solve with partial pivoting.
-//! ride's state matrices have tens of rows; plain loops are exact enough and fast enough here.
+//! ride-time's one dense linear-algebra module: small kernels on row-major `n × n` slices (product,
+//! 1-norm, real and complex LU solves with partial pivoting). ride's state matrices have tens of
+//! rows; plain loops are exact enough and fast enough here.
+use rustfft::num_complex::Complex64 as C64;
 
 /// `c = a · b` for `n × n` row-major matrices.
 pub(crate) fn matmul(n: usize, a: &[f64], b: &[f64]) -> Vec<f64> {
@@ -68,4 +70,38 @@ pub(crate) fn solve_in_place(n: usize, mut a: Vec<f64>, b: &mut [f64]) -> bool {
         }
     }
     true
+}
+
+/// Solves `m x = rhs` in place (dense complex LU with partial pivoting; `n` is at most 8 here).
+/// A singular `m` (`z` an eigenvalue of `Φ`, impossible on the unit circle for a stable filter)
+/// leaves infinities, never a panic.
+pub(crate) fn solve_complex(n: usize, m: &mut [C64], rhs: &mut [C64]) {
+    for k in 0..n {
+        let p = (k..n)
+            .max_by(|&i, &j| m[i * n + k].norm().total_cmp(&m[j * n + k].norm()))
+            .unwrap_or(k);
+        if p != k {
+            for j in 0..n {
+                m.swap(k * n + j, p * n + j);
+            }
+            rhs.swap(k, p);
+        }
+        let pivot = m[k * n + k];
+        for i in k + 1..n {
+            let l = m[i * n + k] / pivot;
+            for j in k..n {
+                let v = m[k * n + j];
+                m[i * n + j] -= l * v;
+            }
+            let v = rhs[k];
+            rhs[i] -= l * v;
+        }
+    }
+    for k in (0..n).rev() {
+        let mut s = rhs[k];
+        for j in k + 1..n {
+            s -= m[k * n + j] * rhs[j];
+        }
+        rhs[k] = s / m[k * n + k];
+    }
 }

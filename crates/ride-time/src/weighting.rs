@@ -214,7 +214,7 @@ impl WeightingFilter {
             })
             .collect();
         let mut rhs: Vec<C64> = (0..n).map(|i| self.g0[i] + z * self.g1[i]).collect();
-        solve_complex(n, &mut m, &mut rhs);
+        crate::linalg::solve_complex(n, &mut m, &mut rhs);
         rhs.iter().zip(&self.c).map(|(x, c)| x * c).sum::<C64>() + self.d
     }
 
@@ -264,40 +264,6 @@ fn balance(a: &mut Matrix) -> Vec<f64> {
         if done {
             return d;
         }
-    }
-}
-
-/// Solves `m x = rhs` in place (dense complex LU with partial pivoting; `n` is at most 8 here).
-/// A singular `m` (`z` an eigenvalue of `Φ`, impossible on the unit circle for a stable filter)
-/// leaves infinities, never a panic.
-fn solve_complex(n: usize, m: &mut [C64], rhs: &mut [C64]) {
-    for k in 0..n {
-        let p = (k..n)
-            .max_by(|&i, &j| m[i * n + k].norm().total_cmp(&m[j * n + k].norm()))
-            .unwrap_or(k);
-        if p != k {
-            for j in 0..n {
-                m.swap(k * n + j, p * n + j);
-            }
-            rhs.swap(k, p);
-        }
-        let pivot = m[k * n + k];
-        for i in k + 1..n {
-            let l = m[i * n + k] / pivot;
-            for j in k..n {
-                let v = m[k * n + j];
-                m[i * n + j] -= l * v;
-            }
-            let v = rhs[k];
-            rhs[i] -= l * v;
-        }
-    }
-    for k in (0..n).rev() {
-        let mut s = rhs[k];
-        for j in k + 1..n {
-            s -= m[k * n + j] * rhs[j];
-        }
-        rhs[k] = s / m[k * n + k];
     }
 }
 
