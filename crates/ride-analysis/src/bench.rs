@@ -35,14 +35,28 @@ pub fn run<E: From<AnalysisError>>(
     quick: bool,
     mut emit: impl FnMut(&str) -> std::result::Result<(), E>,
 ) -> std::result::Result<(), E> {
+    let repeats = if quick { 2 } else { REPEATS };
+    emit(&format!(
+        "ride bench: model {} ({} DOFs), one thread, best / median of {repeats}",
+        model.name(),
+        model.len()
+    ))?;
+    frequency_response(model, repeats, quick, &mut emit)?;
+    spectral(model, repeats, quick, &mut emit)?;
+    time_domain(model, repeats, quick, &mut emit)?;
+    planning(model, repeats, quick, &mut emit)
+}
+
+/// The modal form and the FRF kernels (direct and modal, one at a time and batched).
+fn frequency_response<E: From<AnalysisError>>(
+    model: &Model,
+    repeats: usize,
+    quick: bool,
+    emit: &mut impl FnMut(&str) -> std::result::Result<(), E>,
+) -> std::result::Result<(), E> {
     let fail = |e: String| AnalysisError::failed(e);
     let n = model.len();
-    let repeats = if quick { 2 } else { REPEATS };
     let sizes: &[usize] = if quick { &FRF_POINTS[..1] } else { &FRF_POINTS };
-    emit(&format!(
-        "ride bench: model {} ({n} DOFs), one thread, best / median of {repeats}",
-        model.name()
-    ))?;
     let solver = DirectSolver::new(&model.assemble());
     let modal = ModalForm::new(model).map_err(|e| fail(e.to_string()))?;
     let (b, m) = time(repeats.max(20), || {
@@ -114,6 +128,17 @@ pub fn run<E: From<AnalysisError>>(
             m / points as f64 * 1e9
         ))?;
     }
+    Ok(())
+}
+
+/// Band and full-band spectral evaluations, the chain closed form, its gradients and batches.
+fn spectral<E: From<AnalysisError>>(
+    model: &Model,
+    repeats: usize,
+    quick: bool,
+    emit: &mut impl FnMut(&str) -> std::result::Result<(), E>,
+) -> std::result::Result<(), E> {
+    let fail = |e: String| AnalysisError::failed(e);
     let road = RoadPsd::from_class(RoadClass::E, 2.0)
         .and_then(|r| r.at_speed(80.0 / 3.6))
         .map_err(|e| fail(e.to_string()))?;
@@ -147,7 +172,7 @@ pub fn run<E: From<AnalysisError>>(
     });
     emit(&format!(
         "{:<44} {:>10.2} {:>10.2} µs/eval",
-        "spectral full band, pole-residue closed form",
+        "spectral full band (SpectralPlan: chain closed form)",
         b * 1e6,
         m * 1e6
     ))?;
@@ -211,6 +236,17 @@ pub fn run<E: From<AnalysisError>>(
             ))?;
         }
     }
+    Ok(())
+}
+
+/// An hour at 200 Hz in the time domain (ride-time's own timing helper, shared with `cargo bench`).
+fn time_domain<E: From<AnalysisError>>(
+    model: &Model,
+    repeats: usize,
+    quick: bool,
+    emit: &mut impl FnMut(&str) -> std::result::Result<(), E>,
+) -> std::result::Result<(), E> {
+    let fail = |e: String| AnalysisError::failed(e);
     // Time domain: an hour at 200 Hz (ride-time's own timing helper, shared with `cargo bench`).
     let duration = if quick {
         60.0
@@ -273,6 +309,21 @@ pub fn run<E: From<AnalysisError>>(
             t.best_s * 1e3
         ))?;
     }
+    Ok(())
+}
+
+/// A spectral evaluation including its planning (what a study pays per model it rebuilds).
+fn planning<E: From<AnalysisError>>(
+    model: &Model,
+    repeats: usize,
+    quick: bool,
+    emit: &mut impl FnMut(&str) -> std::result::Result<(), E>,
+) -> std::result::Result<(), E> {
+    let fail = |e: String| AnalysisError::failed(e);
+    let _ = quick;
+    let road = RoadPsd::from_class(RoadClass::E, 2.0)
+        .and_then(|r| r.at_speed(80.0 / 3.6))
+        .map_err(|e| fail(e.to_string()))?;
     let (b, m) = time(repeats.max(50), || {
         let mut p = SpectralPlan::new(black_box(model)).expect("valid model");
         black_box(
