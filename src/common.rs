@@ -60,6 +60,8 @@ pub fn flag(key: &'static str) -> String {
         "duration_s" => "--duration".into(),
         "settle_s" => "--settle".into(),
         "responses" => "--response".into(),
+        "obstacle_duration_s" => "--obstacle-duration".into(),
+        "crosscheck_duration_s" => "--crosscheck-duration".into(),
         k => format!("--{}", k.replace('_', "-")),
     }
 }
@@ -114,6 +116,14 @@ impl ModelArgs {
             })
             .collect::<CliResult<Vec<_>>>()?;
         Ok(ride_analysis::ModelSpec { source, set })
+    }
+
+    /// The model flags as given (`--preset NAME` or `--model FILE`), for messages.
+    pub fn given(&self) -> String {
+        match &self.model {
+            Some(p) => format!("--model {}", show_path(p)),
+            None => format!("--preset {}", sanitize(&self.preset)),
+        }
     }
 
     /// Loads the model and applies every `--set`.
@@ -252,23 +262,4 @@ pub fn print_text(text: &str) -> CliResult {
     out.write_all(text.as_bytes())
         .and_then(|()| out.flush())
         .map_err(crate::output::stdout_error)
-}
-
-/// Refuses a model whose response to a stationary road is unbounded (a pole on or right of the
-/// imaginary axis: an undamped mode), before a spectral computation would produce infinities.
-pub fn require_damped(model: &Model) -> CliResult {
-    let modal = ride_freq::ModalForm::new(model)
-        .map_err(|e| CliError::input(format!("model {}: {e}", model.name())))?;
-    if modal.is_stable() {
-        return Ok(());
-    }
-    let p = modal.least_damped_pole();
-    Err(CliError::input(format!(
-        "model {} (--model/--preset/--set): {}",
-        model.name(),
-        ride_freq::FreqError::Unstable {
-            pole_re: p.re,
-            pole_im: p.im
-        }
-    )))
 }

@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 
 mod cmd;
 mod common;
+mod flags;
 mod output;
 
 /// ride: ride comfort of lumped-parameter vehicle-seat-occupant models
@@ -33,10 +34,10 @@ enum Command {
     Frf(cmd::frf::FrfArgs),
     /// RMS accelerations, SEAT and STHT on an ISO 8608 random road, from the PSD
     #[command(allow_negative_numbers = true)]
-    Spectral(cmd::spectral::SpectralCommand),
+    Spectral(cmd::spectral::SpectralArgs),
     /// Time response to a bump, pothole, half-sine, sine, ISO 8608 road or measured profile
     #[command(allow_negative_numbers = true)]
-    Simulate(cmd::simulate::SimulateCommand),
+    Simulate(cmd::simulate::SimulateArgs),
     /// Time-domain RMS on a synthesised ISO 8608 road against the spectral RMS, per DOF
     #[command(allow_negative_numbers = true)]
     Crosscheck(cmd::crosscheck::CrosscheckArgs),

@@ -203,3 +203,79 @@ fn spectral_gradient_and_simulate_report_responses_by_label() {
         .ends_with(",acc_u,suspension_travel,vel_s"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn studies_take_responses_as_metrics() {
+    // A sweep over the full band (the chain evaluator on parameter vectors) gives ride spectral's
+    // numbers for the response at each value.
+    let v = json(&[
+        "sweep",
+        "--param",
+        "c_s",
+        "--from",
+        "1000",
+        "--to",
+        "3000",
+        "--steps",
+        "3",
+        "--format",
+        "json",
+        "--quiet",
+        "spectral",
+        "--band",
+        "full",
+        "--response",
+        "suspension_travel",
+    ]);
+    let m = &v["sweeps"][0]["metrics"];
+    let values = m["rms_suspension_travel"]["values"].as_array().unwrap();
+    for (i, c_s) in ["1000", "2000", "3000"].iter().enumerate() {
+        let s = json(&[
+            "spectral",
+            "--band",
+            "full",
+            "--format",
+            "json",
+            "--set",
+            &format!("c_s={c_s}"),
+            "--response",
+            "suspension_travel",
+        ]);
+        assert_eq!(
+            values[i], s["responses"]["suspension_travel"]["rms"],
+            "c_s {c_s}"
+        );
+    }
+    assert_eq!(v["analysis"]["config"]["responses"][0], "suspension_travel");
+    // Simulate metrics: max_LABEL and rms_LABEL after the others.
+    let v = json(&[
+        "sweep",
+        "--param",
+        "k_s",
+        "--from",
+        "15000",
+        "--to",
+        "25000",
+        "--steps",
+        "2",
+        "--format",
+        "json",
+        "--quiet",
+        "simulate",
+        "--excitation",
+        "bump",
+        "--speed-kmh",
+        "30",
+        "--response",
+        "tire_force",
+    ]);
+    let names: Vec<&String> = v["sweeps"][0]["metrics"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .collect();
+    assert_eq!(
+        names[names.len() - 2..],
+        ["max_tire_force", "rms_tire_force"]
+    );
+}
