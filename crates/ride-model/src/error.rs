@@ -159,11 +159,14 @@ impl fmt::Display for ModelError {
                 f,
                 "element {element} connects DOF {dof:?} to itself; an element joins two different DOFs or a DOF and the road"
             ),
-            ModelError::UnknownParameter { name, known } => write!(
-                f,
-                "unknown parameter {name:?}; known parameters: {}",
-                known.join(", ")
-            ),
+            ModelError::UnknownParameter { name, known } => {
+                write!(f, "unknown parameter {name:?}")?;
+                let refs: Vec<&str> = known.iter().map(String::as_str).collect();
+                if let Some(s) = crate::file::closest(name, &refs) {
+                    write!(f, "; did you mean {s:?}?")?;
+                }
+                write!(f, " known parameters: {}", known.join(", "))
+            }
             ModelError::NotGrounded { dofs } => write!(
                 f,
                 "DOFs {} have no path of springs with stiffness > 0 to the road: the static problem is singular; connect them to the road",

@@ -186,6 +186,11 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
 /// The allowed key closest to `key`: within an edit distance of a third of its length (at least
 /// 2), or one that `key` is a prefix of (`stiffness` for `stiffness_n_m`), or the other way round.
 pub fn suggest(key: &str, allowed: &[&'static str]) -> Option<&'static str> {
+    closest(key, allowed)
+}
+
+/// [`suggest`] over any list of names (e.g. a model's parameters: `k_tpp` → `k_tp`).
+pub fn closest<'a>(key: &str, allowed: &[&'a str]) -> Option<&'a str> {
     let lower = key.to_lowercase();
     allowed
         .iter()
