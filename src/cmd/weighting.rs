@@ -2,12 +2,10 @@
 use std::io::Write as _;
 use std::path::PathBuf;
 
-use clap::Args;
-use ride_iso::WeightingCurve;
-
 use crate::cmd::frf::{grid, GridArgs};
-use crate::common::{CliError, CliResult, ForceArg, Num};
+use crate::common::{CliResult, ForceArg, Num};
 use crate::output::{OutputPath, Sink};
+use clap::Args;
 
 #[derive(Args, Debug)]
 pub struct WeightingArgs {
@@ -25,12 +23,7 @@ pub struct WeightingArgs {
 
 pub fn run(args: &WeightingArgs) -> CliResult {
     let out = OutputPath::optional("--out", args.out.as_ref(), args.force.force)?;
-    let curve: WeightingCurve = args.curve.parse().map_err(|_| {
-        CliError::input(format!(
-            "--curve {}: unknown weighting; allowed: wb, wc, wd, we, wf, wj, wk",
-            args.curve
-        ))
-    })?;
+    let curve = ride_analysis::road::parse_curve("curve", &args.curve)?;
     let grid = grid(&args.grid)?;
     let mut sink = Sink::open(out.as_ref())?;
     sink.write_all(b"frequency_hz,magnitude,phase_deg\n")

@@ -228,23 +228,27 @@ pub struct FrfConfig {
     pub method: FrfMethod,
 }
 
-/// A planned frequency response: the rows of `ride frf`'s CSV, a block at a time.
-pub struct Frf {
-    grid: Grid,
+/// `H(jω)` of a model planned once (solver set up or modal form factored), evaluated on any
+/// frequencies as complex values: weighted by an ISO 2631-1 curve when asked, with the STHT and
+/// SEAT curves. [`Frf`] streams `ride frf`'s rows through it; the Python package fills numpy
+/// arrays with it.
+pub struct FrfPlan {
     plan: ResponsePlan,
     weighting: Option<Weighting>,
     dofs: usize,
     stht: Option<(usize, usize)>,
     seat: Option<(usize, usize)>,
     model_name: String,
-    names: Vec<String>,
 }
 
-impl Frf {
-    /// Plans the response of `model` as `config` asks.
-    pub fn new(model: &Model, config: &FrfConfig) -> Result<Self> {
-        let grid = config.grid.grid()?;
-        let method = match config.method {
+impl FrfPlan {
+    /// Plans the response of `model` by `method`, weighted by `weighting`.
+    pub fn new(
+        model: &Model,
+        weighting: Option<WeightingCurve>,
+        method: FrfMethod,
+    ) -> Result<Self> {
+        let method = match method {
             FrfMethod::Direct => Method::Direct,
             FrfMethod::Modal => Method::Modal,
         };
@@ -263,14 +267,118 @@ impl Frf {
             )
         })?;
         let roles = model.roles();
-        Ok(Frf {
-            grid,
+        Ok(FrfPlan {
             plan,
-            weighting: config.weighting.map(Weighting::new),
+            weighting: weighting.map(Weighting::new),
             dofs: model.len(),
             stht: roles.head.zip(roles.seat_surface),
             seat: roles.seat_surface.zip(roles.seat_base),
             model_name: model.name().to_string(),
+        })
+    }
+
+    /// Number of DOFs (the row length of `h` in [`FrfPlan::evaluate`]).
+    pub fn dofs(&self) -> usize {
+        self.dofs
+    }
+
+    /// True when the model has a head and a seat surface (the STHT curve is defined).
+    pub fn has_stht(&self) -> bool {
+        self.stht.is_some()
+    }
+
+    /// True when the model has a seat surface and a seat base (the SEAT curve is defined).
+    pub fn has_seat(&self) -> bool {
+        self.seat.is_some()
+    }
+
+    /// `H` (weighted: `W·H`) at `frequencies_hz` into `h` (frequency-major, `frequencies × dofs`),
+    /// and `|H_h/H_st|` and `|H_st/H_cf|` into `stht` and `seat` when given (the ratios are those
+    /// of the weighted values, which the weighting leaves unchanged). The frequencies are those of
+    /// a validated grid ([`GridSpec::grid`], [`check_frequencies`]). A natural frequency of an
+    /// undamped model is refused, as is a non-finite value.
+    ///
+    /// # Panics
+    /// If `h` is not `frequencies × dofs` long, or `stht`/`seat` is given but not `frequencies`
+    /// long or the model lacks the roles.
+    pub fn evaluate(
+        &mut self,
+        frequencies_hz: &[f64],
+        h: &mut [C64],
+        mut stht: Option<&mut [f64]>,
+        mut seat: Option<&mut [f64]>,
+    ) -> Result<()> {
+        let dofs = self.dofs;
+        for (start, fs) in (0..).step_by(BLOCK).zip(frequencies_hz.chunks(BLOCK)) {
+            let hb = &mut h[start * dofs..(start + fs.len()) * dofs];
+            self.plan.evaluate(fs, hb).map_err(|e| match e {
+                FreqError::Singular { frequency_hz } => AnalysisError::missing(
+                    "grid",
+                    format!(
+                        "{frequency_hz} Hz is a natural frequency of the undamped model {}: H is \
+                         infinite there; leave it out of the grid or add damping",
+                        self.model_name
+                    ),
+                ),
+                e => AnalysisError::Freq(e),
+            })?;
+            for (i, &f) in fs.iter().enumerate() {
+                let hi = &mut hb[i * dofs..(i + 1) * dofs];
+                if let Some(w) = &self.weighting {
+                    let g = w.response(f);
+                    hi.iter_mut().for_each(|v| *v *= g);
+                }
+                if let Some(out) = stht.as_deref_mut() {
+                    let (a, b) = self.stht.expect("the model has a head and a seat surface");
+                    out[start + i] = hi[a].norm() / hi[b].norm();
+                }
+                if let Some(out) = seat.as_deref_mut() {
+                    let (a, b) = self.seat.expect("the model has a seat surface and base");
+                    out[start + i] = hi[a].norm() / hi[b].norm();
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Checks an explicit list of frequencies given as an array (Hz): at most [`MAX_POINTS`], each
+/// from 0 to [`MAX_FREQUENCY_HZ`]; the first offending one is named by its index.
+pub fn check_frequencies(frequencies_hz: &[f64]) -> Result<()> {
+    let max = MAX_FREQUENCY_HZ;
+    if frequencies_hz.len() > MAX_POINTS {
+        return Err(AnalysisError::missing(
+            "frequencies",
+            format!("{} values; at most {MAX_POINTS}", frequencies_hz.len()),
+        ));
+    }
+    match frequencies_hz
+        .iter()
+        .position(|v| !(*v >= 0.0 && *v <= max))
+    {
+        Some(i) => Err(AnalysisError::invalid(
+            "frequencies",
+            format!("[{i}] = {}", show(frequencies_hz[i])),
+            format!("out of range; frequencies must be from 0 to {max} Hz"),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// A planned frequency response: the rows of `ride frf`'s CSV, a block at a time.
+pub struct Frf {
+    grid: Grid,
+    plan: FrfPlan,
+    names: Vec<String>,
+}
+
+impl Frf {
+    /// Plans the response of `model` as `config` asks.
+    pub fn new(model: &Model, config: &FrfConfig) -> Result<Self> {
+        let grid = config.grid.grid()?;
+        Ok(Frf {
+            grid,
+            plan: FrfPlan::new(model, config.weighting, config.method)?,
             names: model.dof_names().iter().map(|n| n.to_string()).collect(),
         })
     }
@@ -288,10 +396,10 @@ impl Frf {
             h.push(format!("{n}_mag"));
             h.push(format!("{n}_phase_deg"));
         }
-        if self.stht.is_some() {
+        if self.plan.stht.is_some() {
             h.push("stht_mag".into());
         }
-        if self.seat.is_some() {
+        if self.plan.seat.is_some() {
             h.push("seat_mag".into());
         }
         h
@@ -299,7 +407,9 @@ impl Frf {
 
     /// Number of curves of the plot: every DOF, then STHT and SEAT when defined.
     fn curves(&self) -> usize {
-        self.dofs + usize::from(self.stht.is_some()) + usize::from(self.seat.is_some())
+        self.plan.dofs
+            + usize::from(self.plan.stht.is_some())
+            + usize::from(self.plan.seat.is_some())
     }
 
     /// Computes every row in grid order and hands it to `sink` as `[f, |H_1|, ∠H_1, …, stht,
@@ -308,47 +418,39 @@ impl Frf {
         &mut self,
         mut sink: impl FnMut(&[f64]) -> std::result::Result<(), E>,
     ) -> std::result::Result<(), E> {
-        let dofs = self.dofs;
+        let dofs = self.plan.dofs;
         let mut freqs = Vec::with_capacity(BLOCK);
         let mut values = vec![C64::new(0.0, 0.0); BLOCK * dofs];
+        let mut ratios = [vec![0.0; BLOCK], vec![0.0; BLOCK]];
         let mut row = Vec::with_capacity(1 + 2 * dofs + 2);
         let mut start = 0;
         while start < self.grid.len() {
             let end = (start + BLOCK).min(self.grid.len());
             freqs.clear();
             freqs.extend((start..end).map(|i| self.grid.at(i)));
-            let h = &mut values[..freqs.len() * dofs];
-            self.plan.evaluate(&freqs, h).map_err(|e| match e {
-                FreqError::Singular { frequency_hz } => AnalysisError::missing(
-                    "grid",
-                    format!(
-                        "{frequency_hz} Hz is a natural frequency of the undamped model {}: H is \
-                         infinite there; leave it out of the grid or add damping",
-                        self.model_name
-                    ),
-                ),
-                e => AnalysisError::Freq(e),
-            })?;
+            let n = freqs.len();
+            let h = &mut values[..n * dofs];
+            let [stht, seat] = &mut ratios;
+            let stht = self.plan.stht.map(|_| &mut stht[..n]);
+            let seat = self.plan.seat.map(|_| &mut seat[..n]);
+            self.plan.evaluate(&freqs, h, stht, seat)?;
             for (i, &f) in freqs.iter().enumerate() {
-                let hi = &mut h[i * dofs..(i + 1) * dofs];
-                if let Some(w) = &self.weighting {
-                    // Weighted transmissibility W·H; the STHT and SEAT ratios are unchanged by it.
-                    let g = w.response(f);
-                    hi.iter_mut().for_each(|v| *v *= g);
-                }
                 row.clear();
                 row.push(f);
-                for v in hi.iter() {
+                for v in &h[i * dofs..(i + 1) * dofs] {
                     let (m, p) = (v.norm(), phase_deg(*v));
                     ensure_finite("ride frf", [m, p])?;
                     row.push(m);
                     row.push(p);
                 }
-                let ratios = row.len();
-                for (a, b) in self.stht.iter().chain(self.seat.iter()) {
-                    row.push(hi[*a].norm() / hi[*b].norm());
+                let first = row.len();
+                if self.plan.stht.is_some() {
+                    row.push(ratios[0][i]);
                 }
-                ensure_finite("ride frf", row[ratios..].iter().copied())?;
+                if self.plan.seat.is_some() {
+                    row.push(ratios[1][i]);
+                }
+                ensure_finite("ride frf", row[first..].iter().copied())?;
                 sink(&row)?;
             }
             start = end;
@@ -362,18 +464,18 @@ impl Frf {
             curves: (0..self.curves())
                 .map(|_| Decimator::new(self.grid.len()))
                 .collect(),
-            dofs: self.dofs,
-            stht: self.stht.is_some(),
-            seat: self.seat.is_some(),
+            dofs: self.plan.dofs,
+            stht: self.plan.stht.is_some(),
+            seat: self.plan.seat.is_some(),
             names: self.names.clone(),
             log_x: self.grid.log_axis(),
-            title: match &self.weighting {
+            title: match &self.plan.weighting {
                 Some(w) => format!(
                     "Transmissibility weighted by {}, model {}",
                     w.curve(),
-                    self.model_name
+                    self.plan.model_name
                 ),
-                None => format!("Transmissibility, model {}", self.model_name),
+                None => format!("Transmissibility, model {}", self.plan.model_name),
             },
         }
     }
@@ -538,4 +640,22 @@ pub fn weighting_rows<E: From<AnalysisError>>(
         sink(&[f, m, p])?;
     }
     Ok(())
+}
+
+/// `W(j2πf)` of `curve` at every frequency of `frequencies_hz` (checked by [`check_frequencies`])
+/// into `out`.
+///
+/// # Panics
+/// If `out` is not as long as `frequencies_hz`.
+pub fn weighting_response(
+    curve: WeightingCurve,
+    frequencies_hz: &[f64],
+    out: &mut [C64],
+) -> Result<()> {
+    assert_eq!(out.len(), frequencies_hz.len());
+    let w = Weighting::new(curve);
+    for (o, &f) in out.iter_mut().zip(frequencies_hz) {
+        *o = w.response(f);
+    }
+    ensure_finite("the weighting", out.iter().flat_map(|v| [v.re, v.im]))
 }

@@ -14,6 +14,8 @@
 //! - [`frf`]: `ride frf` (streamed rows, the transmissibility plot) and `ride weighting`'s rows.
 //! - [`modes`]: `ride modes`.
 //! - [`gradient`]: `ride gradient`: one gradient type with elasticities.
+//! - [`state_space`]: the road-to-acceleration realisation handed to other tools (scipy,
+//!   python-control), with the road velocity as input when a damper joins a DOF to the road.
 //! - [`error`]: [`AnalysisError`], which names the config field and the value.
 //!
 //! ## Conventions
@@ -36,6 +38,7 @@ pub mod number;
 pub mod plot;
 pub mod road;
 pub mod spectral;
+pub mod state_space;
 
 pub use error::{AnalysisError, Result};
 pub use input::{model_digest, read_text, require_stable, ModelSource, ModelSpec};

@@ -248,6 +248,17 @@ pub fn parse_weighting(field: &'static str, text: &str) -> Result<Option<Weighti
     })
 }
 
+/// Parses a weighting curve `wb|wc|wd|we|wf|wj|wk` (no `none`) given to `field`.
+pub fn parse_curve(field: &'static str, text: &str) -> Result<WeightingCurve> {
+    text.parse::<WeightingCurve>().map_err(|_| {
+        AnalysisError::invalid(
+            field,
+            text,
+            "unknown weighting; allowed: wb, wc, wd, we, wf, wj, wk",
+        )
+    })
+}
+
 /// Serde form of a [`Band`]: `"full"` or `[f1_hz, f2_hz]`.
 pub mod band_serde {
     use super::*;

@@ -87,7 +87,7 @@ impl SpectralConfig {
 }
 
 /// A validated spectral request: what a study evaluates for each parameter set.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 pub struct SpectralRequest {
     /// The road at the speed.
     pub road: TemporalRoadPsd,
@@ -164,13 +164,29 @@ pub struct SpectralReport {
 
 /// Evaluates `model` as `config` asks.
 pub fn run(model: &Model, config: &SpectralConfig) -> Result<SpectralReport> {
-    let SpectralRequest { road, options } = config.request()?;
+    let request = config.request()?;
+    run_planned(&mut plan(model)?, model, &request)
+}
+
+/// The spectral plan of `model`, refused when the model is not stable ([`require_stable`]): what a
+/// caller evaluating one model many times plans once (the eigen-decomposition is most of the cost
+/// of one [`run`]) and hands to [`run_planned`].
+pub fn plan(model: &Model) -> Result<SpectralPlan> {
     require_stable(model)?;
-    let mut plan = SpectralPlan::new(model).map_err(|e| AnalysisError::FreqInput {
+    SpectralPlan::new(model).map_err(|e| AnalysisError::FreqInput {
         field: "model",
         value: model.name().to_string(),
         source: e,
-    })?;
+    })
+}
+
+/// [`run`] with a plan of `model` made by [`plan`] (the same report, number for number).
+pub fn run_planned(
+    plan: &mut SpectralPlan,
+    model: &Model,
+    request: &SpectralRequest,
+) -> Result<SpectralReport> {
+    let SpectralRequest { road, options } = *request;
     let result = plan
         .evaluate(&road, &options)
         .map_err(AnalysisError::Freq)?;
