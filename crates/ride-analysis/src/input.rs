@@ -72,17 +72,25 @@ impl ModelSpec {
             }
             ModelSource::Toml { text, origin } => parse_toml(text, origin)?,
         };
-        for (name, value) in &self.set {
-            model
-                .set(name.trim(), *value)
-                .map_err(|source| AnalysisError::Model {
-                    field: "set",
-                    value: format!("{name}={}", show(*value)),
-                    source,
-                })?;
-        }
+        apply_overrides(&mut model, &self.set)?;
         Ok(model)
     }
+}
+
+/// Sets every `(name, value)` of `set` on `model`, in order (the first refusal names the
+/// assignment as `set <name>=<value>`; the ones before it stay applied, so work on a copy to keep
+/// the model unchanged).
+pub fn apply_overrides(model: &mut Model, set: &[(String, f64)]) -> Result<()> {
+    for (name, value) in set {
+        model
+            .set(name.trim(), *value)
+            .map_err(|source| AnalysisError::Model {
+                field: "set",
+                value: format!("{name}={}", show(*value)),
+                source,
+            })?;
+    }
+    Ok(())
 }
 
 fn parse_toml(text: &str, origin: &str) -> Result<Model> {

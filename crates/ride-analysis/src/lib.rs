@@ -41,7 +41,7 @@ pub mod spectral;
 pub mod state_space;
 
 pub use error::{AnalysisError, Result};
-pub use input::{model_digest, read_text, require_stable, ModelSource, ModelSpec};
+pub use input::{apply_overrides, model_digest, read_text, require_stable, ModelSource, ModelSpec};
 pub use metrics::{Comfort, Metrics, PerDof};
 pub use number::{show, Num};
 
