@@ -1,0 +1,33 @@
+"""ride's engine as numpy arrays: ride comfort of lumped vehicle–seat–occupant models.
+
+Make a :class:`Model` (``Model.preset("paper-8dof")``, ``Model.from_toml(path)``), then ask it for
+its matrices, a state-space realisation, modes, transmissibilities (``model.frf``), spectral RMS
+metrics on an ISO 8608 road (``model.spectral``) or their gradients. Every number is computed by
+the Rust library that the ``ride`` CLI runs, so the dicts equal ``ride ... --format json``.
+
+Errors: :class:`InputError` (a ``ValueError``) for bad input, :class:`ComputationError` (a
+``RuntimeError``) for a failure on valid input.
+"""
+from ._native import (
+    ComputationError,
+    FrequencyResponse,
+    InputError,
+    Matrices,
+    Model,
+    StateSpace,
+    __version__,
+    presets,
+    weighting,
+)
+
+__all__ = [
+    "ComputationError",
+    "FrequencyResponse",
+    "InputError",
+    "Matrices",
+    "Model",
+    "StateSpace",
+    "__version__",
+    "presets",
+    "weighting",
+]
