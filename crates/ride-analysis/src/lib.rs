@@ -16,6 +16,7 @@
 //! - [`gradient`]: `ride gradient`: one gradient type with elasticities.
 //! - [`state_space`]: the road-to-acceleration realisation handed to other tools (scipy,
 //!   python-control), with the road velocity as input when a damper joins a DOF to the road.
+//! - [`bench`]: `ride bench`, the kernels' throughput.
 //! - [`error`]: [`AnalysisError`], which names the config field and the value.
 //!
 //! ## Conventions
@@ -28,6 +29,7 @@
 //! `ride-time`; it compares the two domains (the cross-check) but neither depends on the other.
 #![deny(missing_docs)]
 
+pub mod bench;
 pub mod error;
 pub mod frf;
 pub mod gradient;
@@ -35,6 +37,7 @@ pub mod input;
 pub mod metrics;
 pub mod modes;
 pub mod number;
+pub mod paper;
 pub mod plot;
 pub mod road;
 pub mod spectral;
