@@ -43,7 +43,7 @@ use num_complex::Complex64 as C64;
 use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
 use ride_model::{Model, Roles};
 
-use crate::closed::ChainEvaluator;
+use crate::closed::{ChainEvaluator, ChainScratch};
 use crate::{exact, DampingLimit, DirectScratch, DirectSolver, FreqError, ModalForm};
 
 /// A frequency band.
@@ -315,6 +315,9 @@ pub struct SpectralPlan {
     modal_g: Vec<C64>,
     /// The model, when the polynomial closed form applies to it (a chain with the road at its end).
     chain_closed: Option<Model>,
+    /// The weighted closed forms planned so far, with their scratch and an RMS buffer: a plan
+    /// evaluated many times builds each once.
+    chain_weighted: Vec<(WeightingCurve, ChainEvaluator, ChainScratch<f64>, Vec<f64>)>,
 }
 
 impl SpectralPlan {
@@ -365,6 +368,7 @@ impl SpectralPlan {
             tmp: vec![0.0; 2 * n],
             modal_g: vec![C64::new(0.0, 0.0); 2 * n],
             chain_closed: ChainEvaluator::new(model, None).ok().map(|_| model.clone()),
+            chain_weighted: Vec::new(),
         })
     }
 
@@ -455,13 +459,22 @@ impl SpectralPlan {
             }
             Band::Full if road.white_velocity_level().is_some() && self.chain_closed.is_some() => {
                 // Weighted, white road velocity, a chain: the exact polynomial closed form.
-                let ev = ChainEvaluator::new(
-                    self.chain_closed.as_ref().expect("checked"),
-                    options.weighting,
-                )?;
-                match ev.evaluate(ev.nominal(), road) {
-                    Ok(m) => {
-                        let ms: Vec<f64> = m.rms_m_s2.iter().map(|r| r * r).collect();
+                let curve = options.weighting.expect("weighted");
+                let k = match self.chain_weighted.iter().position(|c| c.0 == curve) {
+                    Some(k) => k,
+                    None => {
+                        let model = self.chain_closed.as_ref().expect("checked");
+                        let ev = ChainEvaluator::new(model, Some(curve))?;
+                        let scratch = ev.scratch();
+                        self.chain_weighted
+                            .push((curve, ev, scratch, vec![0.0; self.n]));
+                        self.chain_weighted.len() - 1
+                    }
+                };
+                let (_, ev, scratch, rms) = &mut self.chain_weighted[k];
+                match ev.evaluate_with(ev.nominal(), road, scratch, rms) {
+                    Ok(_) => {
+                        let ms: Vec<f64> = rms.iter().map(|r| r * r).collect();
                         self.finish(&ms, vec![0.0; self.n], Integration::ClosedForm, 0, 0, true)
                     }
                     // A mode far less damped than the weighting's poles: the Hurwitz solve would
