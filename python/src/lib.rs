@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 mod args;
 mod errors;
 mod model;
+mod topy;
 
 /// ride's engine: ride comfort of lumped vehicle–seat–occupant models, as numpy arrays.
 #[pymodule]

@@ -279,7 +279,7 @@ impl PyModel {
     /// ``real_poles_per_s``, ``undamped_natural_frequencies_hz``, ``stable``).
     fn modes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let report = py.detach(|| ride_analysis::modes::run(&self.model)).py()?;
-        Ok(pythonize::pythonize(py, &report)?)
+        crate::topy::to_py(py, &report)
     }
 
     /// The transmissibility ``H = X/Y`` of every DOF at ``frequencies_hz`` (1-D, Hz, from 0 to
@@ -400,7 +400,7 @@ impl PyModel {
                 r
             })
             .py()?;
-        Ok(pythonize::pythonize(py, &report)?)
+        crate::topy::to_py(py, &report)
     }
 
     /// Analytic derivatives and elasticities of every spectral metric with respect to every
@@ -436,7 +436,7 @@ impl PyModel {
         let report = py
             .detach(|| ride_analysis::gradient::run(&self.model, &config))
             .py()?;
-        Ok(pythonize::pythonize(py, &report)?)
+        crate::topy::to_py(py, &report)
     }
 
     fn __repr__(&self) -> String {

@@ -1,0 +1,102 @@
+"""dtype, shape and layout contracts of every array in and out; what a model reports of itself."""
+import numpy as np
+import pytest
+
+import ride_comfort as rc
+
+
+def test_frf_shapes_dtypes_and_zero_copy_input(paper):
+    f = np.logspace(-1, 2, 257)
+    r = paper.frf(f)
+    assert r.h.dtype == np.complex128 and r.h.shape == (257, 8) and r.h.flags.c_contiguous
+    assert r.stht.dtype == np.float64 and r.stht.shape == (257,)
+    assert r.seat.dtype == np.float64 and r.seat.shape == (257,)
+    assert r.frequencies_hz is f  # a contiguous float64 array is read in place and handed back
+    assert r.dofs == paper.dofs and len(r) == 257
+    assert np.asarray(r) is r.h
+    assert np.asarray(r, dtype=np.complex64).dtype == np.complex64
+    # H(0) = 1 for every DOF; STHT and SEAT are ratios of |H|.
+    h0 = paper.frf([0.0]).h
+    np.testing.assert_allclose(h0, np.ones((1, 8)), rtol=1e-12)
+    np.testing.assert_allclose(r.stht, np.abs(r.h[:, 0]) / np.abs(r.h[:, 4]), rtol=1e-15)
+    np.testing.assert_allclose(r.seat, np.abs(r.h[:, 4]) / np.abs(r.h[:, 5]), rtol=1e-15)
+
+
+def test_frf_accepts_lists_integers_and_strided_arrays(paper):
+    f = np.logspace(-1, 2, 101)
+    base = paper.frf(f).h
+    assert np.array_equal(paper.frf(list(f)).h, base)
+    assert np.array_equal(paper.frf(f[::2]).h, base[::2])
+    assert np.array_equal(paper.frf(np.array([1, 2, 3])).h, paper.frf([1.0, 2.0, 3.0]).h)
+    assert np.array_equal(paper.frf(f.astype(np.float32)).h, paper.frf(f.astype(np.float32).astype(float)).h)
+    empty = paper.frf(np.array([]))
+    assert empty.h.shape == (0, 8) and empty.stht.shape == (0,)
+
+
+def test_frf_weighting_multiplies_h_and_keeps_the_ratios(paper):
+    f = np.logspace(-1, 2, 50)
+    plain = paper.frf(f)
+    weighted = paper.frf(f, weighting="wk")
+    w = rc.weighting("wk", f)
+    np.testing.assert_allclose(weighted.h, plain.h * w[:, None], rtol=1e-14)
+    np.testing.assert_allclose(weighted.stht, plain.stht, rtol=1e-13)
+    assert np.array_equal(paper.frf(f, weighting="none").h, plain.h)
+
+
+def test_modal_and_direct_agree(paper):
+    f = np.logspace(-2, 3, 400)
+    np.testing.assert_allclose(paper.frf(f, method="modal").h, paper.frf(f).h, rtol=1e-9)
+
+
+def test_models_without_roles_have_no_ratio_curves():
+    qc = rc.Model.preset("quarter-car")
+    assert qc.roles == {"head": None, "seat_surface": None, "seat_base": None}
+    r = qc.frf([1.0, 2.0])
+    assert r.stht is None and r.seat is None and r.h.shape == (2, len(qc.dofs))
+    s = qc.spectral(band="full")
+    assert s["seat"] is None and s["stht"] is None and s["comfort"] is None
+
+
+def test_weighting_values(paper):
+    w = rc.weighting("wk", np.array([1.0, 6.3, 0.0]))
+    assert w.dtype == np.complex128 and w.shape == (3,)
+    # DESIGN.md: |Wk| is 0.482 at 1 Hz and peaks near 1.054 at 6.3 Hz (ISO 8041-1 K included).
+    assert abs(abs(w[0]) - 0.482) < 5e-4 and abs(abs(w[1]) - 1.054) < 5e-3 and w[2] == 0
+    assert np.array_equal(rc.weighting("WK", [1.0]), rc.weighting("wk", [1.0]))
+
+
+def test_model_description(paper):
+    assert paper.name == "paper-8dof"
+    assert paper.dofs == ["h", "ut", "lt", "tp", "st", "cf", "s", "u"]
+    assert list(paper.parameters)[:3] == ["m_h", "m_ut", "m_lt"]
+    assert paper.units["m_h"] == "kg" and paper.units["k_h"] == "N/m"
+    assert paper.roles == {"head": "h", "seat_surface": "st", "seat_base": "cf"}
+    assert "paper-8dof" in repr(paper) and "8 DOFs" in repr(paper)
+    assert rc.presets() == ["paper-8dof", "quarter-car", "seat-quarter-car", "driver-rigid-seat"]
+    assert isinstance(rc.__version__, str)
+
+
+def test_matrices_and_state_space_layout(paper):
+    mats = paper.matrices()
+    assert len(mats) == 4 and len(list(mats)) == 4
+    for a, shape in zip(mats, [(8, 8), (8, 8), (8, 8), (8,)]):
+        assert a.dtype == np.float64 and a.shape == shape
+    ss = paper.state_space()
+    assert [x.shape for x in ss] == [(16, 16), (16, 1), (8, 16), (8, 1)]
+    assert all(x.dtype == np.float64 for x in ss)
+    assert ss.outputs == paper.dofs
+
+
+def test_spectral_report_types(paper):
+    r = paper.spectral(band="full")
+    assert list(r["rms_acceleration_m_s2"]) == paper.dofs
+    assert isinstance(r["frequency_evaluations"], int) and r["converged"] is True
+    assert r["band_hz"] == "full" and r["weighting"] == "none"
+    assert paper.spectral(band=(0.5, 80.0)) == paper.spectral() == paper.spectral(band="0.5,80")
+    assert paper.spectral(road_class="E") == paper.spectral()
+
+
+@pytest.mark.parametrize("name", rc.presets())
+def test_every_preset_has_the_static_transmissibility_one(name):
+    m = rc.Model.preset(name)
+    np.testing.assert_allclose(m.frf([0.0]).h, np.ones((1, len(m.dofs))), rtol=1e-12)
