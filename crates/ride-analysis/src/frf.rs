@@ -229,17 +229,23 @@ pub struct FrfConfig {
 }
 
 /// `H(jω)` of a model planned once (solver set up or modal form factored), evaluated on any
-/// frequencies as complex values: weighted by an ISO 2631-1 curve when asked, with the STHT and
-/// SEAT curves. [`Frf`] streams `ride frf`'s rows through it; the Python package fills numpy
-/// arrays with it.
+/// frequencies as complex values, weighted by an ISO 2631-1 curve when asked; the STHT and SEAT
+/// curves from those values. [`Frf`] streams `ride frf`'s rows through it; the Python package
+/// fills numpy arrays with it.
 pub struct FrfPlan {
     plan: ResponsePlan,
+    /// The model and method, for the plans of the worker threads of [`FrfPlan::evaluate_parallel`].
+    model: Model,
+    method: Method,
     weighting: Option<Weighting>,
     dofs: usize,
     stht: Option<(usize, usize)>,
     seat: Option<(usize, usize)>,
     model_name: String,
 }
+
+/// Fewest frequencies [`FrfPlan::evaluate_parallel`] shares between threads.
+pub const PARALLEL_MIN_POINTS: usize = 4 * BLOCK;
 
 impl FrfPlan {
     /// Plans the response of `model` by `method`, weighted by `weighting`.
@@ -269,6 +275,8 @@ impl FrfPlan {
         let roles = model.roles();
         Ok(FrfPlan {
             plan,
+            model: model.clone(),
+            method,
             weighting: weighting.map(Weighting::new),
             dofs: model.len(),
             stht: roles.head.zip(roles.seat_surface),
@@ -282,64 +290,109 @@ impl FrfPlan {
         self.dofs
     }
 
-    /// True when the model has a head and a seat surface (the STHT curve is defined).
-    pub fn has_stht(&self) -> bool {
-        self.stht.is_some()
+    /// The (head, seat surface) DOFs of the STHT curve `|H_h/H_st|`, when the model has them.
+    pub fn stht_dofs(&self) -> Option<(usize, usize)> {
+        self.stht
     }
 
-    /// True when the model has a seat surface and a seat base (the SEAT curve is defined).
-    pub fn has_seat(&self) -> bool {
-        self.seat.is_some()
+    /// The (seat surface, seat base) DOFs of the SEAT curve `|H_st/H_cf|`, when the model has them.
+    pub fn seat_dofs(&self) -> Option<(usize, usize)> {
+        self.seat
     }
 
-    /// `H` (weighted: `W·H`) at `frequencies_hz` into `h` (frequency-major, `frequencies × dofs`),
-    /// and `|H_h/H_st|` and `|H_st/H_cf|` into `stht` and `seat` when given (the ratios are those
-    /// of the weighted values, which the weighting leaves unchanged). The frequencies are those of
-    /// a validated grid ([`GridSpec::grid`], [`check_frequencies`]). A natural frequency of an
-    /// undamped model is refused, as is a non-finite value.
+    /// `H` (weighted: `W·H`) at `frequencies_hz` into `h` (frequency-major, `frequencies × dofs`).
+    /// The frequencies are those of a validated grid ([`GridSpec::grid`], [`check_frequencies`]).
+    /// A natural frequency of an undamped model is refused, as is a non-finite value.
     ///
     /// # Panics
-    /// If `h` is not `frequencies × dofs` long, or `stht`/`seat` is given but not `frequencies`
-    /// long or the model lacks the roles.
-    pub fn evaluate(
-        &mut self,
-        frequencies_hz: &[f64],
-        h: &mut [C64],
-        mut stht: Option<&mut [f64]>,
-        mut seat: Option<&mut [f64]>,
-    ) -> Result<()> {
-        let dofs = self.dofs;
-        for (start, fs) in (0..).step_by(BLOCK).zip(frequencies_hz.chunks(BLOCK)) {
-            let hb = &mut h[start * dofs..(start + fs.len()) * dofs];
-            self.plan.evaluate(fs, hb).map_err(|e| match e {
-                FreqError::Singular { frequency_hz } => AnalysisError::missing(
-                    "grid",
-                    format!(
-                        "{frequency_hz} Hz is a natural frequency of the undamped model {}: H is \
-                         infinite there; leave it out of the grid or add damping",
-                        self.model_name
-                    ),
-                ),
-                e => AnalysisError::Freq(e),
-            })?;
-            for (i, &f) in fs.iter().enumerate() {
-                let hi = &mut hb[i * dofs..(i + 1) * dofs];
-                if let Some(w) = &self.weighting {
-                    let g = w.response(f);
-                    hi.iter_mut().for_each(|v| *v *= g);
-                }
-                if let Some(out) = stht.as_deref_mut() {
-                    let (a, b) = self.stht.expect("the model has a head and a seat surface");
-                    out[start + i] = hi[a].norm() / hi[b].norm();
-                }
-                if let Some(out) = seat.as_deref_mut() {
-                    let (a, b) = self.seat.expect("the model has a seat surface and base");
-                    out[start + i] = hi[a].norm() / hi[b].norm();
-                }
-            }
+    /// If `h` is not `frequencies × dofs` long.
+    pub fn evaluate(&mut self, frequencies_hz: &[f64], h: &mut [C64]) -> Result<()> {
+        for (fs, hb) in frequencies_hz
+            .chunks(BLOCK)
+            .zip(h.chunks_mut(BLOCK * self.dofs))
+        {
+            block(
+                &mut self.plan,
+                self.weighting.as_ref(),
+                &self.model_name,
+                (fs, self.dofs),
+                hb,
+            )?;
         }
         Ok(())
     }
+
+    /// [`FrfPlan::evaluate`] with the blocks of frequencies shared between rayon's threads when
+    /// there are at least [`PARALLEL_MIN_POINTS`] of them and the method is direct (a worker's
+    /// plan costs microseconds; a modal one an eigen-decomposition): the same numbers, since each
+    /// frequency is computed alone and the blocks are the same; an error names the lowest
+    /// frequency that fails, as the serial form does.
+    ///
+    /// # Panics
+    /// If `h` is not `frequencies × dofs` long.
+    pub fn evaluate_parallel(&mut self, frequencies_hz: &[f64], h: &mut [C64]) -> Result<()> {
+        use rayon::prelude::*;
+        if frequencies_hz.len() < PARALLEL_MIN_POINTS || self.method != Method::Direct {
+            return self.evaluate(frequencies_hz, h);
+        }
+        assert_eq!(h.len(), frequencies_hz.len() * self.dofs);
+        let (model, method, weighting, dofs) =
+            (&self.model, self.method, self.weighting.as_ref(), self.dofs);
+        let name = self.model_name.as_str();
+        let results: Vec<Result<()>> = frequencies_hz
+            .par_chunks(BLOCK)
+            .zip(h.par_chunks_mut(BLOCK * self.dofs))
+            .map_init(
+                || ResponsePlan::new(model, method),
+                |plan, (fs, hb)| match plan {
+                    Ok(plan) => block(plan, weighting, name, (fs, dofs), hb),
+                    Err(e) => Err(AnalysisError::Freq(e.clone())),
+                },
+            )
+            .collect();
+        results.into_iter().collect()
+    }
+}
+
+/// `|H_a/H_b|` of every row of `h` (frequency-major, `dofs` values a row, as
+/// [`FrfPlan::evaluate`] fills it) into `out`, for the DOFs `(a, b)` of [`FrfPlan::stht_dofs`] or
+/// [`FrfPlan::seat_dofs`]: the STHT and SEAT curves (ratios of weighted values equal those of the
+/// unweighted ones).
+///
+/// # Panics
+/// If `out` does not have one entry per row of `h`, or `a` or `b` is not below `dofs`.
+pub fn ratio_curve(h: &[C64], dofs: usize, (a, b): (usize, usize), out: &mut [f64]) {
+    assert_eq!(h.len(), out.len() * dofs);
+    for (o, hi) in out.iter_mut().zip(h.chunks_exact(dofs)) {
+        *o = hi[a].norm() / hi[b].norm();
+    }
+}
+
+/// One block of [`FrfPlan::evaluate`].
+fn block(
+    plan: &mut ResponsePlan,
+    weighting: Option<&Weighting>,
+    model_name: &str,
+    (fs, dofs): (&[f64], usize),
+    hb: &mut [C64],
+) -> Result<()> {
+    plan.evaluate(fs, hb).map_err(|e| match e {
+        FreqError::Singular { frequency_hz } => AnalysisError::missing(
+            "grid",
+            format!(
+                "{frequency_hz} Hz is a natural frequency of the undamped model {model_name}: H \
+                 is infinite there; leave it out of the grid or add damping"
+            ),
+        ),
+        e => AnalysisError::Freq(e),
+    })?;
+    if let Some(w) = weighting {
+        for (&f, hi) in fs.iter().zip(hb.chunks_exact_mut(dofs)) {
+            let g = w.response(f);
+            hi.iter_mut().for_each(|v| *v *= g);
+        }
+    }
+    Ok(())
 }
 
 /// Checks an explicit list of frequencies given as an array (Hz): at most [`MAX_POINTS`], each
@@ -430,10 +483,14 @@ impl Frf {
             freqs.extend((start..end).map(|i| self.grid.at(i)));
             let n = freqs.len();
             let h = &mut values[..n * dofs];
+            self.plan.evaluate(&freqs, h)?;
             let [stht, seat] = &mut ratios;
-            let stht = self.plan.stht.map(|_| &mut stht[..n]);
-            let seat = self.plan.seat.map(|_| &mut seat[..n]);
-            self.plan.evaluate(&freqs, h, stht, seat)?;
+            if let Some(r) = self.plan.stht {
+                ratio_curve(h, dofs, r, &mut stht[..n]);
+            }
+            if let Some(r) = self.plan.seat {
+                ratio_curve(h, dofs, r, &mut seat[..n]);
+            }
             for (i, &f) in freqs.iter().enumerate() {
                 row.clear();
                 row.push(f);
