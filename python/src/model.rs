@@ -7,7 +7,7 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString, PyTuple};
+use pyo3::types::{IntoPyDict, PyDict, PyString, PyTuple};
 use ride_analysis::frf::{FrfMethod, FrfPlan};
 use ride_analysis::gradient::GradientConfig;
 use ride_analysis::spectral::{SpectralConfig, SpectralRequest};
@@ -318,35 +318,25 @@ impl PyModel {
             .py()?;
         let n = f.as_slice().len();
         let h = PyArray2::<C64>::zeros(py, [n, plan.dofs()], false);
-        let stht = plan
-            .has_stht()
-            .then(|| PyArray1::<f64>::zeros(py, n, false));
-        let seat = plan
-            .has_seat()
-            .then(|| PyArray1::<f64>::zeros(py, n, false));
         {
             let mut hw = h.readwrite();
-            let mut sw = stht.as_ref().map(|a| a.readwrite());
-            let mut cw = seat.as_ref().map(|a| a.readwrite());
             let hs = hw.as_slice_mut().expect("a new array is contiguous");
-            let ss = sw
-                .as_mut()
-                .map(|a| a.as_slice_mut().expect("a new array is contiguous"));
-            let cs = cw
-                .as_mut()
-                .map(|a| a.as_slice_mut().expect("a new array is contiguous"));
             let freqs = f.as_slice();
-            py.detach(|| plan.evaluate(freqs, hs, ss, cs)).py()?;
+            py.detach(|| plan.evaluate_parallel(freqs, hs)).py()?;
         }
         let frequencies = match f {
             args::Frequencies::Borrowed(a) => a.as_unbound().clone_ref(py),
             args::Frequencies::Owned(v) => PyArray1::from_vec(py, v).unbind(),
         };
+        // A result is immutable: the STHT and SEAT curves are computed from it when first read.
+        h.call_method("setflags", (), Some(&[("write", false)].into_py_dict(py)?))?;
         Ok(FrequencyResponse {
             frequencies_hz: frequencies,
             h: h.unbind(),
-            stht: stht.map(Bound::unbind),
-            seat: seat.map(Bound::unbind),
+            stht_dofs: plan.stht_dofs(),
+            seat_dofs: plan.seat_dofs(),
+            stht: OnceLock::new(),
+            seat: OnceLock::new(),
             dofs: self
                 .model
                 .dof_names()
@@ -541,27 +531,66 @@ impl StateSpace {
 }
 
 /// The transmissibility of every DOF on a frequency grid (``numpy.asarray`` of it is ``h``).
+///
+/// ``h`` is read-only (copy it to change it); ``stht`` and ``seat`` are computed from it when
+/// first read.
 #[pyclass(module = "ride_comfort", frozen)]
 pub struct FrequencyResponse {
     /// The frequencies, Hz (n_freq,).
     #[pyo3(get)]
     frequencies_hz: Py<PyArray1<f64>>,
-    /// ``H = X/Y`` (weighted: ``W·H``), complex128 (n_freq, n_dof), DOFs in model order.
+    /// ``H = X/Y`` (weighted: ``W·H``), complex128 (n_freq, n_dof), DOFs in model order,
+    /// read-only.
     #[pyo3(get)]
     h: Py<PyArray2<C64>>,
-    /// ``|H_head/H_seat surface|`` (n_freq,), or None.
-    #[pyo3(get)]
-    stht: Option<Py<PyArray1<f64>>>,
-    /// ``|H_seat surface/H_seat base|`` (n_freq,), or None.
-    #[pyo3(get)]
-    seat: Option<Py<PyArray1<f64>>>,
+    stht_dofs: Option<(usize, usize)>,
+    seat_dofs: Option<(usize, usize)>,
+    stht: OnceLock<Py<PyArray1<f64>>>,
+    seat: OnceLock<Py<PyArray1<f64>>>,
     /// The DOF of every column of ``h``.
     #[pyo3(get)]
     dofs: Vec<String>,
 }
 
+impl FrequencyResponse {
+    fn curve(
+        &self,
+        py: Python<'_>,
+        dofs: Option<(usize, usize)>,
+        cache: &OnceLock<Py<PyArray1<f64>>>,
+    ) -> Option<Py<PyArray1<f64>>> {
+        let pair = dofs?;
+        if let Some(c) = cache.get() {
+            return Some(c.clone_ref(py));
+        }
+        let h = self.h.bind(py).readonly();
+        let hs = h.as_slice().expect("h is a new contiguous array");
+        let n_dofs = self.dofs.len();
+        let out = PyArray1::<f64>::zeros(py, hs.len() / n_dofs, false);
+        {
+            let mut w = out.readwrite();
+            let o = w.as_slice_mut().expect("a new array is contiguous");
+            py.detach(|| ride_analysis::frf::ratio_curve(hs, n_dofs, pair, o));
+        }
+        // Two threads may both compute it; either result is the same array of numbers.
+        Some(cache.get_or_init(|| out.unbind()).clone_ref(py))
+    }
+}
+
 #[pymethods]
 impl FrequencyResponse {
+    /// ``|H_head/H_seat surface|`` (n_freq,), or None when the model lacks the roles.
+    #[getter]
+    fn stht(&self, py: Python<'_>) -> Option<Py<PyArray1<f64>>> {
+        self.curve(py, self.stht_dofs, &self.stht)
+    }
+
+    /// ``|H_seat surface/H_seat base|`` (n_freq,), or None when the model lacks the roles.
+    #[getter]
+    fn seat(&self, py: Python<'_>) -> Option<Py<PyArray1<f64>>> {
+        self.curve(py, self.seat_dofs, &self.seat)
+    }
+
     #[pyo3(signature = (dtype = None, copy = None))]
     fn __array__<'py>(
         &self,

@@ -9,6 +9,7 @@ def test_frf_shapes_dtypes_and_zero_copy_input(paper):
     f = np.logspace(-1, 2, 257)
     r = paper.frf(f)
     assert r.h.dtype == np.complex128 and r.h.shape == (257, 8) and r.h.flags.c_contiguous
+    assert not r.h.flags.writeable  # a result; stht and seat are computed from it when read
     assert r.stht.dtype == np.float64 and r.stht.shape == (257,)
     assert r.seat.dtype == np.float64 and r.seat.shape == (257,)
     assert r.frequencies_hz is f  # a contiguous float64 array is read in place and handed back
@@ -31,6 +32,17 @@ def test_frf_accepts_lists_integers_and_strided_arrays(paper):
     assert np.array_equal(paper.frf(f.astype(np.float32)).h, paper.frf(f.astype(np.float32).astype(float)).h)
     empty = paper.frf(np.array([]))
     assert empty.h.shape == (0, 8) and empty.stht.shape == (0,)
+
+
+def test_a_long_grid_shared_between_threads_gives_the_numbers_of_short_ones(paper):
+    # 70 000 points are shared between rayon's threads; 10 000 are computed by one.
+    f = np.logspace(-2, 3, 70_000)
+    whole = paper.frf(f)
+    parts = [paper.frf(f[i : i + 10_000]) for i in range(0, len(f), 10_000)]
+    assert np.array_equal(whole.h, np.concatenate([p.h for p in parts]))
+    assert np.array_equal(whole.stht, np.concatenate([p.stht for p in parts]))
+    weighted = paper.frf(f, weighting="wk").h
+    assert np.array_equal(weighted, np.concatenate([paper.frf(f[i : i + 10_000], weighting="wk").h for i in range(0, len(f), 10_000)]))
 
 
 def test_frf_weighting_multiplies_h_and_keeps_the_ratios(paper):
