@@ -74,11 +74,14 @@ class StateSpace:
     def __len__(self) -> int: ...
 
 class FrequencyResponse:
-    """The transmissibility of every DOF on a frequency grid (``numpy.asarray`` of it is ``h``)."""
+    """The transmissibility of every DOF on a frequency grid (``numpy.asarray`` of it is ``h``).
+
+    ``h`` is read-only (copy it to change it); ``stht`` and ``seat`` are computed from it when
+    first read."""
 
     #: The frequencies, Hz, (n_freq,): the caller's float64 array itself when it was contiguous.
     frequencies_hz: FloatArray
-    #: ``H = X/Y`` of every DOF (weighted: ``W·H``), complex128, (n_freq, n_dof), C order.
+    #: ``H = X/Y`` of every DOF (weighted: ``W·H``), complex128, (n_freq, n_dof), C order, read-only.
     h: ComplexArray
     #: ``|H_head / H_seat surface|``, float64 (n_freq,), or None when the model lacks the roles.
     stht: Optional[FloatArray]
@@ -152,7 +155,8 @@ class Model:
         weighting: Optional[WeightingName] = None,
     ) -> FrequencyResponse:
         """The transmissibility H = X/Y of every DOF (complex128 (n_freq, n_dof)) and the STHT
-        and SEAT curves, at 1-D frequencies in Hz (0 to 1e6). Releases the GIL."""
+        and SEAT curves, at 1-D frequencies in Hz (0 to 1e6). Releases the GIL; a grid of 16384
+        frequencies or more is shared between threads (direct method), with the same numbers."""
     def spectral(
         self,
         road_class: Optional[RoadClass] = None,
