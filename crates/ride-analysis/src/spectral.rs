@@ -13,7 +13,6 @@ use ride_model::Model;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{AnalysisError, Result};
-use crate::input::require_stable;
 use crate::metrics::{ensure_finite, Comfort, Metrics, PerDof};
 use crate::road::{band_serde, check_band, weighting_serde, BandReport, RoadConfig, RoadReport};
 
@@ -101,31 +100,17 @@ impl SpectralRequest {
         Metrics::names(model)
     }
 
-    /// The metrics of one model (the fast exact closed form for a chain over the full band with
-    /// waviness 2, else a spectral plan).
+    /// The metrics of one model, by the one spectral evaluation path ([`SpectralPlan::evaluate`]:
+    /// the chain closed form over the full band with waviness 2, the pole–residue sum or the
+    /// quadrature otherwise) that `ride spectral` reports too.
     pub fn metrics(&self, model: &Model) -> Result<Vec<f64>> {
-        let m: Metrics =
-            if self.options.band == Band::Full && self.road.white_velocity_level().is_some() {
-                match ride_freq::closed::ChainEvaluator::new(model, self.options.weighting) {
-                    Ok(ev) => ev
-                        .evaluate(ev.nominal(), &self.road)
-                        .map_err(|e| AnalysisError::failed(e.to_string()))?
-                        .into(),
-                    Err(_) => self.planned(model)?,
-                }
-            } else {
-                self.planned(model)?
-            };
-        m.vector(model.name())
-    }
-
-    fn planned(&self, model: &Model) -> Result<Metrics> {
-        let mut plan =
-            SpectralPlan::new(model).map_err(|e| AnalysisError::failed(e.to_string()))?;
-        let r = plan
+        let freq = |e| AnalysisError::freq(model.name(), e);
+        let mut plan = SpectralPlan::new(model).map_err(freq)?;
+        let m: Metrics = plan
             .evaluate(&self.road, &self.options)
-            .map_err(|e| AnalysisError::failed(e.to_string()))?;
-        Ok(r.into())
+            .map_err(freq)?
+            .into();
+        m.vector(model.name())
     }
 }
 
@@ -168,16 +153,11 @@ pub fn run(model: &Model, config: &SpectralConfig) -> Result<SpectralReport> {
     run_planned(&mut plan(model)?, model, &request)
 }
 
-/// The spectral plan of `model`, refused when the model is not stable ([`require_stable`]): what a
-/// caller evaluating one model many times plans once (the eigen-decomposition is most of the cost
-/// of one [`run`]) and hands to [`run_planned`].
+/// The spectral plan of `model`: what a caller evaluating one model many times plans once (its
+/// eigen-decomposition, which is also the stability check, is most of the cost of one [`run`])
+/// and hands to [`run_planned`].
 pub fn plan(model: &Model) -> Result<SpectralPlan> {
-    require_stable(model)?;
-    SpectralPlan::new(model).map_err(|e| AnalysisError::FreqInput {
-        field: "model",
-        value: model.name().to_string(),
-        source: e,
-    })
+    SpectralPlan::new(model).map_err(|e| AnalysisError::freq(model.name(), e))
 }
 
 /// [`run`] with a plan of `model` made by [`plan`] (the same report, number for number).
@@ -187,9 +167,8 @@ pub fn run_planned(
     request: &SpectralRequest,
 ) -> Result<SpectralReport> {
     let SpectralRequest { road, options } = *request;
-    let result = plan
-        .evaluate(&road, &options)
-        .map_err(AnalysisError::Freq)?;
+    let freq = |e| AnalysisError::freq(model.name(), e);
+    let result = plan.evaluate(&road, &options).map_err(freq)?;
     ensure_finite("ride spectral", result.rms_m_s2.iter().copied())?;
     // ISO 2631-1 evaluation at the seat surface: with the requested weighting, or Wk (vertical,
     // seat surface) when the accelerations above are unweighted.
@@ -203,7 +182,7 @@ pub fn run_planned(
                     ..options
                 },
             )
-            .map_err(AnalysisError::Freq)?,
+            .map_err(freq)?,
     };
     let iso_curve = options.weighting.unwrap_or(WeightingCurve::Wk);
     let names = model.dof_names();
@@ -222,6 +201,9 @@ pub fn run_planned(
         integration: match result.integration {
             Integration::Quadrature => "adaptive Gauss-Kronrod quadrature",
             Integration::ClosedForm => "closed form (pole-residue, white road velocity)",
+            Integration::ChainPolynomial => {
+                "closed form (chain polynomials and a Hurwitz solve, white road velocity)"
+            }
         },
         frequency_evaluations: result.evaluations,
         converged: result.converged,

@@ -98,7 +98,8 @@ fn weighted_closed_form_matches_weighted_quadrature() {
             ..Default::default()
         };
         let f = spectral(&model, &road, &full).unwrap();
-        assert_eq!(f.integration, ride_freq::Integration::ClosedForm);
+        // The plan runs the chain evaluator itself: the same bits.
+        assert_eq!(f.integration, ride_freq::Integration::ChainPolynomial);
         assert_eq!(f.rms_m_s2, a.rms_m_s2);
     }
 }
