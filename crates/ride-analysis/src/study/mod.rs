@@ -264,6 +264,37 @@ impl Evaluator<'_> {
             .map_err(|e| self.at(x, e.to_string()))
     }
 
+    /// The metrics at every row of `values` (row-major, one value per parameter a row) into `out`
+    /// (row-major, one metric per [`Evaluator::names`] a row), the rows shared between rayon's
+    /// threads: each row is evaluated alone, so the numbers do not depend on the thread count; a
+    /// failure is that of the lowest failing row.
+    ///
+    /// # Panics
+    /// If `values` is not a whole number of rows, or `out` does not have one row per row of
+    /// `values`.
+    pub fn eval_batch(&self, values: &[f64], out: &mut [f64]) -> Result<()> {
+        use rayon::prelude::*;
+        let (k, m) = (self.params.len().max(1), self.names().len().max(1));
+        assert_eq!(values.len() % k, 0, "whole rows");
+        assert_eq!(out.len() / m, values.len() / k, "one output row per row");
+        let failures: Vec<(usize, AnalysisError)> = values
+            .par_chunks(k)
+            .zip(out.par_chunks_mut(m))
+            .enumerate()
+            .filter_map(|(i, (x, o))| match self.eval(x) {
+                Ok(v) => {
+                    o.copy_from_slice(&v);
+                    None
+                }
+                Err(e) => Some((i, e)),
+            })
+            .collect();
+        match failures.into_iter().min_by_key(|(i, _)| *i) {
+            Some((_, e)) => Err(e),
+            None => Ok(()),
+        }
+    }
+
     /// An evaluation's failure with the parameter values it happened at.
     fn at(&self, x: &[f64], why: String) -> AnalysisError {
         let at: Vec<String> = self
