@@ -2,7 +2,9 @@
 
 Make a :class:`Model` (``Model.preset("paper-8dof")``, ``Model.from_toml(path)``), then ask it for
 its matrices, a state-space realisation, modes, transmissibilities (``model.frf``), spectral RMS
-metrics on an ISO 8608 road (``model.spectral``) or their gradients. Every number is computed by
+metrics on an ISO 8608 road (``model.spectral``) or their gradients, time responses
+(``model.simulate``) and the cross-check of both domains (``model.crosscheck``); run studies over
+its parameters with :func:`sobol`, :func:`sweep` and :func:`evaluate`. Every number is computed by
 the Rust library that the ``ride`` CLI runs, so the dicts equal ``ride ... --format json``.
 
 Errors: :class:`InputError` (a ``ValueError``) for bad input, :class:`ComputationError` (a
@@ -16,7 +18,10 @@ from ._native import (
     Model,
     StateSpace,
     __version__,
+    evaluate,
     presets,
+    sobol,
+    sweep,
     weighting,
 )
 
@@ -28,6 +33,9 @@ __all__ = [
     "Model",
     "StateSpace",
     "__version__",
+    "evaluate",
     "presets",
+    "sobol",
+    "sweep",
     "weighting",
 ]

@@ -129,3 +129,107 @@ pub fn checked_frequencies<'py>(value: &Bound<'py, PyAny>) -> PyResult<Frequenci
     ride_analysis::frf::check_frequencies(f.as_slice()).py()?;
     Ok(f)
 }
+
+/// Keyword arguments given as a dict (a study's analysis): taken one by one, the rest refused.
+pub struct Kw<'py> {
+    dict: Bound<'py, pyo3::types::PyDict>,
+    method: &'static str,
+}
+
+impl<'py> Kw<'py> {
+    /// A copy of `dict` (or none) for the arguments of `method`.
+    pub fn new(
+        py: Python<'py>,
+        dict: Option<&Bound<'py, pyo3::types::PyDict>>,
+        method: &'static str,
+    ) -> PyResult<Self> {
+        Ok(Kw {
+            dict: match dict {
+                Some(d) => d.copy()?,
+                None => pyo3::types::PyDict::new(py),
+            },
+            method,
+        })
+    }
+
+    /// The value of `key` (None when missing or None), removed.
+    pub fn any(&self, key: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
+        use pyo3::types::PyDictMethods;
+        let v = self.dict.get_item(key)?;
+        if v.is_some() {
+            self.dict.del_item(key)?;
+        }
+        Ok(v.filter(|v| !v.is_none()))
+    }
+
+    /// The value of `key` as `T`, removed.
+    pub fn get<T>(&self, key: &str) -> PyResult<Option<T>>
+    where
+        T: for<'a> FromPyObject<'a, 'py>,
+    {
+        match self.any(key)? {
+            Some(v) => v.extract::<T>().map(Some).map_err(|e| {
+                let e: PyErr = e.into();
+                PyTypeError::new_err(format!("{}(): argument {key}: {e}", self.method))
+            }),
+            None => Ok(None),
+        }
+    }
+
+    /// Refuses every key not taken.
+    pub fn finish(self) -> PyResult<()> {
+        use pyo3::types::PyDictMethods;
+        match self.dict.keys().iter().next() {
+            Some(k) => Err(PyTypeError::new_err(format!(
+                "{}() got an unexpected keyword argument {}",
+                self.method,
+                k.repr()?
+            ))),
+            None => Ok(()),
+        }
+    }
+}
+
+/// The spectral config of `Model.spectral`'s keyword arguments.
+#[allow(clippy::too_many_arguments)]
+pub fn spectral_config(
+    road_class: Option<&str>,
+    gd0: Option<f64>,
+    phi0: Option<f64>,
+    waviness: f64,
+    speed_kmh: f64,
+    band: Option<&Bound<'_, PyAny>>,
+    weighting: Option<&str>,
+    tol: f64,
+) -> PyResult<ride_analysis::spectral::SpectralConfig> {
+    Ok(ride_analysis::spectral::SpectralConfig {
+        road: self::road(road_class, gd0, phi0, waviness)?,
+        speed_kmh,
+        band: match band {
+            Some(b) => self::band(b)?,
+            None => Band::DEFAULT,
+        },
+        weighting: self::weighting(weighting)?,
+        tol,
+    })
+}
+
+/// [`spectral_config`] of a dict of keyword arguments.
+pub fn spectral_kwargs(kw: Kw<'_>) -> PyResult<ride_analysis::spectral::SpectralConfig> {
+    let d = ride_analysis::spectral::SpectralConfig::default();
+    let road_class: Option<String> = kw.get("road_class")?;
+    let band = kw.any("band")?;
+    let weighting: Option<String> = kw.get("weighting")?;
+    let config = spectral_config(
+        road_class.as_deref(),
+        kw.get("gd0")?,
+        kw.get("phi0")?,
+        kw.get("waviness")?.unwrap_or(d.road.waviness),
+        kw.get("speed_kmh")?.unwrap_or(d.speed_kmh),
+        band.as_ref(),
+        weighting.as_deref(),
+        kw.get("tol")?.unwrap_or(d.tol),
+    )?;
+    kw.finish()?;
+    Ok(config)
+}

@@ -9,6 +9,8 @@ use pyo3::prelude::*;
 mod args;
 mod errors;
 mod model;
+mod study;
+mod time;
 mod topy;
 
 /// ride's engine: ride comfort of lumped vehicle–seat–occupant models, as numpy arrays.
@@ -23,6 +25,8 @@ mod _native {
 
     #[pymodule_export]
     use crate::model::{FrequencyResponse, Matrices, PyModel, StateSpace};
+    #[pymodule_export]
+    use crate::study::{evaluate, sobol, sweep};
 
     /// The complex response ``W(j2πf)`` of an ISO 2631-1 / ISO 8041-1 weighting curve (``"wb"``,
     /// ``"wc"``, ``"wd"``, ``"we"``, ``"wf"``, ``"wj"``, ``"wk"``; with ISO 8041-1's gain K) at

@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::{IntoPyDict, PyDict, PyString, PyTuple};
 use ride_analysis::frf::{FrfMethod, FrfPlan};
 use ride_analysis::gradient::GradientConfig;
-use ride_analysis::spectral::{SpectralConfig, SpectralRequest};
+use ride_analysis::spectral::SpectralRequest;
 use ride_analysis::state_space::{acceleration_state_space, RoadInput};
 use ride_analysis::{AnalysisError, ModelSource, ModelSpec};
 use ride_freq::SpectralPlan;
@@ -371,16 +371,9 @@ impl PyModel {
         weighting: Option<&str>,
         tol: f64,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let config = SpectralConfig {
-            road: args::road(road_class, gd0, phi0, waviness)?,
-            speed_kmh,
-            band: match band {
-                Some(b) => args::band(b)?,
-                None => ride_freq::Band::DEFAULT,
-            },
-            weighting: args::weighting(weighting)?,
-            tol,
-        };
+        let config = args::spectral_config(
+            road_class, gd0, phi0, waviness, speed_kmh, band, weighting, tol,
+        )?;
         let request: SpectralRequest = config.request().py()?;
         let report = py
             .detach(|| {
@@ -427,6 +420,144 @@ impl PyModel {
             .detach(|| ride_analysis::gradient::run(&self.model, &config))
             .py()?;
         crate::topy::to_py(py, &report)
+    }
+
+    /// The time response to a road input by exact ZOH/FOH discretisation: a dict with
+    /// ``time_s`` (n,), ``road_m`` (n,), ``acceleration_m_s2`` (n, n_dof), with a weighting
+    /// ``weighted_acceleration_m_s2`` (n, n_dof), and ``summary``: the dict of ``ride simulate
+    /// --format json`` (maxima, RMS, VDV, crest factors, SEAT, STHT, the ISO 2631-1 evaluation
+    /// with a weighting). ``series=False`` keeps only ``summary``.
+    ///
+    /// ``excitation``: ``"bump"`` (``length``, ``height``, ``ramp``), ``"pothole"`` (``length``,
+    /// ``depth``, ``ramp``), ``"halfsine"`` (``length``, ``height``), ``"sine"`` (``amplitude``,
+    /// ``frequency_hz`` or ``wavelength``), ``"road"`` (``road_class``/``gd0``/``phi0``,
+    /// ``waviness``, ``seed``, ``band``, ``amplitudes``) or ``"profile"`` (``profile``: a CSV path
+    /// or text ``distance_m,height_m``); an argument the excitation does not use is refused. The
+    /// seed paper's defaults (m, s, Hz): bump 0.5 long, 0.01 high, ramp 0.1; pothole 0.04 deep;
+    /// sine 0.005 at 1 Hz; speed 30 km/h (80 for the sine and the road); ``delay`` 0.5;
+    /// ``duration`` 5 (sine 30, road 600); ``fs`` 200; ``hold`` ``"foh"``. ``weighting``: an ISO
+    /// 2631-1 curve; ``weighting_method``: ``"filter"`` (default) or ``"fft"``; ``oversample``:
+    /// ``"auto"`` or an integer; ``settle``: the metrics exclude ``t < settle``. Warnings (a
+    /// record that dilutes its metrics, a weighting above Nyquist) are issued as ``UserWarning``
+    /// and listed in ``summary["warnings"]``. The GIL is released while it runs.
+    #[pyo3(signature = (excitation, *, height = None, depth = None, length = None, ramp = None, amplitude = None, frequency_hz = None, wavelength = None, road_class = None, gd0 = None, phi0 = None, waviness = 2.0, seed = 1, band = None, amplitudes = "deterministic".to_string(), profile = None, speed_kmh = None, delay = 0.5, duration = None, fs = 200.0, hold = "foh".to_string(), settle = 0.0, weighting = None, weighting_method = None, oversample = None, series = true))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        excitation: &str,
+        height: Option<f64>,
+        depth: Option<f64>,
+        length: Option<f64>,
+        ramp: Option<f64>,
+        amplitude: Option<f64>,
+        frequency_hz: Option<f64>,
+        wavelength: Option<f64>,
+        road_class: Option<String>,
+        gd0: Option<f64>,
+        phi0: Option<f64>,
+        waviness: f64,
+        seed: u64,
+        band: Option<Bound<'py, PyAny>>,
+        amplitudes: String,
+        profile: Option<Bound<'py, PyAny>>,
+        speed_kmh: Option<f64>,
+        delay: f64,
+        duration: Option<f64>,
+        fs: f64,
+        hold: String,
+        settle: f64,
+        weighting: Option<String>,
+        weighting_method: Option<String>,
+        oversample: Option<Bound<'py, PyAny>>,
+        series: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let args = crate::time::SimulateArgs {
+            excitation: excitation.to_string(),
+            height,
+            depth,
+            length,
+            ramp,
+            amplitude,
+            frequency_hz,
+            wavelength,
+            road_class,
+            gd0,
+            phi0,
+            waviness,
+            seed,
+            band,
+            amplitudes,
+            profile,
+            speed_kmh,
+            delay,
+            duration,
+            fs,
+            hold,
+            settle,
+            weighting,
+            weighting_method,
+            oversample,
+        };
+        let config = args.config(py)?;
+        crate::time::simulate(py, &self.model, &config, series)
+    }
+
+    /// The time domain against the frequency domain on the same ISO 8608 road, DOF by DOF: the
+    /// dict of ``ride crosscheck --format json`` (time RMS of one period of the periodic steady
+    /// state, the spectral RMS over the band, the prediction from H at the record's harmonics
+    /// with the hold's attenuation, their ratios).
+    ///
+    /// The road (a level is required): ``road_class``/``gd0``/``phi0``, ``waviness``; ``speed_kmh``
+    /// (required); ``duration`` 600 s (one period); ``seed``; ``band`` (0.5, 80) Hz; ``fs`` 200;
+    /// ``hold``; ``amplitudes``; ``weighting``, ``weighting_method``, ``oversample``; ``settle``
+    /// (warm-up, default: until the start-up transient is below 1e-9). ``welch_segment`` (even
+    /// samples): adds ``"psd"``, the Welch PSD of the road and of every DOF beside the analytic
+    /// ones, as arrays keyed by the CLI's ``--psd-out`` columns.
+    #[pyo3(signature = (road_class = None, *, gd0 = None, phi0 = None, waviness = 2.0, speed_kmh, duration = 600.0, seed = 1, band = None, fs = 200.0, hold = "foh", amplitudes = "deterministic", weighting = None, weighting_method = None, oversample = None, settle = None, welch_segment = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn crosscheck<'py>(
+        &self,
+        py: Python<'py>,
+        road_class: Option<&str>,
+        gd0: Option<f64>,
+        phi0: Option<f64>,
+        waviness: f64,
+        speed_kmh: f64,
+        duration: f64,
+        seed: u64,
+        band: Option<&Bound<'py, PyAny>>,
+        fs: f64,
+        hold: &str,
+        amplitudes: &str,
+        weighting: Option<&str>,
+        weighting_method: Option<&str>,
+        oversample: Option<&Bound<'py, PyAny>>,
+        settle: Option<f64>,
+        welch_segment: Option<usize>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let config = ride_analysis::crosscheck::CrosscheckConfig {
+            road: args::road(road_class, gd0, phi0, waviness)?,
+            speed_kmh,
+            duration_s: duration,
+            seed,
+            band: match band {
+                Some(b) => args::band(b)?,
+                None => ride_freq::Band::DEFAULT,
+            },
+            fs_hz: fs,
+            hold: crate::time::hold(hold)?,
+            amplitudes: crate::time::amplitudes(amplitudes)?,
+            weighting: args::weighting(weighting)?,
+            weighting_method: crate::time::weighting_method(weighting_method)?,
+            oversample: match oversample {
+                Some(o) => crate::time::oversample(o)?,
+                None => ride_analysis::sampling::Oversample::Auto,
+            },
+            settle_s: settle,
+            welch_segment,
+        };
+        crate::time::crosscheck(py, &self.model, &config)
     }
 
     fn __repr__(&self) -> String {
