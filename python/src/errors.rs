@@ -30,6 +30,7 @@ pub fn keyword(key: &'static str) -> String {
     match key {
         "road_level" => "road_class, gd0 or phi0",
         "grid" | "frequencies" => "frequencies_hz",
+        "model_spec" => "model (model/preset/with_params)",
         "gd0_m3" => "gd0",
         "phi0_m3" => "phi0",
         "fs_hz" => "fs",

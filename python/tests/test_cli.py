@@ -13,6 +13,7 @@ import pytest
 
 import ride_comfort as rc
 from conftest import ride_json, run_ride
+from test_errors import as_keywords
 
 SPECTRAL = [
     ({}, []),
@@ -59,12 +60,12 @@ def test_spectral_of_every_preset_equals_the_cli(preset):
         if proc.returncode == 0:
             same(m.spectral(**kwargs), json.loads(proc.stdout))
         else:
-            # The same refusal: status 2 is an InputError, 1 a ComputationError (a road damper
-            # makes the full-band RMS of an acceleration diverge).
+            # The same refusal (a road damper makes the full-band RMS of an acceleration
+            # diverge): status 2 is an InputError, 1 a ComputationError.
             error = rc.InputError if proc.returncode == 2 else rc.ComputationError
             with pytest.raises(error) as e:
                 m.spectral(**kwargs)
-            assert str(e.value) == proc.stderr.splitlines()[0][len("error: ") :]
+            assert str(e.value) == as_keywords(proc.stderr.splitlines()[0][len("error: ") :])
 
 
 def test_spectral_with_params_equals_the_cli_with_set(paper):

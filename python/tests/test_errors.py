@@ -12,7 +12,7 @@ from conftest import ride_error
 
 def as_keywords(cli_message: str) -> str:
     """The CLI's message with its flags written as the package's keyword names."""
-    text = cli_message.replace("--set", "--with-params")
+    text = re.sub(r"--set(?![a-z-])", "--with-params", cli_message)
     return re.sub(r"--([a-z0-9][a-z0-9-]*)", lambda m: m.group(1).replace("-", "_"), text)
 
 
