@@ -189,10 +189,113 @@ class Model:
     ) -> dict[str, Any]:
         """Derivatives and elasticities of every spectral metric with respect to every parameter:
         the dict of ``ride gradient --format json``."""
+    def simulate(
+        self,
+        excitation: Literal["bump", "pothole", "halfsine", "sine", "road", "profile"],
+        *,
+        height: Optional[float] = None,
+        depth: Optional[float] = None,
+        length: Optional[float] = None,
+        ramp: Optional[float] = None,
+        amplitude: Optional[float] = None,
+        frequency_hz: Optional[float] = None,
+        wavelength: Optional[float] = None,
+        road_class: Optional[RoadClass] = None,
+        gd0: Optional[float] = None,
+        phi0: Optional[float] = None,
+        waviness: float = 2.0,
+        seed: int = 1,
+        band: Optional[BandLike] = None,
+        amplitudes: Literal["deterministic", "rayleigh"] = "deterministic",
+        profile: Union[str, os.PathLike[str], None] = None,
+        speed_kmh: Optional[float] = None,
+        delay: float = 0.5,
+        duration: Optional[float] = None,
+        fs: float = 200.0,
+        hold: Literal["foh", "zoh"] = "foh",
+        settle: float = 0.0,
+        weighting: Optional[WeightingName] = None,
+        weighting_method: Optional[Literal["filter", "fft"]] = None,
+        oversample: Union[int, Literal["auto"], None] = None,
+        series: bool = True,
+    ) -> dict[str, Any]:
+        """The time response to a road input (exact ZOH/FOH discretisation).
+
+        Returns ``{"time_s": (n,), "road_m": (n,), "acceleration_m_s2": (n, n_dof)[,
+        "weighted_acceleration_m_s2": (n, n_dof)], "summary": <ride simulate --format json>}``;
+        ``series=False`` keeps only ``summary``. Keyword names are the CLI's flags; an argument the
+        excitation does not use is refused. Warnings are issued as ``UserWarning`` and listed in
+        ``summary["warnings"]``.
+        """
+    def crosscheck(
+        self,
+        road_class: Optional[RoadClass] = None,
+        *,
+        gd0: Optional[float] = None,
+        phi0: Optional[float] = None,
+        waviness: float = 2.0,
+        speed_kmh: float,
+        duration: float = 600.0,
+        seed: int = 1,
+        band: Optional[BandLike] = None,
+        fs: float = 200.0,
+        hold: Literal["foh", "zoh"] = "foh",
+        amplitudes: Literal["deterministic", "rayleigh"] = "deterministic",
+        weighting: Optional[WeightingName] = None,
+        weighting_method: Optional[Literal["filter", "fft"]] = None,
+        oversample: Union[int, Literal["auto"], None] = None,
+        settle: Optional[float] = None,
+        welch_segment: Optional[int] = None,
+    ) -> dict[str, Any]:
+        """The time domain against the frequency domain on the same ISO 8608 road: the dict of
+        ``ride crosscheck --format json``; with ``welch_segment``, also ``"psd"`` (arrays keyed
+        by the CLI's ``--psd-out`` columns)."""
 
 def weighting(curve: Curve, frequencies_hz: Frequencies) -> ComplexArray:
     """The complex response W(j2πf) of an ISO 2631-1 / ISO 8041-1 weighting curve at 1-D
     frequencies in Hz: complex128 (n_freq,)."""
+
+def sobol(
+    model: Model,
+    params: Sequence[str],
+    *,
+    spread: Optional[float] = None,
+    distributions: Optional[Mapping[str, Mapping[str, Any]]] = None,
+    samples: int = 1024,
+    seed: int = 1,
+    bootstrap: int = 200,
+    analysis: Literal["spectral", "simulate"] = "spectral",
+    **kwargs: Any,
+) -> dict[str, Any]:
+    """Sobol indices of every metric over ``params``: the dict of ``ride sobol --format json``.
+
+    ``spread`` (default 0.2: uniform ±20 %) or ``distributions`` (``{name: {"kind": "uniform",
+    "low": .., "high": ..}}``, ``"normal"`` with ``mean``/``sd``, ``"lognormal"`` with
+    ``mu``/``sigma``); the analysis and its keyword arguments as :meth:`Model.spectral` or
+    :meth:`Model.simulate` take them. Runs on every core without the GIL.
+    """
+
+def sweep(
+    model: Model,
+    param: str,
+    values: Optional[tuple[float, float, int]] = None,
+    *,
+    analysis: Literal["spectral", "simulate"] = "spectral",
+    **kwargs: Any,
+) -> dict[str, Any]:
+    """One-at-a-time sweep ``values=(from, to, steps)`` of ``param`` (or ``param="paper-table5"``,
+    the seed paper's twelve sweeps): the dict of ``ride sweep --format json``."""
+
+def evaluate(
+    model: Model,
+    params: Sequence[str],
+    sets: npt.ArrayLike,
+    *,
+    analysis: Literal["spectral", "simulate"] = "spectral",
+    **kwargs: Any,
+) -> tuple[list[str], FloatArray]:
+    """Every metric of the analysis at each row of ``sets`` (n_sets, len(params)): the metric
+    names and a float64 array (n_sets, n_metrics), evaluated on every core without the GIL."""
 
 def presets() -> list[str]:
     """The names of the built-in models."""
