@@ -17,6 +17,9 @@ stamp() { echo "== python/run-tests.sh: $1 ($((SECONDS - start)) s)"; }
 
 (cd "$root" && cargo build --release --quiet --bin ride)
 stamp "ride built"
+# The package's crate is outside the root workspace: its own format and lint checks.
+(cd "$root/python" && cargo fmt --check && cargo clippy --release --quiet --all-targets -- -D warnings)
+stamp "python crate formatted and linted"
 
 rm -rf "$venv"
 "${PYTHON:-python3}" -m venv "$venv"
