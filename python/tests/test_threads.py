@@ -63,6 +63,24 @@ def test_spectral_and_gradient_release_the_gil_too(paper):
     assert results["gradient"] == paper.gradient(band="full")
 
 
+def idle_cores_during(fn):
+    """Runs fn; returns how many cores of the machine were idle on average meanwhile (from
+    /proc/stat), or None where that cannot be read."""
+
+    def idle():
+        with open("/proc/stat") as fh:
+            fields = fh.readline().split()
+        return (int(fields[4]) + int(fields[5])) / os.sysconf("SC_CLK_TCK")
+
+    try:
+        before, start = idle(), time.perf_counter()
+    except (OSError, ValueError, IndexError):
+        fn()
+        return None
+    fn()
+    return (idle() - before) / (time.perf_counter() - start)
+
+
 @pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs two cores")
 def test_two_threads_are_faster_than_one_after_the_other(paper):
     # Band-limited gradients (about 1 ms each, nearly all of it without the GIL) rather than a big
@@ -71,24 +89,29 @@ def test_two_threads_are_faster_than_one_after_the_other(paper):
         for _ in range(40):
             paper.gradient()
 
-    run()
-    cpu, wall = time.process_time(), time.perf_counter()
-    run()
-    share = (time.process_time() - cpu) / (time.perf_counter() - wall)
-    if share < 0.9:
-        pytest.skip(f"the machine is busy: this process got {share:.0%} of a core")
-    best_serial, best_parallel = float("inf"), float("inf")
-    for _ in range(3):
-        start = time.perf_counter()
+    def serial():
         run()
         run()
-        best_serial = min(best_serial, time.perf_counter() - start)
+
+    def parallel():
         threads = [threading.Thread(target=run) for _ in range(2)]
-        start = time.perf_counter()
         for t in threads:
             t.start()
         for t in threads:
             t.join()
+
+    run()
+    # The speed-up needs a second core: one that stays idle while one thread runs the calls.
+    free = idle_cores_during(serial)
+    if free is not None and free < 0.6:
+        pytest.skip(f"the machine is busy: {free:.2f} cores were idle while one thread ran")
+    best_serial, best_parallel = float("inf"), float("inf")
+    for _ in range(3):
+        start = time.perf_counter()
+        serial()
+        best_serial = min(best_serial, time.perf_counter() - start)
+        start = time.perf_counter()
+        parallel()
         best_parallel = min(best_parallel, time.perf_counter() - start)
     # Perfect scaling gives 0.5; a held GIL 1.0.
     assert best_parallel < 0.8 * best_serial, (best_parallel, best_serial)
