@@ -196,6 +196,14 @@ pub fn evaluate<'py>(
             )
         })?;
     let k = params.len();
+    if k == 0 {
+        return Err(AnalysisError::invalid(
+            "params",
+            "[]",
+            "give at least one parameter name",
+        ))
+        .py();
+    }
     if array.shape()[1] != k {
         return Err(crate::errors::input_error(
             "sets",

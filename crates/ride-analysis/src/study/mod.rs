@@ -14,7 +14,7 @@ pub mod sobol;
 pub mod space;
 pub mod sweep;
 
-use ride_freq::closed::ChainEvaluator;
+use ride_freq::closed::{ChainEvaluator, ChainScratch};
 use ride_freq::Band;
 use ride_iso::TemporalRoadPsd;
 use ride_model::{Model, ParameterKind};
@@ -215,6 +215,14 @@ impl Study {
     }
 }
 
+/// The buffers of [`Evaluator`]'s fast path: the parameter vector, the chain evaluator's scratch
+/// and the RMS values.
+struct FastScratch {
+    p: Vec<f64>,
+    chain: ChainScratch<f64>,
+    rms: Vec<f64>,
+}
+
 /// Evaluates a study's analysis for parameter vectors (values of its parameters, in order).
 pub struct Evaluator<'a> {
     study: &'a Study,
@@ -232,29 +240,56 @@ impl Evaluator<'_> {
 
     /// The metrics at `x`.
     pub fn eval(&self, x: &[f64]) -> Result<Vec<f64>> {
+        match self.fast_scratch() {
+            Some(mut s) => self.eval_with(x, &mut s),
+            None => self.general(x),
+        }
+    }
+
+    /// The buffers of the fast path (one per thread), when there is one.
+    fn fast_scratch(&self) -> Option<FastScratch> {
+        self.fast.as_ref().map(|(ev, _)| FastScratch {
+            p: ev.nominal().to_vec(),
+            chain: ev.scratch(),
+            rms: vec![0.0; self.study.base.len()],
+        })
+    }
+
+    /// [`Evaluator::eval`] with the fast path's buffers.
+    fn eval_with(&self, x: &[f64], s: &mut FastScratch) -> Result<Vec<f64>> {
         let base = &self.study.base;
         if let Some((ev, road)) = &self.fast {
             // The same numbers as the general path (`SpectralPlan` runs this evaluator too), without
             // cloning the model: only the parameters' ranges are checked here, so the general
             // path below also runs when a parameter would unground the model, and when the
             // closed form refuses (a mode far less damped than the others).
-            let mut p = ev.nominal().to_vec();
+            s.p.copy_from_slice(ev.nominal());
             for (&i, &v) in self.params.iter().zip(x) {
-                p[i] = v;
+                s.p[i] = v;
             }
             let grounded =
                 self.params.iter().zip(x).all(|(&i, &v)| {
                     base.parameters()[i].kind != ParameterKind::Stiffness || v > 0.0
                 });
             if grounded {
-                if let Ok(m) = ev.evaluate(&p, road) {
-                    if m.rms_m_s2.iter().all(|r| r.is_finite()) {
-                        return crate::Metrics::from(m).vector(base.name());
+                if let Ok((seat, stht)) = ev.evaluate_with(&s.p, road, &mut s.chain, &mut s.rms) {
+                    if s.rms.iter().all(|r| r.is_finite()) {
+                        let m = crate::Metrics {
+                            rms_m_s2: s.rms.clone(),
+                            seat,
+                            stht,
+                        };
+                        return m.vector(base.name());
                     }
                 }
             }
         }
-        let mut m = base.clone();
+        self.general(x)
+    }
+
+    /// The metrics at `x` by the analysis on a copy of the base model with `x` set.
+    fn general(&self, x: &[f64]) -> Result<Vec<f64>> {
+        let mut m = self.study.base.clone();
         for (&i, &v) in self.params.iter().zip(x) {
             m.set_index(i, v).map_err(|e| self.at(x, e.to_string()))?;
         }
@@ -281,7 +316,17 @@ impl Evaluator<'_> {
             .par_chunks(k)
             .zip(out.par_chunks_mut(m))
             .enumerate()
-            .filter_map(|(i, (x, o))| match self.eval(x) {
+            .map_init(
+                || self.fast_scratch(),
+                |s, (i, (x, o))| {
+                    let r = match s {
+                        Some(s) => self.eval_with(x, s),
+                        None => self.general(x),
+                    };
+                    (i, o, r)
+                },
+            )
+            .filter_map(|(i, o, r)| match r {
                 Ok(v) => {
                     o.copy_from_slice(&v);
                     None
