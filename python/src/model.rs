@@ -317,6 +317,17 @@ impl PyModel {
             .detach(|| FrfPlan::new(&self.model, curve, method))
             .py()?;
         let n = f.as_slice().len();
+        let values = n as f64 * plan.dofs() as f64;
+        if values > ride_analysis::sampling::MAX_STORED_VALUES as f64 {
+            return Err(crate::errors::input_error(
+                "frequencies_hz",
+                format!(
+                    "frequencies_hz: {n} frequencies x {} DOFs would hold {values:.3e} complex values; at most {:.1e}: split the grid",
+                    plan.dofs(),
+                    ride_analysis::sampling::MAX_STORED_VALUES as f64
+                ),
+            ));
+        }
         let h = PyArray2::<C64>::zeros(py, [n, plan.dofs()], false);
         {
             let mut hw = h.readwrite();

@@ -108,6 +108,8 @@ def test_frequencies_are_checked(paper):
         paper.frf(np.ones((2, 2)))
     with pytest.raises(rc.InputError, match=r"got shape \(\)"):
         paper.frf(3.0)
+    with pytest.raises(rc.InputError, match=r"7000000 frequencies x 8 DOFs would hold 5\.600e7 complex values; at most 5\.0e7"):
+        paper.frf(np.zeros(7_000_000))
     with pytest.raises(TypeError, match="complex values"):
         paper.frf(np.array([1.0 + 1j]))
     with pytest.raises((TypeError, ValueError)):

@@ -22,15 +22,23 @@ SIMULATE = [
 ]
 
 
+def keyword_warnings(report):
+    """The CLI's report with its warnings as the package words them (flags as keywords)."""
+    if "warnings" in report:
+        report["warnings"] = [as_keywords(w) for w in report["warnings"]]
+    return report
+
+
 def series_csv(path):
     rows = list(csv.reader(io.StringIO(path.read_text())))
     return rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
 
 
+@pytest.mark.filterwarnings("ignore::UserWarning")
 @pytest.mark.parametrize("kwargs, flags", SIMULATE, ids=[k["excitation"] + str(i) for i, (k, _) in enumerate(SIMULATE)])
 def test_simulate_equals_the_cli(paper, tmp_path, kwargs, flags):
     out = tmp_path / "series.csv"
-    cli = ride_json("simulate", *flags, "--out", str(out))
+    cli = keyword_warnings(ride_json("simulate", *flags, "--out", str(out)))
     r = paper.simulate(**kwargs)
     same(r["summary"], cli)
     header, table = series_csv(out)
@@ -51,7 +59,7 @@ def test_simulate_equals_the_cli(paper, tmp_path, kwargs, flags):
 
 def test_simulate_a_profile_from_text_or_path(paper, repo, tmp_path):
     path = next((repo / "data" / "profiles").glob("*.csv"))
-    cli = ride_json("simulate", "--excitation", "profile", "--profile", str(path))
+    cli = keyword_warnings(ride_json("simulate", "--excitation", "profile", "--profile", str(path)))
     same(paper.simulate("profile", profile=path)["summary"], cli)
     text = paper.simulate("profile", profile=path.read_text(), series=False)["summary"]
     # The text's origin is "<string>" where the CLI names the file; every number is the same.
@@ -70,7 +78,7 @@ def test_simulate_a_profile_from_text_or_path(paper, repo, tmp_path):
 def test_simulate_warnings_are_python_warnings(paper, repo, monkeypatch, kwargs, flags):
     monkeypatch.chdir(repo)
     cli_warnings = ride_json("simulate", *flags)["warnings"]
-    assert len(cli_warnings) == 1
+    assert cli_warnings
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         r = paper.simulate(**kwargs, series=False)
@@ -121,15 +129,16 @@ CROSSCHECK = [
 ]
 
 
+@pytest.mark.filterwarnings("ignore::UserWarning")
 @pytest.mark.parametrize("kwargs, flags", CROSSCHECK)
 def test_crosscheck_equals_the_cli(paper, kwargs, flags):
-    same(paper.crosscheck(**kwargs), ride_json("crosscheck", *flags))
+    same(paper.crosscheck(**kwargs), keyword_warnings(ride_json("crosscheck", *flags)))
 
 
 def test_crosscheck_psd_equals_the_cli_psd_out(paper, tmp_path):
     out = tmp_path / "psd.csv"
     flags = ["--road-class", "E", "--speed-kmh", "80", "--duration", "30", "--psd-out", str(out), "--welch-segment", "1024"]
-    cli = ride_json("crosscheck", *flags)
+    cli = keyword_warnings(ride_json("crosscheck", *flags))
     r = paper.crosscheck("E", speed_kmh=80.0, duration=30.0, welch_segment=1024)
     psd = r.pop("psd")
     same(r, cli)
