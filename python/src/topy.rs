@@ -8,11 +8,11 @@
 //! keys is then built without allocating a string. A `spectral` call spends most of its Python
 //! overhead here.
 use std::cell::RefCell;
-use std::collections::HashMap;
 use std::fmt;
 
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString};
+use rustc_hash::FxHashMap;
 use serde::ser::{self, Serialize};
 
 /// Most strings a thread's cache keeps.
@@ -22,7 +22,7 @@ const CACHE_LIMIT: usize = 4096;
 const CACHE_MAX_LEN: usize = 64;
 
 thread_local! {
-    static STRINGS: RefCell<HashMap<Box<str>, Py<PyString>>> = RefCell::new(HashMap::new());
+    static STRINGS: RefCell<FxHashMap<Box<str>, Py<PyString>>> = RefCell::new(FxHashMap::default());
 }
 
 fn string<'py>(py: Python<'py>, s: &str) -> Bound<'py, PyAny> {
