@@ -10,7 +10,9 @@ Not run by CI. From the repository root, in a throwaway venv:
 
 Writes bench/python/results_package.txt (overwrites). Every figure is end to end from Python (the
 call, argument conversion, the arrays it returns); best of >= 5 repeats, each repeat long enough
-(>= 0.2 s where the budget allows); the median is printed beside it.
+(>= 0.2 s where the budget allows); the median is printed beside it, and the best CPU time of the
+process (every thread: for a call on both cores it is the sum), which a machine shared with other
+work inflates less than the wall time.
 
 What is compared (paper-8dof, 8 DOFs):
   a. per-call overhead: the cheapest calls of the package;
@@ -47,28 +49,30 @@ N = len(MODEL.dofs)
 
 
 def measure(fn, repeat=5, min_repeat_time=0.2, budget=30.0):
-    """(best, median) seconds per call of fn."""
+    """(best, median, best CPU) seconds per call of fn (CPU: of the whole process, every thread)."""
     t0 = time.perf_counter()
     fn()
     t1 = time.perf_counter() - t0
     number = max(1, int(math.ceil(min_repeat_time / max(t1, 1e-9))))
     while number > 1 and number * t1 * repeat > budget:
         number //= 2
-    times = []
+    times, cpu = [], []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         for _ in range(number):
             fn()
         times.append((time.perf_counter() - t0) / number)
-    return min(times), statistics.median(times)
+        cpu.append((time.process_time() - c0) / number)
+    return min(times), statistics.median(times), min(cpu)
 
 
 def record(section, what, n, unit, fn, scale=1e6, note="", repeat=5, budget=30.0):
-    best, med = measure(fn, repeat=repeat, budget=budget)
+    best, med, cpu = measure(fn, repeat=repeat, budget=budget)
     label = {1e6: "us", 1e9: "ns", 1e3: "ms"}[scale]
-    row = (section, what, n, f"{label}/{unit}", best / n * scale, med / n * scale, note)
+    row = (section, what, n, f"{label}/{unit}", best / n * scale, med / n * scale, cpu / n * scale, note)
     RESULTS.append(row)
-    print(f"  {section} {what:62s} n={n:<7g} best {row[4]:10.4g} med {row[5]:10.4g} {row[3]:8s} {note}", flush=True)
+    print(f"  {section} {what:62s} n={n:<7g} best {row[4]:10.4g} med {row[5]:10.4g} cpu {row[6]:10.4g} {row[3]:8s} {note}",
+          flush=True)
     return best / n
 
 
@@ -235,14 +239,14 @@ def main():
     out = subprocess.run([sys.executable, __file__, "--single-thread"], env=env, capture_output=True, text=True, check=True)
     for line in out.stdout.splitlines():
         if line.startswith("ROW\t"):
-            s, what, n, unit, best, med, note = line.split("\t")[1:]
-            RESULTS.append((s, what, float(n), unit, float(best), float(med), note))
-            print(f"  {s} {what:62s} n={float(n):<7g} best {float(best):10.4g} med {float(med):10.4g} {unit}")
+            s, what, n, unit, best, med, cpu, note = line.split("\t")[1:]
+            RESULTS.append((s, what, float(n), unit, float(best), float(med), float(cpu), note))
+            print(f"  {s} {what:62s} n={float(n):<7g} best {float(best):10.4g} med {float(med):10.4g} cpu {float(cpu):10.4g} {unit}")
     section_c()
     section_d()
     with open(os.path.join(HERE, "results_package.txt"), "w") as fh:
         fh.write(f"# bench_package.py, {time.strftime('%Y-%m-%d %H:%M')}, load at the end {os.getloadavg()}\n")
-        fh.write("section\twhat\tn\tunit\tbest\tmedian\tnote\n")
+        fh.write("section\twhat\tn\tunit\tbest\tmedian\tbest_cpu_all_threads\tnote\n")
         for r in RESULTS:
             fh.write("\t".join(f"{x:.4g}" if isinstance(x, float) else str(x) for x in r) + "\n")
     print("wrote bench/python/results_package.txt")
