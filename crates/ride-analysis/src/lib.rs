@@ -14,6 +14,8 @@
 //! - [`frf`]: `ride frf` (streamed rows, the transmissibility plot) and `ride weighting`'s rows.
 //! - [`modes`]: `ride modes`.
 //! - [`gradient`]: `ride gradient`: one gradient type with elasticities.
+//! - [`state_space`]: the road-to-acceleration realisation handed to other tools (scipy,
+//!   python-control), with the road velocity as input when a damper joins a DOF to the road.
 //! - [`bench`](mod@bench): `ride bench`, the kernels' throughput.
 //! - [`check`]: `ride check-model`.
 //! - [`simulate`]: `ride simulate` (and the studies' simulate analysis, [`SimulateRequest`]).
@@ -82,10 +84,11 @@ pub mod road;
 pub mod sampling;
 pub mod simulate;
 pub mod spectral;
+pub mod state_space;
 pub mod study;
 
 pub use error::{AnalysisError, Result};
-pub use input::{model_digest, read_text, require_stable, ModelSource, ModelSpec};
+pub use input::{apply_overrides, model_digest, read_text, require_stable, ModelSource, ModelSpec};
 pub use message::{Phrase, Warning};
 pub use metrics::{Comfort, Metrics, PerDof};
 pub use number::{show, Num};

@@ -86,7 +86,7 @@ impl SpectralConfig {
 }
 
 /// A validated spectral request: what a study evaluates for each parameter set.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 pub struct SpectralRequest {
     /// The road at the speed.
     pub road: TemporalRoadPsd,
@@ -149,10 +149,25 @@ pub struct SpectralReport {
 
 /// Evaluates `model` as `config` asks.
 pub fn run(model: &Model, config: &SpectralConfig) -> Result<SpectralReport> {
-    let SpectralRequest { road, options } = config.request()?;
-    // The plan's modal form is the stability check: one eigen-decomposition per command.
+    let request = config.request()?;
+    run_planned(&mut plan(model)?, model, &request)
+}
+
+/// The spectral plan of `model`: what a caller evaluating one model many times plans once (its
+/// eigen-decomposition, which is also the stability check, is most of the cost of one [`run`])
+/// and hands to [`run_planned`].
+pub fn plan(model: &Model) -> Result<SpectralPlan> {
+    SpectralPlan::new(model).map_err(|e| AnalysisError::freq(model.name(), e))
+}
+
+/// [`run`] with a plan of `model` made by [`plan`] (the same report, number for number).
+pub fn run_planned(
+    plan: &mut SpectralPlan,
+    model: &Model,
+    request: &SpectralRequest,
+) -> Result<SpectralReport> {
+    let SpectralRequest { road, options } = *request;
     let freq = |e| AnalysisError::freq(model.name(), e);
-    let mut plan = SpectralPlan::new(model).map_err(freq)?;
     let result = plan.evaluate(&road, &options).map_err(freq)?;
     ensure_finite("ride spectral", result.rms_m_s2.iter().copied())?;
     // ISO 2631-1 evaluation at the seat surface: with the requested weighting, or Wk (vertical,
