@@ -138,8 +138,8 @@ pub use expm::expm;
 pub use metrics::{Metrics, Summary};
 pub use profile::{Profile, ProfileError, ProfileErrorKind};
 pub use recording::{
-    Channel, ReadOptions, RecordingError, RecordingErrorKind, RecordingInfo, RecordingReader,
-    Sampling, Unit,
+    Channel, OtherColumn, OtherUnit, ReadOptions, RecordingError, RecordingErrorKind,
+    RecordingInfo, RecordingReader, Sampling, Unit,
 };
 pub use road::{Amplitudes, Harmonic, RandomRoad, RoadError, RoadSpec};
 pub use weighting::{

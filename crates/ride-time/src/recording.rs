@@ -11,6 +11,12 @@
 //!   m/s² with `g = 9.80665 m/s²`, [`STANDARD_GRAVITY_M_S2`]); the suffix is matched without regard
 //!   to ASCII case, the name `NAME` is kept as written and must be unique (`seat_z_g` and
 //!   `seat_z_m_s2` are both `seat_z`: a duplicate). At least one channel.
+//! - Columns of **other quantities**, named with one of the units [`OtherUnit`] knows (`_m`, `_mm`
+//!   lengths, `_m_s` velocities, `_n` forces: `road_m`, the road column of `ride simulate --out`),
+//!   are read past: their cells are not parsed, and [`RecordingReader::other_columns`] lists them.
+//!   A suffix that is neither an acceleration nor one of these is refused
+//!   ([`RecordingErrorKind::UnknownUnit`]), as is a header without a unit
+//!   ([`RecordingErrorKind::MissingUnit`]): a column is never guessed.
 //! - Every cell a finite number (no empty cells, no `NaN`, no `inf`).
 //!
 //! ## Sampling
@@ -90,6 +96,66 @@ impl Unit {
             Unit::MetrePerSecondSquared => 1.0,
             Unit::StandardGravity => STANDARD_GRAVITY_M_S2,
         }
+    }
+}
+
+/// The unit of a column that is not an acceleration (read past, not evaluated).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OtherUnit {
+    /// Metres, suffix `_m` (a displacement: the road of `ride simulate --out`).
+    Metre,
+    /// Millimetres, suffix `_mm`.
+    Millimetre,
+    /// Metres per second, suffix `_m_s` (a velocity).
+    MetrePerSecond,
+    /// Newtons, suffix `_n` (a force).
+    Newton,
+}
+
+impl OtherUnit {
+    /// Every unit, in the order the header's suffix is matched.
+    pub const ALL: [OtherUnit; 4] = [
+        OtherUnit::MetrePerSecond,
+        OtherUnit::Millimetre,
+        OtherUnit::Metre,
+        OtherUnit::Newton,
+    ];
+
+    /// The header suffix (`_m`, `_mm`, `_m_s`, `_n`).
+    pub fn suffix(self) -> &'static str {
+        match self {
+            OtherUnit::Metre => "_m",
+            OtherUnit::Millimetre => "_mm",
+            OtherUnit::MetrePerSecond => "_m_s",
+            OtherUnit::Newton => "_n",
+        }
+    }
+
+    /// The unit and its quantity, for messages (`m/s, a velocity`).
+    pub fn describe(self) -> &'static str {
+        match self {
+            OtherUnit::Metre => "m, a length",
+            OtherUnit::Millimetre => "mm, a length",
+            OtherUnit::MetrePerSecond => "m/s, a velocity",
+            OtherUnit::Newton => "N, a force",
+        }
+    }
+}
+
+/// A column of another quantity than acceleration, read past.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OtherColumn {
+    /// The header as written.
+    pub header: String,
+    /// Its unit.
+    pub unit: OtherUnit,
+    /// The 1-based column of the file.
+    pub column: usize,
+}
+
+impl fmt::Display for OtherColumn {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} ({})", self.header, self.unit.describe())
     }
 }
 
@@ -185,7 +251,10 @@ pub enum RecordingErrorKind {
     /// [`Sampling::TimeColumn`] without a `time_s` column.
     MissingTimeColumn,
     /// A header without any channel column.
-    NoChannel,
+    NoChannel {
+        /// The columns of other quantities it has (read past).
+        other_columns: Vec<OtherColumn>,
+    },
     /// A row with a different number of fields from the header.
     FieldCount {
         /// Fields of the header.
@@ -297,7 +366,14 @@ impl fmt::Display for RecordingError {
                 f,
                 ": no time_s column; add one (seconds) or give the sampling rate"
             ),
-            RecordingErrorKind::NoChannel => write!(f, ": no channel column; {expected}"),
+            RecordingErrorKind::NoChannel { other_columns } => {
+                write!(f, ": no acceleration column; {expected}")?;
+                if !other_columns.is_empty() {
+                    let list: Vec<String> = other_columns.iter().map(|c| c.to_string()).collect();
+                    write!(f, " (not accelerations: {})", list.join(", "))?;
+                }
+                Ok(())
+            }
             RecordingErrorKind::FieldCount { expected, found } => write!(
                 f,
                 ": {found} field(s); the header has {expected}"
@@ -401,6 +477,7 @@ pub struct RecordingReader<R> {
     record: csv::ByteRecord,
     headers: Vec<String>,
     channels: Vec<Channel>,
+    other_columns: Vec<OtherColumn>,
     /// 0-based field of each channel.
     fields: Vec<usize>,
     scale: Vec<f64>,
@@ -581,18 +658,35 @@ fn parse_simple_decimal(s: &[u8]) -> Option<f64> {
     Some(if negative { -v } else { v })
 }
 
-/// The channel a header names, or what is wrong with it.
-fn parse_header(header: &str) -> Result<(String, Unit), RecordingErrorKind> {
+/// What a header names.
+enum Column {
+    /// A channel: its name and unit.
+    Channel(String, Unit),
+    /// A column of another quantity.
+    Other(OtherUnit),
+}
+
+/// The column a header names, or what is wrong with it.
+fn parse_header(header: &str) -> Result<Column, RecordingErrorKind> {
     let lower = header.to_ascii_lowercase();
+    let empty = || RecordingErrorKind::EmptyChannelName {
+        header: header.to_string(),
+    };
     for unit in [Unit::MetrePerSecondSquared, Unit::StandardGravity] {
         if lower.ends_with(unit.suffix()) {
             let name = &header[..header.len() - unit.suffix().len()];
             if name.is_empty() {
-                return Err(RecordingErrorKind::EmptyChannelName {
-                    header: header.to_string(),
-                });
+                return Err(empty());
             }
-            return Ok((name.to_string(), unit));
+            return Ok(Column::Channel(name.to_string(), unit));
+        }
+    }
+    for unit in OtherUnit::ALL {
+        if lower.ends_with(unit.suffix()) {
+            if lower.len() == unit.suffix().len() {
+                return Err(empty());
+            }
+            return Ok(Column::Other(unit));
         }
     }
     match header.rfind('_') {
@@ -658,6 +752,7 @@ impl<R: Read> RecordingReader<R> {
             record: csv::ByteRecord::new(),
             headers: Vec::new(),
             channels: Vec::new(),
+            other_columns: Vec::new(),
             fields: Vec::new(),
             scale: Vec::new(),
             time_field: None,
@@ -776,16 +871,26 @@ impl<R: Read> RecordingReader<R> {
             let name = if header == TIME_COLUMN {
                 TIME_COLUMN.to_string()
             } else {
-                let (name, unit) =
-                    parse_header(header).map_err(|kind| self.error(line, column, kind))?;
-                self.channels.push(Channel {
-                    name: name.clone(),
-                    unit,
-                    column,
-                });
-                self.fields.push(i);
-                self.scale.push(unit.to_m_s2());
-                name
+                match parse_header(header).map_err(|kind| self.error(line, column, kind))? {
+                    Column::Channel(name, unit) => {
+                        self.channels.push(Channel {
+                            name: name.clone(),
+                            unit,
+                            column,
+                        });
+                        self.fields.push(i);
+                        self.scale.push(unit.to_m_s2());
+                        name
+                    }
+                    Column::Other(unit) => {
+                        self.other_columns.push(OtherColumn {
+                            header: header.clone(),
+                            unit,
+                            column,
+                        });
+                        continue;
+                    }
+                }
             };
             if let Some((_, first_column)) = seen.iter().find(|(n, _)| *n == name) {
                 return Err(self.error(
@@ -803,7 +908,8 @@ impl<R: Read> RecordingReader<R> {
             seen.push((name, column));
         }
         if self.channels.is_empty() {
-            return Err(self.error(line, 0, RecordingErrorKind::NoChannel));
+            let other_columns = self.other_columns.clone();
+            return Err(self.error(line, 0, RecordingErrorKind::NoChannel { other_columns }));
         }
         if self.uniform && self.time_field.is_none() {
             return Err(self.error(line, 0, RecordingErrorKind::MissingTimeColumn));
@@ -909,6 +1015,12 @@ impl<R: Read> RecordingReader<R> {
     /// The channels, in column order (the order of every row).
     pub fn channels(&self) -> &[Channel] {
         &self.channels
+    }
+
+    /// The columns of other quantities than acceleration, read past (see the module
+    /// documentation).
+    pub fn other_columns(&self) -> &[OtherColumn] {
+        &self.other_columns
     }
 
     /// The column headers as written.

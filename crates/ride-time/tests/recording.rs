@@ -1,8 +1,8 @@
 //! The recording reader: the format (comments, BOM, quotes, blank lines, g and m/s², a given rate),
 //! the uniform-time check, and every refusal with its line and column.
 use ride_time::recording::{
-    ReadOptions, RecordingError, RecordingErrorKind, RecordingReader, Sampling, StepReference,
-    Unit, STANDARD_GRAVITY_M_S2,
+    OtherUnit, ReadOptions, RecordingError, RecordingErrorKind, RecordingReader, Sampling,
+    StepReference, Unit, STANDARD_GRAVITY_M_S2,
 };
 
 /// Reads the whole text: rows (m/s²), then `finish`.
@@ -84,6 +84,53 @@ fn reads_channels_units_comments_bom_quotes_and_blank_lines() {
     assert!((info.fitted_step_s.unwrap() - 0.1).abs() < 1e-15);
     assert!(info.max_step_deviation.unwrap() < 1e-12);
     assert_eq!(info.start_time_s, Some(0.0));
+}
+
+/// Columns of other quantities (`road_m` of `ride simulate --out`, velocities, forces) are read
+/// past without parsing their cells; the channels keep their columns.
+#[test]
+fn columns_of_other_quantities_are_read_past() {
+    let text = "time_s,road_m,acc_st_m_s2,Defl_MM,v_m_s,f_N,acc_cf_g\n0,x,1,,?,-,0.1\n0.5,y,2,,?,-,0.2\n1,z,3,,?,-,0.3\n";
+    let mut r = RecordingReader::new(text.as_bytes(), "rec.csv", &ReadOptions::default()).unwrap();
+    let names: Vec<(&str, usize)> = r
+        .channels()
+        .iter()
+        .map(|c| (c.name.as_str(), c.column))
+        .collect();
+    assert_eq!(names, [("acc_st", 3), ("acc_cf", 7)]);
+    let other: Vec<(&str, OtherUnit, usize)> = r
+        .other_columns()
+        .iter()
+        .map(|c| (c.header.as_str(), c.unit, c.column))
+        .collect();
+    assert_eq!(
+        other,
+        [
+            ("road_m", OtherUnit::Metre, 2),
+            ("Defl_MM", OtherUnit::Millimetre, 4),
+            ("v_m_s", OtherUnit::MetrePerSecond, 5),
+            ("f_N", OtherUnit::Newton, 6),
+        ]
+    );
+    let mut rows = Vec::new();
+    while let Some(row) = r.next_row().unwrap() {
+        rows.push(row.to_vec());
+    }
+    assert_eq!(rows.len(), 3);
+    assert_eq!(rows[2][0], 3.0);
+    assert!((rows[2][1] - 0.3 * STANDARD_GRAVITY_M_S2).abs() < 1e-15);
+    assert_eq!(r.finish().unwrap().samples, 3);
+    // The field count is still checked on every row.
+    let e = err("time_s,road_m,a_m_s2\n0,1\n", &ReadOptions::default());
+    check(&e, 2, 0, |k| {
+        matches!(
+            k,
+            RecordingErrorKind::FieldCount {
+                expected: 3,
+                found: 2
+            }
+        )
+    });
 }
 
 #[test]
@@ -193,7 +240,39 @@ fn header_refusals_name_the_line_and_column() {
         matches!(k, RecordingErrorKind::DuplicateChannel { .. })
     });
     let e = err("time_s\n0\n0.1\n", &d);
-    check(&e, 1, 0, |k| matches!(k, RecordingErrorKind::NoChannel));
+    check(
+        &e,
+        1,
+        0,
+        |k| matches!(k, RecordingErrorKind::NoChannel { other_columns } if other_columns.is_empty()),
+    );
+    // Only other quantities: they are named in the refusal.
+    let e = err(
+        "time_s,road_m,seat_z_m_s
+0,1,2
+",
+        &d,
+    );
+    check(
+        &e,
+        1,
+        0,
+        |k| matches!(k, RecordingErrorKind::NoChannel { other_columns } if other_columns.len() == 2),
+    );
+    assert!(
+        e.to_string()
+            .contains("road_m (m, a length), seat_z_m_s (m/s, a velocity)"),
+        "{e}"
+    );
+    let e = err(
+        "time_s,a_g,_mm
+0,1,2
+",
+        &d,
+    );
+    check(&e, 1, 3, |k| {
+        matches!(k, RecordingErrorKind::EmptyChannelName { .. })
+    });
     let e = err("seat_z_g\n1\n2\n", &d);
     check(&e, 1, 0, |k| {
         matches!(k, RecordingErrorKind::MissingTimeColumn)
