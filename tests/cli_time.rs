@@ -98,7 +98,7 @@ fn simulate_time_csv_has_the_contract_header_and_one_row_per_sample() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "time_s,road_m,acc_h,acc_ut,acc_lt,acc_tp,acc_st,acc_cf,acc_s,acc_u"
+        "time_s,road_m,acc_h_m_s2,acc_ut_m_s2,acc_lt_m_s2,acc_tp_m_s2,acc_st_m_s2,acc_cf_m_s2,acc_s_m_s2,acc_u_m_s2"
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
@@ -566,8 +566,8 @@ fn simulate_weighted_csv_has_the_weighted_columns() {
     let want: Vec<String> = ["time_s", "road_m"]
         .iter()
         .map(|s| s.to_string())
-        .chain(DOFS.iter().map(|d| format!("acc_{d}")))
-        .chain(DOFS.iter().map(|d| format!("acc_w_{d}")))
+        .chain(DOFS.iter().map(|d| format!("acc_{d}_m_s2")))
+        .chain(DOFS.iter().map(|d| format!("acc_w_{d}_m_s2")))
         .collect();
     assert_eq!(header, want.join(","));
     let rows: Vec<Vec<f64>> = text

@@ -265,7 +265,7 @@ fn the_sample_profile_simulates_as_its_points_say() {
         .next()
         .unwrap()
         .split(',')
-        .position(|c| c == "acc_st")
+        .position(|c| c == "acc_st_m_s2")
         .unwrap();
     let (t_peak, _) = csv
         .lines()

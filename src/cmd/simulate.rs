@@ -178,7 +178,8 @@ pub struct SimulateArgs {
     /// weighting's f2 is at or above fs/2, else 1
     #[arg(long, value_name = "auto|K", default_value = "auto")]
     pub oversample: String,
-    /// Write the time series (time_s,road_m,acc_DOF..., with a weighting also acc_w_DOF...) to this CSV
+    /// Write the time series (time_s,road_m,acc_DOF_m_s2..., with a weighting also acc_w_DOF_m_s2...)
+    /// to this CSV
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
     /// Output format

@@ -43,13 +43,16 @@ impl<F: FnMut(&SeriesSample<'_>)> SeriesSink for F {
     }
 }
 
-/// The series' column names: `time_s,road_m,acc_<dof>…`, with a weighting also `acc_w_<dof>…`.
+/// The series' column names: `time_s,road_m,acc_<dof>_m_s2…`, with a weighting also
+/// `acc_w_<dof>_m_s2…`. Every column carries its unit, as a recording's do
+/// (`ride_time::recording`): the file reads back into `ride evaluate` as it is, its accelerations
+/// as the channels `acc_<dof>` (and `acc_w_<dof>`), the road displacement read past.
 pub fn series_columns(model: &Model, weighted: bool) -> Vec<String> {
     let names = model.dof_names();
     let mut v = vec!["time_s".to_string(), "road_m".to_string()];
-    v.extend(names.iter().map(|d| format!("acc_{d}")));
+    v.extend(names.iter().map(|d| format!("acc_{d}_m_s2")));
     if weighted {
-        v.extend(names.iter().map(|d| format!("acc_w_{d}")));
+        v.extend(names.iter().map(|d| format!("acc_w_{d}_m_s2")));
     }
     v
 }
