@@ -61,6 +61,7 @@ pub fn flag(key: &'static str) -> String {
         "settle_s" => "--settle".into(),
         "obstacle_duration_s" => "--obstacle-duration".into(),
         "crosscheck_duration_s" => "--crosscheck-duration".into(),
+        "channels" => "--channel".into(),
         k => format!("--{}", k.replace('_', "-")),
     }
 }

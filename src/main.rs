@@ -37,6 +37,9 @@ enum Command {
     /// Time-domain RMS on a synthesised ISO 8608 road against the spectral RMS, per DOF
     #[command(allow_negative_numbers = true)]
     Crosscheck(cmd::crosscheck::CrosscheckArgs),
+    /// ISO 2631-1 evaluation of a measured recording: a_w, VDV, MTVV, vector sum, A(8), SEAT%
+    #[command(allow_negative_numbers = true)]
+    Evaluate(cmd::evaluate::EvaluateArgs),
     /// Analytic derivatives and elasticities of every spectral metric w.r.t. every parameter
     #[command(allow_negative_numbers = true)]
     Gradient(cmd::gradient::GradientArgs),
@@ -214,6 +217,7 @@ fn main() -> ExitCode {
         Command::Merge(a) => cmd::study::run_merge(&a),
         Command::Simulate(a) => cmd::simulate::run(&a),
         Command::Crosscheck(a) => cmd::crosscheck::run(&a),
+        Command::Evaluate(a) => cmd::evaluate::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -63,7 +63,57 @@ fn fixtures() -> Vec<(&'static str, String)> {
             "dists.toml",
             "[k_s]\nkind = \"uniform\"\nlow = 1\n".to_string(),
         ),
+        // Issue 14: recordings.
+        (
+            "rec.csv",
+            recording("time_s,floor_m_s2,seat_m_s2", 300, &[]),
+        ),
+        ("nounit.csv", recording("time_s,seat", 300, &[])),
+        ("badunit.csv", recording("time_s,seat_ms2", 300, &[])),
+        (
+            "nonuniform.csv",
+            recording("time_s,seat_m_s2", 300, &[(5, "0.0401,1")]),
+        ),
+        (
+            "decreasing.csv",
+            recording("time_s,seat_m_s2", 300, &[(5, "0.02,1")]),
+        ),
+        (
+            "nancell.csv",
+            recording("time_s,seat_m_s2", 300, &[(7, "0.05,NaN")]),
+        ),
+        (
+            "emptycell.csv",
+            recording("time_s,seat_m_s2", 300, &[(9, "0.07,")]),
+        ),
+        ("shortrec.csv", recording("time_s,seat_m_s2", 60, &[])),
+        ("roadonly.csv", recording("time_s,road_m", 300, &[])),
+        (
+            "millis.csv",
+            "time_s,seat_m_s2\n0,1\n10,2\n20,1\n30,2\n".to_string(),
+        ),
     ]
+}
+
+/// A recording at 100 Hz: `header`, `rows` rows of `t,1,…`, with lines replaced (1-based
+/// line numbers of the file, the header being line 1).
+fn recording(header: &str, rows: usize, replace: &[(usize, &str)]) -> String {
+    let channels = header.split(',').count() - 1;
+    let mut s = format!("{header}\n");
+    for k in 0..rows {
+        let line = k + 2;
+        match replace.iter().find(|(l, _)| *l == line) {
+            Some((_, text)) => s.push_str(text),
+            None => {
+                s.push_str(&format!("{}", k as f64 / 100.0));
+                for c in 0..channels {
+                    s.push_str(&format!(",{}", ((k * (c + 3)) % 7) as f64 - 3.0));
+                }
+            }
+        }
+        s.push('\n');
+    }
+    s
 }
 
 fn scratch(case: usize) -> PathBuf {
@@ -1197,6 +1247,326 @@ fn cases() -> Vec<(Vec<&'static str>, Vec<&'static str>)> {
             &["sobol", "--params", "k_s", "--spread", "0.1"],
             &["requires a subcommand", "spectral, simulate"],
         ),
+        // Issue 14: evaluate. The recording's faults name the file, line and column.
+        v(
+            &["evaluate", "--input", "nounit.csv", "--out", "o.json"],
+            &[
+                "--input nounit.csv",
+                "line 1, column 2 (seat)",
+                "no unit suffix",
+                "NAME_m_s2",
+            ],
+        ),
+        v(
+            &["evaluate", "--input", "badunit.csv"],
+            &[
+                "--input badunit.csv",
+                "line 1, column 2",
+                "unknown unit \"ms2\"",
+            ],
+        ),
+        v(
+            &["evaluate", "--input", "nonuniform.csv", "--out", "o.json"],
+            &[
+                "--input nonuniform.csv",
+                "line 5, column 1 (time_s)",
+                "uniform",
+            ],
+        ),
+        v(
+            &["evaluate", "--input", "decreasing.csv"],
+            &[
+                "--input decreasing.csv",
+                "line 5, column 1",
+                "increase strictly",
+            ],
+        ),
+        v(
+            &["evaluate", "--input", "nancell.csv", "--out", "o.json"],
+            &[
+                "--input nancell.csv",
+                "line 7, column 2 (seat_m_s2)",
+                "\"NaN\"",
+                "finite",
+            ],
+        ),
+        v(
+            &["evaluate", "--input", "emptycell.csv"],
+            &["--input emptycell.csv", "line 9, column 2", "empty cell"],
+        ),
+        v(
+            &["evaluate", "--input", "shortrec.csv", "--out", "o.json"],
+            &[
+                "--input shortrec.csv",
+                "60 sample(s)",
+                "at least 100",
+                "MTVV window",
+            ],
+        ),
+        v(
+            &["evaluate", "--input", "roadonly.csv"],
+            &[
+                "--input roadonly.csv",
+                "no acceleration column",
+                "road_m (m, a length)",
+            ],
+        ),
+        v(
+            &["evaluate", "--input", "millis.csv"],
+            &["--input millis.csv", "0.1 Hz", "seconds", "--fs"],
+        ),
+        v(
+            &["evaluate", "--input", "nohead.csv"],
+            &["--input nohead.csv", "line 1", "missing header"],
+        ),
+        v(
+            &["evaluate", "--input", "empty.csv"],
+            &["--input empty.csv", "empty"],
+        ),
+        v(
+            &["evaluate", "--input", "missing.csv"],
+            &["--input missing.csv", "cannot be read"],
+        ),
+        v(
+            &["evaluate", "--input", "notes"],
+            &["--input notes", "cannot be read"],
+        ),
+        v(&["evaluate"], &["--input"]),
+        // ... and the flags name themselves.
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--seat-pair",
+                "floor,nope",
+                "--out",
+                "o.json",
+            ],
+            &[
+                "--seat-pair floor,nope",
+                "\"nope\" is not in rec.csv",
+                "floor, seat",
+            ],
+        ),
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--seat-pair",
+                "floor,floor",
+            ],
+            &["--seat-pair floor,floor", "two channels"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--seat-pair", "floor"],
+            &["--seat-pair floor", "BASE,SURFACE"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--channel", "seat:z:wz"],
+            &["--channel seat:z:wz", "weighting \"wz\" is unknown", "wk"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--channel", "seat:q"],
+            &["--channel seat:q", "axis \"q\" is unknown", "x, y, z"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--channel", "seat:z:wk:0"],
+            &["--channel seat:z:wk:0", "> 0"],
+        ),
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--channel",
+                "seat:z:wk:1:2",
+            ],
+            &["--channel seat:z:wk:1:2", "NAME[:AXIS[:WEIGHTING[:K]]]"],
+        ),
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--channel",
+                "nope:z",
+                "--out",
+                "o.json",
+            ],
+            &[
+                "--channel nope",
+                "no such channel in rec.csv",
+                "floor, seat",
+            ],
+        ),
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--channel",
+                "seat:z",
+                "--channel",
+                "seat:x",
+            ],
+            &["--channel seat", "named twice"],
+        ),
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--vector-sum",
+                "seat,nope",
+            ],
+            &["--vector-sum nope", "evaluated: floor, seat"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--vector-sum", ","],
+            &["--vector-sum", "names no channel"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--fs", "0"],
+            &["--fs 0", "> 0 Hz"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--fs", "1e9"],
+            &["--fs 1e9", "1000000 Hz"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--exposure-hours", "0"],
+            &["--exposure-hours 0", "(0, 24]"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--exposure-hours", "25"],
+            &["--exposure-hours 25", "daily exposure"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--settle", "-1"],
+            &["--settle -1", ">= 0"],
+        ),
+        v(
+            &[
+                "evaluate", "--input", "rec.csv", "--settle", "2.5", "--out", "o.json",
+            ],
+            &[
+                "--settle 2.5",
+                "leaves 50 evaluated sample(s)",
+                "at least 100",
+            ],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--segment", "100"],
+            &["--segment 100", "--seat-pair"],
+        ),
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--seat-pair",
+                "floor,seat",
+                "--segment",
+                "3",
+            ],
+            &["--segment 3", "even"],
+        ),
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--seat-pair",
+                "floor,seat",
+                "--segment",
+                "1000",
+            ],
+            &["--segment 1000", "longer than the recording's 300 samples"],
+        ),
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--transmissibility-out",
+                "t.csv",
+            ],
+            &["--transmissibility-out t.csv", "--seat-pair"],
+        ),
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--seat-pair",
+                "floor,seat",
+                "--transmissibility-out",
+                "exist.csv",
+            ],
+            &["--transmissibility-out exist.csv", "--force"],
+        ),
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--seat-pair",
+                "floor,seat",
+                "--transmissibility-out",
+                "t.csv",
+                "--out",
+                "t.csv",
+            ],
+            &["--out t.csv", "the same file"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--out", "exist.csv"],
+            &["--out exist.csv", "--force"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--preset", "paper-8dof"],
+            &["model", "--seat-pair"],
+        ),
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--seat-pair",
+                "floor,seat",
+                "--preset",
+                "nope",
+                "--transmissibility-out",
+                "t.csv",
+            ],
+            &["--preset nope", "unknown preset"],
+        ),
+        v(
+            &[
+                "evaluate",
+                "--input",
+                "rec.csv",
+                "--seat-pair",
+                "floor,seat",
+                "--preset",
+                "quarter-car",
+            ],
+            &["quarter-car", "seat-surface and seat-base roles"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--set", "k_st=1"],
+            &["--set k_st=1", "--model or --preset"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--method", "cubic"],
+            &["cubic", "filter", "fft"],
+        ),
+        v(
+            &["evaluate", "--input", "rec.csv", "--purpose", "fun"],
+            &["fun", "health", "comfort"],
+        ),
     ]
 }
 
@@ -1263,6 +1633,7 @@ fn the_table_covers_every_command() {
         "weighting",
         "simulate",
         "crosscheck",
+        "evaluate",
         "sweep",
         "sobol",
         "morris",

@@ -2,6 +2,7 @@
 pub mod bench;
 pub mod check_model;
 pub mod crosscheck;
+pub mod evaluate;
 pub mod frf;
 pub mod gradient;
 pub mod modes;

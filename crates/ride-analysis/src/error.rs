@@ -9,7 +9,7 @@ use ride_freq::FreqError;
 use ride_model::file::FileError;
 use ride_model::ModelError;
 use ride_study::sobol::StudyError;
-use ride_time::{ExcitationError, ProfileError, RoadError, TimeError};
+use ride_time::{ExcitationError, ProfileError, RecordingError, RoadError, TimeError};
 
 use crate::message::Phrase;
 
@@ -124,6 +124,8 @@ pub enum AnalysisError {
     },
     /// A measured profile cannot be read.
     Profile(ProfileError),
+    /// A recording cannot be read or is not a valid recording (its line and column named).
+    Recording(RecordingError),
     /// A study cannot be designed or merged.
     Study(StudyError),
     /// A result that is not a finite number (nothing is written).
@@ -233,6 +235,7 @@ impl AnalysisError {
             | AnalysisError::Road { field, .. }
             | AnalysisError::Excitation { field, .. } => Some(field),
             AnalysisError::RampTooLong { .. } => Some("ramp_m"),
+            AnalysisError::Recording(_) => Some("input"),
             _ => None,
         }
     }
@@ -300,6 +303,7 @@ impl AnalysisError {
             AnalysisError::Freq(e) => e.to_string(),
             AnalysisError::Time(e) => e.to_string(),
             AnalysisError::Profile(e) => format!("{} {e}", name("profile")),
+            AnalysisError::Recording(e) => format!("{} {e}", name("input")),
             AnalysisError::Study(e) => e.to_string(),
             AnalysisError::NonFinite { what } => format!(
                 "{what}: the computation produced a non-finite value; nothing was written"
@@ -326,6 +330,7 @@ impl std::error::Error for AnalysisError {
             AnalysisError::Road { source, .. } => Some(source),
             AnalysisError::Excitation { source, .. } => Some(source),
             AnalysisError::Profile(e) => Some(e),
+            AnalysisError::Recording(e) => Some(e),
             AnalysisError::Study(e) => Some(e),
             _ => None,
         }

@@ -18,6 +18,8 @@
 //! - [`check`]: `ride check-model`.
 //! - [`simulate`]: `ride simulate` (and the studies' simulate analysis, [`SimulateRequest`]).
 //! - [`crosscheck`]: `ride crosscheck`, the time domain against the frequency domain.
+//! - [`evaluate`]: `ride evaluate`, the ISO 2631-1 evaluation of a measured recording (SEAT of a
+//!   measured seat pair, the daily exposure, the seat transmissibility beside a model's).
 //! - [`resolution`]: whether a sampling rate resolves a model and an excitation (the warnings of
 //!   `simulate` and `crosscheck`), and the exact response of the sampled model.
 //! - [`sampling`]: what the time-domain analyses share (rate, hold, weighting method, limits).
@@ -38,6 +40,7 @@ pub mod bench;
 pub mod check;
 pub mod crosscheck;
 pub mod error;
+pub mod evaluate;
 pub mod frf;
 pub mod gradient;
 pub mod input;

@@ -504,13 +504,21 @@ impl<R> fmt::Debug for RecordingReader<R> {
     }
 }
 
+/// The longest line a recording may have, bytes (1 MiB: a header of some 10⁵ channels). A
+/// record is buffered whole, so an input without line ends (`/dev/zero`, a binary file) must be
+/// refused before it fills the memory.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
 /// A reader that adds a final `\n` when its input does not end with one, so that every record,
 /// the last included, ends with a newline and its line is the line count after it minus one (the
-/// CSV parser's own record positions are taken before the comments and blank lines it skips).
+/// CSV parser's own record positions are taken before the comments and blank lines it skips); and
+/// that fails on a line longer than [`MAX_LINE_BYTES`].
 struct EndWithNewline<R> {
     inner: R,
     last: u8,
     done: bool,
+    /// Bytes since the last `\n`.
+    line_bytes: usize,
 }
 
 impl<R: Read> Read for EndWithNewline<R> {
@@ -521,6 +529,17 @@ impl<R: Read> Read for EndWithNewline<R> {
         let n = self.inner.read(buf)?;
         if n > 0 {
             self.last = buf[n - 1];
+            // From the end: lines are short, so the search stops after a few bytes.
+            self.line_bytes = match buf[..n].iter().rposition(|&b| b == b'\n') {
+                Some(p) => n - p - 1,
+                None => self.line_bytes + n,
+            };
+            if self.line_bytes > MAX_LINE_BYTES {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    format!("a line longer than {MAX_LINE_BYTES} bytes: not a CSV recording"),
+                ));
+            }
             return Ok(n);
         }
         self.done = true;
@@ -745,6 +764,7 @@ impl<R: Read> RecordingReader<R> {
                 inner: reader,
                 last: b'\n',
                 done: false,
+                line_bytes: 0,
             });
         let mut r = RecordingReader {
             source: source.to_string(),

@@ -1,5 +1,7 @@
 //! The recording reader: the format (comments, BOM, quotes, blank lines, g and m/s², a given rate),
 //! the uniform-time check, and every refusal with its line and column.
+use std::io::Read as _;
+
 use ride_time::recording::{
     OtherUnit, ReadOptions, RecordingError, RecordingErrorKind, RecordingReader, Sampling,
     StepReference, Unit, STANDARD_GRAVITY_M_S2,
@@ -131,6 +133,19 @@ fn columns_of_other_quantities_are_read_past() {
             }
         )
     });
+}
+
+/// An input without line ends (a binary file, `/dev/zero`) is refused once a line exceeds the
+/// limit, before the record buffer grows further.
+#[test]
+fn a_line_beyond_the_limit_is_refused() {
+    let endless = std::io::repeat(0).take(4 * ride_time::recording::MAX_LINE_BYTES as u64);
+    let e = RecordingReader::new(endless, "zero", &ReadOptions::default()).unwrap_err();
+    assert!(matches!(e.kind, RecordingErrorKind::Io { .. }), "{e}");
+    assert!(e.to_string().contains("longer than 1048576 bytes"), "{e}");
+    let mut long = format!("time_s,a_m_s2\n0,1\n0.5,{}\n", "1".repeat(1 << 21));
+    long.push_str("1,1\n");
+    assert!(read(&long, &ReadOptions::default()).is_err());
 }
 
 #[test]
