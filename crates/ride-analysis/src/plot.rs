@@ -864,11 +864,18 @@ impl Panel {
         let ys = self.y_scale(&xs);
         let legend = self.legend();
         let top = if self.title.is_empty() { 10.0 } else { 28.0 };
-        let (px0, py0) = (cx + left, cy + top);
-        let pw = cw - left - lw - 22.0;
-        let ph = ch - top - 46.0;
-        let px = |v: f64| px0 + pw * xs.unit(v);
-        let py = |v: f64| py0 + ph * (1.0 - ys.unit(v));
+        let area = Area {
+            xs: &xs,
+            ys: &ys,
+            px0: cx + left,
+            py0: cy + top,
+            pw: cw - left - lw - 22.0,
+            ph: ch - top - 46.0,
+            id,
+        };
+        let Area {
+            px0, py0, pw, ph, ..
+        } = area;
         let _ = writeln!(s, r#"<g class="panel">"#);
         if !self.title.is_empty() {
             title(s, &self.title, px0 + pw / 2.0, cy + 18.0, pw + lw, 13.0);
@@ -877,220 +884,338 @@ impl Panel {
             s,
             r#"<clipPath id="{id}"><rect x="{px0:.1}" y="{py0:.1}" width="{pw:.1}" height="{ph:.1}"/></clipPath>"#
         );
-        // Grid: minor, then major lines.
-        for &t in &xs.minor {
-            let x = px(t);
-            let _ = writeln!(
-                s,
-                r##"<line x1="{x:.2}" y1="{py0:.1}" x2="{x:.2}" y2="{:.1}" stroke="#f0f0f0"/>"##,
-                py0 + ph
-            );
-        }
-        for &t in &ys.minor {
-            let y = py(t);
-            let _ = writeln!(
-                s,
-                r##"<line x1="{px0:.1}" y1="{y:.2}" x2="{:.1}" y2="{y:.2}" stroke="#f0f0f0"/>"##,
-                px0 + pw
-            );
-        }
-        for &t in &xs.major {
-            let x = px(t);
-            let _ = writeln!(
-                s,
-                r##"<line x1="{x:.2}" y1="{py0:.1}" x2="{x:.2}" y2="{:.1}" stroke="#d8d8d8"/>"##,
-                py0 + ph
-            );
-        }
-        for &t in &ys.major {
-            let y = py(t);
-            let _ = writeln!(
-                s,
-                r##"<line x1="{px0:.1}" y1="{y:.2}" x2="{:.1}" y2="{y:.2}" stroke="#d8d8d8"/>"##,
-                px0 + pw
-            );
-        }
+        area.grid(s);
         // Bands, marks, curves (clipped).
         for b in &self.bands {
-            let mut d = String::new();
-            let pts: Vec<(f64, f64, f64)> =
-                b.x.iter()
-                    .zip(&b.lo)
-                    .zip(&b.hi)
-                    .map(|((x, l), h)| (*x, *l, *h))
-                    .filter(|(x, l, h)| ok(*x, xs.log) && ok(*l, ys.log) && ok(*h, ys.log))
-                    .collect();
-            for (i, (x, _, h)) in pts.iter().enumerate() {
-                let _ = write!(
-                    d,
-                    "{}{:.2},{:.2} ",
-                    if i == 0 { "M" } else { "L" },
-                    px(*x),
-                    clampy(py(*h))
-                );
-            }
-            for (x, l, _) in pts.iter().rev() {
-                let _ = write!(d, "L{:.2},{:.2} ", px(*x), clampy(py(*l)));
-            }
-            let c = colour(b.colour);
-            let _ = writeln!(
-                s,
-                r#"<path d="{}Z" fill="{c}" fill-opacity="0.18" stroke="{c}" stroke-opacity="0.5" clip-path="url(#{id})"/>"#,
-                d
-            );
+            area.band(s, b);
         }
         for m in &self.vmarks {
-            if ok(m.value, xs.log) {
-                let x = px(m.value);
-                let _ = writeln!(
-                    s,
-                    r##"<line x1="{x:.2}" y1="{py0:.1}" x2="{x:.2}" y2="{:.1}" stroke="#444" stroke-width="1.2" stroke-dasharray="2,3" clip-path="url(#{id})"/>"##,
-                    py0 + ph
-                );
-                if (px0..=px0 + pw).contains(&x) {
-                    // The mark's name beside it, at the top, on the side with room.
-                    let w = text_width(&m.label, 11.0);
-                    let (tx, anchor) = if x + 4.0 + w <= px0 + pw {
-                        (x + 4.0, "start")
-                    } else {
-                        (x - 4.0, "end")
-                    };
-                    let _ = writeln!(
-                        s,
-                        r##"<text class="mark-label" x="{tx:.1}" y="{:.1}" text-anchor="{anchor}" font-size="11" fill="#444">{}</text>"##,
-                        py0 + 13.0,
-                        escape(&m.label)
-                    );
-                }
-            }
+            area.vmark(s, m);
         }
         for m in &self.hmarks {
-            if ok(m.value, ys.log) {
-                let y = py(m.value);
-                let _ = writeln!(
-                    s,
-                    r##"<line x1="{px0:.1}" y1="{y:.2}" x2="{:.1}" y2="{y:.2}" stroke="#444" stroke-width="1.2" stroke-dasharray="2,3" clip-path="url(#{id})"/>"##,
-                    px0 + pw
-                );
-                if (py0..=py0 + ph).contains(&y) {
-                    // The mark's name above it at the right end (below it near the top).
-                    let ty = if y - 4.0 - 11.0 >= py0 {
-                        y - 4.0
-                    } else {
-                        y + 13.0
-                    };
-                    let _ = writeln!(
-                        s,
-                        r##"<text class="mark-label" x="{:.1}" y="{ty:.1}" text-anchor="end" font-size="11" fill="#444">{}</text>"##,
-                        px0 + pw - 4.0,
-                        escape(&m.label)
-                    );
-                }
-            }
+            area.hmark(s, m);
         }
-        // Boxes of the point labels placed so far (x0, y0, x1, y1), so that none overlaps another.
-        let mut placed: Vec<(f64, f64, f64, f64)> = Vec::new();
+        // Boxes of the point labels placed so far, so that none overlaps another.
+        let mut placed: Vec<LabelBox> = Vec::new();
         for (i, ser) in self.series.iter().enumerate() {
             let c = colour(ser.colour.unwrap_or(i));
-            let good = |x: f64, y: f64| ok(x, xs.log) && ok(y, ys.log);
             if !ser.points {
-                let mut d = String::new();
-                let mut pen_up = true;
-                for (&x, &y) in ser.x.iter().zip(&ser.y) {
-                    if !good(x, y) {
-                        pen_up = true;
-                        continue;
-                    }
-                    let _ = write!(
-                        d,
-                        "{}{:.2},{:.2} ",
-                        if pen_up { "M" } else { "L" },
-                        px(x),
-                        clampy(py(y))
-                    );
-                    pen_up = false;
-                }
-                let dash = if ser.dashed {
-                    r#" stroke-dasharray="6,4""#
-                } else {
-                    ""
-                };
-                let _ = writeln!(
-                    s,
-                    r#"<path d="{}" fill="none" stroke="{c}" stroke-width="1.6"{dash} clip-path="url(#{id})"/>"#,
-                    d.trim_end()
-                );
+                area.curve(s, ser, c);
             }
             if ser.has_markers() {
-                let r = if ser.points { 4.5 } else { 2.8 };
-                for (&x, &y) in ser.x.iter().zip(&ser.y) {
-                    if good(x, y) {
-                        let _ = writeln!(
-                            s,
-                            r#"<circle cx="{:.2}" cy="{:.2}" r="{r}" fill="{c}" clip-path="url(#{id})"/>"#,
-                            px(x),
-                            clampy(py(y))
-                        );
-                    }
-                }
+                area.markers(s, ser, c);
             }
-            for ((&x, &y), text) in ser.x.iter().zip(&ser.y).zip(&ser.point_labels) {
-                if text.is_empty() || !good(x, y) {
-                    continue;
-                }
-                let (tx, ty) = (px(x), py(y));
-                if !(px0..=px0 + pw).contains(&tx) || !(py0..=py0 + ph).contains(&ty) {
-                    continue;
-                }
-                let w = text_width(text, 11.0);
-                // Candidates: above right, below right, above left, below left, then further
-                // out; the first inside the plot area that overlaps no label placed before.
-                let fits = |b: &(f64, f64, f64, f64)| {
-                    b.0 >= px0 && b.2 <= px0 + pw && b.1 >= py0 && b.3 <= py0 + ph
-                };
-                let free = |b: &(f64, f64, f64, f64), placed: &[(f64, f64, f64, f64)]| {
-                    placed
-                        .iter()
-                        .all(|p| b.2 <= p.0 || b.0 >= p.2 || b.3 <= p.1 || b.1 >= p.3)
-                };
-                let mut choice = None;
-                'search: for lift in [0.0, 12.0, 24.0] {
-                    for (right, up) in [(true, true), (true, false), (false, true), (false, false)]
-                    {
-                        let baseline = if up {
-                            ty - 6.0 - lift
-                        } else {
-                            ty + 16.0 + lift
-                        };
-                        let x0 = if right { tx + 8.0 } else { tx - 8.0 - w };
-                        let b = (x0, baseline - 11.0, x0 + w, baseline + 2.0);
-                        if fits(&b) && free(&b, &placed) {
-                            choice = Some((b, right, baseline));
-                            break 'search;
-                        }
-                    }
-                }
-                let Some((b, right, ay)) = choice else {
-                    continue;
-                };
-                placed.push(b);
-                let (ax, anchor) = if right { (b.0, "start") } else { (b.2, "end") };
-                let _ = writeln!(
-                    s,
-                    r#"<text class="point-label" x="{ax:.1}" y="{ay:.1}" text-anchor="{anchor}" font-size="11" fill="{c}">{}</text>"#,
-                    escape(text)
-                );
-            }
+            area.point_labels(s, ser, c, &mut placed);
         }
         let _ = writeln!(
             s,
             r#"<rect class="frame" x="{px0:.1}" y="{py0:.1}" width="{pw:.1}" height="{ph:.1}" fill="none" stroke="black"/>"#
         );
         // Axes: ticks, labels, axis labels.
+        area.x_axis(s, &self.x);
+        area.y_axis(s, &self.y, cx);
+        legend.draw(s, px0 + pw + 14.0, py0, lw);
+        s.push_str("</g>\n");
+    }
+}
+
+/// A text label's box on the page: (x0, y0, x1, y1), px.
+type LabelBox = (f64, f64, f64, f64);
+
+/// A panel's plot area on the page (`px0`, `py0` its top-left corner, `pw` × `ph` its size, px),
+/// the scales that map values onto it and the id of its clip path: what every layer of
+/// [`Panel::draw`] needs.
+#[derive(Clone, Copy)]
+struct Area<'a> {
+    xs: &'a Scale,
+    ys: &'a Scale,
+    px0: f64,
+    py0: f64,
+    pw: f64,
+    ph: f64,
+    id: &'a str,
+}
+
+impl Area<'_> {
+    /// The page x of the value `v`.
+    fn px(&self, v: f64) -> f64 {
+        self.px0 + self.pw * self.xs.unit(v)
+    }
+
+    /// The page y of the value `v`.
+    fn py(&self, v: f64) -> f64 {
+        self.py0 + self.ph * (1.0 - self.ys.unit(v))
+    }
+
+    /// Whether the point can be drawn on these scales (finite; positive on a log axis).
+    fn drawable(&self, x: f64, y: f64) -> bool {
+        ok(x, self.xs.log) && ok(y, self.ys.log)
+    }
+
+    /// The grid: minor, then major lines.
+    fn grid(&self, s: &mut String) {
+        let Area {
+            px0, py0, pw, ph, ..
+        } = *self;
+        for &t in &self.xs.minor {
+            let x = self.px(t);
+            let _ = writeln!(
+                s,
+                r##"<line x1="{x:.2}" y1="{py0:.1}" x2="{x:.2}" y2="{:.1}" stroke="#f0f0f0"/>"##,
+                py0 + ph
+            );
+        }
+        for &t in &self.ys.minor {
+            let y = self.py(t);
+            let _ = writeln!(
+                s,
+                r##"<line x1="{px0:.1}" y1="{y:.2}" x2="{:.1}" y2="{y:.2}" stroke="#f0f0f0"/>"##,
+                px0 + pw
+            );
+        }
+        for &t in &self.xs.major {
+            let x = self.px(t);
+            let _ = writeln!(
+                s,
+                r##"<line x1="{x:.2}" y1="{py0:.1}" x2="{x:.2}" y2="{:.1}" stroke="#d8d8d8"/>"##,
+                py0 + ph
+            );
+        }
+        for &t in &self.ys.major {
+            let y = self.py(t);
+            let _ = writeln!(
+                s,
+                r##"<line x1="{px0:.1}" y1="{y:.2}" x2="{:.1}" y2="{y:.2}" stroke="#d8d8d8"/>"##,
+                px0 + pw
+            );
+        }
+    }
+
+    /// A filled band between its two curves, clipped to the area.
+    fn band(&self, s: &mut String, b: &Band) {
+        let id = self.id;
+        let mut d = String::new();
+        let pts: Vec<(f64, f64, f64)> = b
+            .x
+            .iter()
+            .zip(&b.lo)
+            .zip(&b.hi)
+            .map(|((x, l), h)| (*x, *l, *h))
+            .filter(|(x, l, h)| ok(*x, self.xs.log) && ok(*l, self.ys.log) && ok(*h, self.ys.log))
+            .collect();
+        for (i, (x, _, h)) in pts.iter().enumerate() {
+            let _ = write!(
+                d,
+                "{}{:.2},{:.2} ",
+                if i == 0 { "M" } else { "L" },
+                self.px(*x),
+                clampy(self.py(*h))
+            );
+        }
+        for (x, l, _) in pts.iter().rev() {
+            let _ = write!(d, "L{:.2},{:.2} ", self.px(*x), clampy(self.py(*l)));
+        }
+        let c = colour(b.colour);
+        let _ = writeln!(
+            s,
+            r#"<path d="{}Z" fill="{c}" fill-opacity="0.18" stroke="{c}" stroke-opacity="0.5" clip-path="url(#{id})"/>"#,
+            d
+        );
+    }
+
+    /// A vertical mark (a default value) with its name at the top, on the side with room.
+    fn vmark(&self, s: &mut String, m: &Mark) {
+        let Area {
+            px0,
+            py0,
+            pw,
+            ph,
+            id,
+            ..
+        } = *self;
+        if !ok(m.value, self.xs.log) {
+            return;
+        }
+        let x = self.px(m.value);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{x:.2}" y1="{py0:.1}" x2="{x:.2}" y2="{:.1}" stroke="#444" stroke-width="1.2" stroke-dasharray="2,3" clip-path="url(#{id})"/>"##,
+            py0 + ph
+        );
+        if (px0..=px0 + pw).contains(&x) {
+            let w = text_width(&m.label, 11.0);
+            let (tx, anchor) = if x + 4.0 + w <= px0 + pw {
+                (x + 4.0, "start")
+            } else {
+                (x - 4.0, "end")
+            };
+            let _ = writeln!(
+                s,
+                r##"<text class="mark-label" x="{tx:.1}" y="{:.1}" text-anchor="{anchor}" font-size="11" fill="#444">{}</text>"##,
+                py0 + 13.0,
+                escape(&m.label)
+            );
+        }
+    }
+
+    /// A horizontal mark (a reference level) with its name above it at the right end (below it
+    /// near the top).
+    fn hmark(&self, s: &mut String, m: &Mark) {
+        let Area {
+            px0,
+            py0,
+            pw,
+            ph,
+            id,
+            ..
+        } = *self;
+        if !ok(m.value, self.ys.log) {
+            return;
+        }
+        let y = self.py(m.value);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{px0:.1}" y1="{y:.2}" x2="{:.1}" y2="{y:.2}" stroke="#444" stroke-width="1.2" stroke-dasharray="2,3" clip-path="url(#{id})"/>"##,
+            px0 + pw
+        );
+        if (py0..=py0 + ph).contains(&y) {
+            let ty = if y - 4.0 - 11.0 >= py0 {
+                y - 4.0
+            } else {
+                y + 13.0
+            };
+            let _ = writeln!(
+                s,
+                r##"<text class="mark-label" x="{:.1}" y="{ty:.1}" text-anchor="end" font-size="11" fill="#444">{}</text>"##,
+                px0 + pw - 4.0,
+                escape(&m.label)
+            );
+        }
+    }
+
+    /// A series as a line, lifting the pen over points that cannot be drawn.
+    fn curve(&self, s: &mut String, ser: &Series, c: &str) {
+        let id = self.id;
+        let mut d = String::new();
+        let mut pen_up = true;
+        for (&x, &y) in ser.x.iter().zip(&ser.y) {
+            if !self.drawable(x, y) {
+                pen_up = true;
+                continue;
+            }
+            let _ = write!(
+                d,
+                "{}{:.2},{:.2} ",
+                if pen_up { "M" } else { "L" },
+                self.px(x),
+                clampy(self.py(y))
+            );
+            pen_up = false;
+        }
+        let dash = if ser.dashed {
+            r#" stroke-dasharray="6,4""#
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            s,
+            r#"<path d="{}" fill="none" stroke="{c}" stroke-width="1.6"{dash} clip-path="url(#{id})"/>"#,
+            d.trim_end()
+        );
+    }
+
+    /// A series' markers: large for a point series, small on a sparse line.
+    fn markers(&self, s: &mut String, ser: &Series, c: &str) {
+        let id = self.id;
+        let r = if ser.points { 4.5 } else { 2.8 };
+        for (&x, &y) in ser.x.iter().zip(&ser.y) {
+            if self.drawable(x, y) {
+                let _ = writeln!(
+                    s,
+                    r#"<circle cx="{:.2}" cy="{:.2}" r="{r}" fill="{c}" clip-path="url(#{id})"/>"#,
+                    self.px(x),
+                    clampy(self.py(y))
+                );
+            }
+        }
+    }
+
+    /// A series' point labels, each where it overlaps none placed before (`placed`, grown).
+    fn point_labels(&self, s: &mut String, ser: &Series, c: &str, placed: &mut Vec<LabelBox>) {
+        let Area {
+            px0, py0, pw, ph, ..
+        } = *self;
+        for ((&x, &y), text) in ser.x.iter().zip(&ser.y).zip(&ser.point_labels) {
+            if text.is_empty() || !self.drawable(x, y) {
+                continue;
+            }
+            let (tx, ty) = (self.px(x), self.py(y));
+            if !(px0..=px0 + pw).contains(&tx) || !(py0..=py0 + ph).contains(&ty) {
+                continue;
+            }
+            let Some((b, right, ay)) = self.label_place((tx, ty), text_width(text, 11.0), placed)
+            else {
+                continue;
+            };
+            placed.push(b);
+            let (ax, anchor) = if right { (b.0, "start") } else { (b.2, "end") };
+            let _ = writeln!(
+                s,
+                r#"<text class="point-label" x="{ax:.1}" y="{ay:.1}" text-anchor="{anchor}" font-size="11" fill="{c}">{}</text>"#,
+                escape(text)
+            );
+        }
+    }
+
+    /// Where a label `w` px wide goes beside the point (tx, ty): the first candidate (above
+    /// right, below right, above left, below left, then further out) inside the plot area that
+    /// overlaps no label placed before; its box, whether it is on the right, and its baseline.
+    fn label_place(
+        &self,
+        (tx, ty): (f64, f64),
+        w: f64,
+        placed: &[LabelBox],
+    ) -> Option<(LabelBox, bool, f64)> {
+        let Area {
+            px0, py0, pw, ph, ..
+        } = *self;
+        let fits = |b: &LabelBox| b.0 >= px0 && b.2 <= px0 + pw && b.1 >= py0 && b.3 <= py0 + ph;
+        let free = |b: &LabelBox| {
+            placed
+                .iter()
+                .all(|p| b.2 <= p.0 || b.0 >= p.2 || b.3 <= p.1 || b.1 >= p.3)
+        };
+        for lift in [0.0, 12.0, 24.0] {
+            for (right, up) in [(true, true), (true, false), (false, true), (false, false)] {
+                let baseline = if up {
+                    ty - 6.0 - lift
+                } else {
+                    ty + 16.0 + lift
+                };
+                let x0 = if right { tx + 8.0 } else { tx - 8.0 - w };
+                let b = (x0, baseline - 11.0, x0 + w, baseline + 2.0);
+                if fits(&b) && free(&b) {
+                    return Some((b, right, baseline));
+                }
+            }
+        }
+        None
+    }
+
+    /// The x axis: its group with the scale's data attributes, ticks, tick labels, axis label.
+    fn x_axis(&self, s: &mut String, axis: &Axis) {
+        let Area {
+            px0,
+            py0,
+            pw,
+            ph,
+            xs,
+            ..
+        } = *self;
         let _ = writeln!(
             s,
             r#"<g class="axis" data-axis="x" data-scale="{}" data-min="{}" data-max="{}" data-max-decades="{}">"#,
-            if !self.x.categories.is_empty() {
+            if !axis.categories.is_empty() {
                 "category"
             } else if xs.log {
                 "log"
@@ -1099,10 +1224,10 @@ impl Panel {
             },
             xs.lo,
             xs.hi,
-            self.x.max_decades
+            axis.max_decades
         );
         for &t in &xs.minor {
-            let x = px(t);
+            let x = self.px(t);
             let _ = writeln!(
                 s,
                 r#"<line x1="{x:.2}" y1="{:.1}" x2="{x:.2}" y2="{:.1}" stroke="black"/>"#,
@@ -1111,7 +1236,7 @@ impl Panel {
             );
         }
         for (t, l) in xs.major.iter().zip(&xs.labels) {
-            let x = px(*t);
+            let x = self.px(*t);
             let _ = writeln!(
                 s,
                 r#"<line x1="{x:.2}" y1="{:.1}" x2="{x:.2}" y2="{:.1}" stroke="black"/>"#,
@@ -1129,19 +1254,27 @@ impl Panel {
             r#"<text class="axis-label" x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
             px0 + pw / 2.0,
             py0 + ph + 38.0,
-            escape(&self.x.label)
+            escape(&axis.label)
         );
         s.push_str("</g>\n");
+    }
+
+    /// The y axis: as the x axis, its label rotated at `cx + 14` (the panel's left edge) and
+    /// shrunk to the plot area's height when long.
+    fn y_axis(&self, s: &mut String, axis: &Axis, cx: f64) {
+        let Area {
+            px0, py0, ph, ys, ..
+        } = *self;
         let _ = writeln!(
             s,
             r#"<g class="axis" data-axis="y" data-scale="{}" data-min="{}" data-max="{}" data-max-decades="{}">"#,
             if ys.log { "log" } else { "linear" },
             ys.lo,
             ys.hi,
-            self.y.max_decades
+            axis.max_decades
         );
         for &t in &ys.minor {
-            let y = py(t);
+            let y = self.py(t);
             let _ = writeln!(
                 s,
                 r#"<line x1="{:.1}" y1="{y:.2}" x2="{px0:.1}" y2="{y:.2}" stroke="black"/>"#,
@@ -1149,7 +1282,7 @@ impl Panel {
             );
         }
         for (t, l) in ys.major.iter().zip(&ys.labels) {
-            let y = py(*t);
+            let y = self.py(*t);
             let _ = writeln!(
                 s,
                 r#"<line x1="{:.1}" y1="{y:.2}" x2="{px0:.1}" y2="{y:.2}" stroke="black"/>"#,
@@ -1163,14 +1296,12 @@ impl Panel {
             );
         }
         let (lx, ly) = (cx + 14.0, py0 + ph / 2.0);
-        let f = FONT.min(ph / (self.y.label.chars().count().max(1) as f64 * CHAR_WIDTH_EM));
+        let f = FONT.min(ph / (axis.label.chars().count().max(1) as f64 * CHAR_WIDTH_EM));
         let _ = writeln!(
             s,
             r#"<text class="axis-label" x="{lx:.1}" y="{ly:.1}" text-anchor="middle" font-size="{f:.1}" transform="rotate(-90 {lx:.1} {ly:.1})">{}</text>"#,
-            escape(&self.y.label)
+            escape(&axis.label)
         );
-        s.push_str("</g>\n");
-        legend.draw(s, px0 + pw + 14.0, py0, lw);
         s.push_str("</g>\n");
     }
 }
