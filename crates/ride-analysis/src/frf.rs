@@ -1089,33 +1089,6 @@ impl Decimator {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn decimation_keeps_every_extreme_in_frequency_order() {
-        let n = 1_000_003;
-        let mut d = Decimator::new(n);
-        let y = |i: usize| ((i as f64) * 0.001).sin() + if i == 777_777 { 50.0 } else { 0.0 };
-        for i in 0..n {
-            d.push(i as f64, y(i));
-        }
-        d.flush();
-        assert!(d.x.len() <= 2 * PLOT_BUCKETS + 2, "{} points", d.x.len());
-        assert!(d.x.windows(2).all(|w| w[0] < w[1]), "in order");
-        // The spike and the overall minimum survive.
-        assert!(d.x.contains(&777_777.0));
-        let min = (0..n).map(y).fold(f64::INFINITY, f64::min);
-        assert!(d.y.contains(&min));
-        // A short curve is kept whole.
-        let mut d = Decimator::new(10);
-        (0..10).for_each(|i| d.push(i as f64, 1.0));
-        d.flush();
-        assert_eq!(d.x.len(), 10);
-    }
-}
-
 /// The rows of `ride weighting`: `[f, |W(j2πf)|, ∠W (deg)]` for every frequency of `grid`, handed
 /// to `sink` in order.
 pub fn weighting_rows<E: From<AnalysisError>>(
@@ -1149,4 +1122,31 @@ pub fn weighting_response(
         *o = w.response(f);
     }
     ensure_finite("the weighting", out.iter().flat_map(|v| [v.re, v.im]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_every_extreme_in_frequency_order() {
+        let n = 1_000_003;
+        let mut d = Decimator::new(n);
+        let y = |i: usize| ((i as f64) * 0.001).sin() + if i == 777_777 { 50.0 } else { 0.0 };
+        for i in 0..n {
+            d.push(i as f64, y(i));
+        }
+        d.flush();
+        assert!(d.x.len() <= 2 * PLOT_BUCKETS + 2, "{} points", d.x.len());
+        assert!(d.x.windows(2).all(|w| w[0] < w[1]), "in order");
+        // The spike and the overall minimum survive.
+        assert!(d.x.contains(&777_777.0));
+        let min = (0..n).map(y).fold(f64::INFINITY, f64::min);
+        assert!(d.y.contains(&min));
+        // A short curve is kept whole.
+        let mut d = Decimator::new(10);
+        (0..10).for_each(|i| d.push(i as f64, 1.0));
+        d.flush();
+        assert_eq!(d.x.len(), 10);
+    }
 }

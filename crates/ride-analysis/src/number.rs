@@ -447,6 +447,9 @@ mod tests {
     fn ties_round_as_core_fmt() {
         // 2^-25 = 2.98023223876953125e-8: zmij rounds the tie to even (…312), core::fmt up (…313).
         check(2f64.powi(-25));
+        // A tie at 2^50 scale: exactly representable (f64 spacing there is 0.25), so the
+        // literal's "excessive" digits are the point.
+        #[allow(clippy::excessive_precision)]
         check(1658206780088562.25);
         assert!(may_tie(2f64.powi(-25)));
         assert!(!may_tie(0.5) && !may_tie(100.0) && !may_tie(0.1));

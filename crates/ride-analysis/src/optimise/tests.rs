@@ -184,7 +184,7 @@ fn kkt_conditions_hold_at_the_optimum_by_finite_differences() {
         m.set("k_cf", p[0]).unwrap();
         m.set("c_cf", p[1]).unwrap();
         let cfg = crate::spectral::SpectralConfig {
-            road: analysis.road.clone(),
+            road: analysis.road,
             speed_kmh: analysis.speed_kmh,
             band: ride_freq::Band::Full,
             weighting: if name == "st" {
