@@ -56,7 +56,8 @@ use ride_iso::{comfort_label, comfort_labels, WeightingCurve};
 use ride_model::Model;
 use ride_time::evaluate::{
     ChannelEvaluation, Dose, EvaluateError, Evaluation, EvaluationConfig, Exposure, ExposureBasis,
-    LimitCheck, SeatPair, EAV_A8_M_S2, EAV_VDV_M_S1_75, ELV_A8_M_S2, ELV_VDV_M_S1_75,
+    LimitCheck, SeatEvaluation, SeatPair, EAV_A8_M_S2, EAV_VDV_M_S1_75, ELV_A8_M_S2,
+    ELV_VDV_M_S1_75,
 };
 use ride_time::recording::{OtherColumn, ReadOptions, RecordingReader, Sampling};
 use ride_time::{Axis, ChannelSpec, Purpose, TimeWarning, Transmissibility};
@@ -985,6 +986,32 @@ fn evaluate<R: std::io::Read>(
 ) -> Result<EvaluateReport> {
     let input = config.input.name();
     let fs = reader.fs_hz();
+    check_rate(config, &input, fs)?;
+    let file_channels: Vec<String> = reader.channels().iter().map(|c| c.name.clone()).collect();
+    let other = reader.other_columns().to_vec();
+    let channels = resolve_channels(config, &input, &file_channels, &other)?;
+    let evaluated: Vec<String> = channels.iter().map(|c| c.name.clone()).collect();
+    let vector_sum = resolve_vector_sum(config, &evaluated)?;
+    check_windows(channels.len(), fs)?;
+    let not_evaluated = not_evaluated(&reader, &other, &evaluated);
+    let core_config = core_config(config, &channels, vector_sum);
+    let evaluation = ride_time::evaluate_recording(reader, &core_config).map_err(|e| match e {
+        // After the reader's own check of the whole record: the settle time took the samples.
+        EvaluateError::TooFewSamples { found, needed } => AnalysisError::invalid(
+            "settle_s",
+            show(config.settle_s),
+            format!(
+                "leaves {found} evaluated sample(s); the evaluation needs at least {needed} (one 1 s \
+                 MTVV window): settle for less, or record longer"
+            ),
+        ),
+        e => core_error(e),
+    })?;
+    report(input, config, &channels, evaluation, not_evaluated, model)
+}
+
+/// The recording's rate from its time column must be plausible unless `fs_hz` overrides it.
+fn check_rate(config: &EvaluateConfig, input: &str, fs: f64) -> Result<()> {
     if config.fs_hz.is_none() && !(FS_RANGE_HZ.0..=FS_RANGE_HZ.1).contains(&fs) {
         return Err(AnalysisError::rule(
             "input",
@@ -1000,9 +1027,17 @@ fn evaluate<R: std::io::Read>(
             .and("fs_hz"),
         ));
     }
-    let file_channels: Vec<String> = reader.channels().iter().map(|c| c.name.clone()).collect();
-    let other = reader.other_columns().to_vec();
-    // The channels: as configured (the seat pair's added), or every one of the file.
+    Ok(())
+}
+
+/// The channels to evaluate: as configured (the seat pair's added), or every one of the file;
+/// each must be a channel of the file.
+fn resolve_channels(
+    config: &EvaluateConfig,
+    input: &str,
+    file_channels: &[String],
+    other: &[OtherColumn],
+) -> Result<Vec<ChannelConfig>> {
     let mut channels: Vec<ChannelConfig> = if config.channels.is_empty() {
         file_channels
             .iter()
@@ -1018,7 +1053,7 @@ fn evaluate<R: std::io::Read>(
                 c.name.clone(),
                 format!(
                     "no such channel in {input}; {}",
-                    known_columns(&file_channels, &other)
+                    known_columns(file_channels, other)
                 ),
             ));
         }
@@ -1031,7 +1066,7 @@ fn evaluate<R: std::io::Read>(
                     format!("{},{}", p.base, p.surface),
                     format!(
                         "channel {name:?} is not in {input}; {}",
-                        known_columns(&file_channels, &other)
+                        known_columns(file_channels, other)
                     ),
                 ));
             }
@@ -1040,53 +1075,59 @@ fn evaluate<R: std::io::Read>(
             }
         }
     }
-    let evaluated: Vec<String> = channels.iter().map(|c| c.name.clone()).collect();
-    let vector_sum: Vec<String> = match &config.vector_sum {
-        Some(list) => {
-            for n in list {
-                if !evaluated.contains(n) {
-                    return Err(AnalysisError::invalid(
-                        "vector_sum",
-                        n.clone(),
-                        format!(
-                            "is not an evaluated channel; evaluated: {}",
-                            evaluated.join(", ")
-                        ),
-                    ));
-                }
-            }
-            list.clone()
+    Ok(channels)
+}
+
+/// The channels of the vector sum: as configured (each an evaluated one), or every evaluated
+/// channel but the seat base (the seat base alone when it is the only one).
+fn resolve_vector_sum(config: &EvaluateConfig, evaluated: &[String]) -> Result<Vec<String>> {
+    if let Some(list) = &config.vector_sum {
+        if let Some(n) = list.iter().find(|n| !evaluated.contains(n)) {
+            return Err(AnalysisError::invalid(
+                "vector_sum",
+                n.clone(),
+                format!(
+                    "is not an evaluated channel; evaluated: {}",
+                    evaluated.join(", ")
+                ),
+            ));
         }
-        None => {
-            let base = config.seat_pair.as_ref().map(|p| p.base.as_str());
-            let v: Vec<String> = evaluated
-                .iter()
-                .filter(|n| Some(n.as_str()) != base)
-                .cloned()
-                .collect();
-            if v.is_empty() {
-                // Only the seat base is evaluated: it is the vector sum then.
-                evaluated.clone()
-            } else {
-                v
-            }
-        }
-    };
-    // Memory: each channel's running RMS holds one 1 s window.
+        return Ok(list.clone());
+    }
+    let base = config.seat_pair.as_ref().map(|p| p.base.as_str());
+    let v: Vec<String> = evaluated
+        .iter()
+        .filter(|n| Some(n.as_str()) != base)
+        .cloned()
+        .collect();
+    Ok(if v.is_empty() { evaluated.to_vec() } else { v })
+}
+
+/// Memory: each channel's running RMS holds one 1 s window.
+fn check_windows(channels: usize, fs: f64) -> Result<()> {
     let window = fs.round().max(1.0);
-    if channels.len() as f64 * window > MAX_STORED_VALUES as f64 {
+    if channels as f64 * window > MAX_STORED_VALUES as f64 {
         return Err(AnalysisError::invalid(
             "channels",
-            format!("{} channels", channels.len()),
+            format!("{channels} channels"),
             format!(
                 "at {} Hz their 1 s MTVV windows would hold {:.3e} values; at most {MAX_STORED_VALUES:.1e}: \
                  name fewer channels",
                 show(fs),
-                channels.len() as f64 * window
+                channels as f64 * window
             ),
         ));
     }
-    let not_evaluated: Vec<NotEvaluated> = other
+    Ok(())
+}
+
+/// The file's columns left out, each with its reason.
+fn not_evaluated<R: std::io::Read>(
+    reader: &RecordingReader<R>,
+    other: &[OtherColumn],
+    evaluated: &[String],
+) -> Vec<NotEvaluated> {
+    other
         .iter()
         .map(|c| NotEvaluated {
             column: c.header.clone(),
@@ -1102,8 +1143,16 @@ fn evaluate<R: std::io::Read>(
                     reason: "not among the configured channels".into(),
                 }),
         )
-        .collect();
-    let core_config = EvaluationConfig {
+        .collect()
+}
+
+/// The time-domain evaluation's configuration.
+fn core_config(
+    config: &EvaluateConfig,
+    channels: &[ChannelConfig],
+    vector_sum: Vec<String>,
+) -> EvaluationConfig {
+    EvaluationConfig {
         channels: channels
             .iter()
             .map(|c| ChannelSpec {
@@ -1119,27 +1168,14 @@ fn evaluate<R: std::io::Read>(
             WeightingMethod::Fft => ride_time::WeightingMethod::Fft,
         },
         settle_s: config.settle_s,
-        vector_sum: Some(vector_sum.clone()),
+        vector_sum: Some(vector_sum),
         exposure_hours: config.exposure_hours,
         seat: config.seat_pair.as_ref().map(|p| SeatPair {
             surface: p.surface.clone(),
             base: p.base.clone(),
             segment_samples: config.segment,
         }),
-    };
-    let evaluation = ride_time::evaluate_recording(reader, &core_config).map_err(|e| match e {
-        // After the reader's own check of the whole record: the settle time took the samples.
-        EvaluateError::TooFewSamples { found, needed } => AnalysisError::invalid(
-            "settle_s",
-            show(config.settle_s),
-            format!(
-                "leaves {found} evaluated sample(s); the evaluation needs at least {needed} (one 1 s \
-                 MTVV window): settle for less, or record longer"
-            ),
-        ),
-        e => core_error(e),
-    })?;
-    report(input, config, &channels, evaluation, not_evaluated, model)
+    }
 }
 
 fn report(
@@ -1191,55 +1227,7 @@ fn report(
     let a_comfort = comfort_sum.a_m_s2;
     let seat = match &e.seat {
         None => None,
-        Some(s) => {
-            let (surface, base) = (by_name(&s.surface), by_name(&s.base));
-            if surface.weighting != base.weighting {
-                warnings.push(Warning(Phrase::text(format!(
-                    "seat pair: the surface {} is {}-weighted and the base {} {}-weighted; SEAT% of two \
-                     weightings is not Griffin's SEAT (ISO 10326-1 weights both alike)",
-                    s.surface, surface.weighting, s.base, base.weighting
-                ))));
-            }
-            let t = &s.transmissibility;
-            if t.segments < 2 {
-                warnings.push(Warning(
-                    Phrase::text(format!(
-                        "seat pair: the transmissibility averages {} Welch segment(s) of {} samples; \
-                         one segment gives a coherence of 1 at every frequency, which says nothing: \
-                         record longer or give a shorter ",
-                        t.segments, t.segment_samples
-                    ))
-                    .and("segment"),
-                ));
-            }
-            let (seat_mag, comparison) = match model {
-                Some(m) => {
-                    let (mag, c) = compare(m, t, e.fs_hz)?;
-                    (Some(mag), Some(c))
-                }
-                None => (None, None),
-            };
-            Some((
-                SeatReport {
-                    base: s.base.clone(),
-                    surface: s.surface.clone(),
-                    weighting: surface.weighting.name(),
-                    base_weighting: base.weighting.name(),
-                    seat_percent: s.seat_percent,
-                    transmissibility: TransmissibilitySummary {
-                        segment_samples: t.segment_samples,
-                        segments: t.segments,
-                        frequency_resolution_hz: e.fs_hz / t.segment_samples as f64,
-                        frequencies: t.frequency_hz.len(),
-                        model: comparison,
-                    },
-                },
-                SeatTransmissibility {
-                    measured: t.clone(),
-                    seat_mag,
-                },
-            ))
-        }
+        Some(s) => Some(seat_report(&e, s, model, &mut warnings)?),
     };
     let (seat, transmissibility) = match seat {
         Some((s, t)) => (Some(s), Some(t)),
@@ -1281,6 +1269,69 @@ fn report(
     })
 }
 
+/// The seat pair's part of the report, and its transmissibility for the CSV; warns when the two
+/// are weighted apart or the transmissibility rests on one Welch segment.
+fn seat_report(
+    e: &Evaluation,
+    s: &SeatEvaluation,
+    model: Option<&ComparisonModel<'_>>,
+    warnings: &mut Vec<Warning>,
+) -> Result<(SeatReport, SeatTransmissibility)> {
+    let by_name = |n: &str| {
+        e.channels
+            .iter()
+            .find(|c| c.name == n)
+            .expect("an evaluated channel")
+    };
+    let (surface, base) = (by_name(&s.surface), by_name(&s.base));
+    if surface.weighting != base.weighting {
+        warnings.push(Warning(Phrase::text(format!(
+            "seat pair: the surface {} is {}-weighted and the base {} {}-weighted; SEAT% of two \
+             weightings is not Griffin's SEAT (ISO 10326-1 weights both alike)",
+            s.surface, surface.weighting, s.base, base.weighting
+        ))));
+    }
+    let t = &s.transmissibility;
+    if t.segments < 2 {
+        warnings.push(Warning(
+            Phrase::text(format!(
+                "seat pair: the transmissibility averages {} Welch segment(s) of {} samples; \
+                 one segment gives a coherence of 1 at every frequency, which says nothing: \
+                 record longer or give a shorter ",
+                t.segments, t.segment_samples
+            ))
+            .and("segment"),
+        ));
+    }
+    let (seat_mag, comparison) = match model {
+        Some(m) => {
+            let (mag, c) = compare(m, t, e.fs_hz)?;
+            (Some(mag), Some(c))
+        }
+        None => (None, None),
+    };
+    Ok((
+        SeatReport {
+            base: s.base.clone(),
+            surface: s.surface.clone(),
+            weighting: surface.weighting.name(),
+            base_weighting: base.weighting.name(),
+            seat_percent: s.seat_percent,
+            transmissibility: TransmissibilitySummary {
+                segment_samples: t.segment_samples,
+                segments: t.segments,
+                frequency_resolution_hz: e.fs_hz / t.segment_samples as f64,
+                frequencies: t.frequency_hz.len(),
+                model: comparison,
+            },
+        },
+        SeatTransmissibility {
+            measured: t.clone(),
+            seat_mag,
+        },
+    ))
+}
+
 /// A number of the table: six significant digits, or exponent form when tiny or huge.
 fn num(v: f64) -> String {
     if v == 0.0 || (1e-3..1e5).contains(&v.abs()) {
@@ -1301,6 +1352,18 @@ impl EvaluateReport {
     /// The human-readable table of `ride evaluate`.
     pub fn table(&self) -> String {
         let mut s = String::new();
+        self.header(&mut s);
+        self.channel_rows(&mut s);
+        self.validity(&mut s);
+        self.vector_sum_and_comfort(&mut s);
+        self.exposures(&mut s);
+        self.seat_lines(&mut s);
+        self.not_evaluated_lines(&mut s);
+        s
+    }
+
+    /// The recording: its samples, rate, duration, purpose and weighting method.
+    fn header(&self, s: &mut String) {
         let _ = writeln!(
             s,
             "recording {}: {} samples at {} Hz ({} s{}{}), purpose {}, weighting by {}",
@@ -1319,6 +1382,10 @@ impl EvaluateReport {
             self.purpose,
             self.method
         );
+    }
+
+    /// One row per channel: the ISO 2631-1 metrics and whether the basic method suffices.
+    fn channel_rows(&self, s: &mut String) {
         let _ = writeln!(
             s,
             "{:<12} {:>4} {:>5} {:>5} {:>12} {:>14} {:>12} {:>12} {:>7} {:>9} {:>9}  basic method",
@@ -1356,6 +1423,10 @@ impl EvaluateReport {
                 }
             );
         }
+    }
+
+    /// MSDV where computed, then whether the basic method suffices for every channel.
+    fn validity(&self, s: &mut String) {
         for (name, c) in &self.channels.0 {
             if let Some(m) = c.msdv_m_s1_5 {
                 let _ = writeln!(s, "{name}: MSDV (Wf, ISO 2631-1 §9) = {} m/s1.5", num(m));
@@ -1380,6 +1451,10 @@ impl EvaluateReport {
                 insufficient.join("; ")
             );
         }
+    }
+
+    /// The vector sum and the Annex C comfort label.
+    fn vector_sum_and_comfort(&self, s: &mut String) {
         let v = &self.vector_sum;
         let _ = writeln!(
             s,
@@ -1396,6 +1471,10 @@ impl EvaluateReport {
             num(c.a_v_m_s2),
             c.label
         );
+    }
+
+    /// The daily exposure against the Directive's action and limit values (vector sum, highest axis).
+    fn exposures(&self, s: &mut String) {
         let verdict = |c: &LimitReport| {
             let state = if c.exceeds_elv {
                 "EXCEEDS THE LIMIT VALUE"
@@ -1443,6 +1522,10 @@ impl EvaluateReport {
                 verdict(&x.vdv_check)
             );
         }
+    }
+
+    /// SEAT% and the transmissibility of the seat pair, with the model's comparison.
+    fn seat_lines(&self, s: &mut String) {
         if let Some(seat) = &self.seat {
             let _ = writeln!(
                 s,
@@ -1476,6 +1559,10 @@ impl EvaluateReport {
                 );
             }
         }
+    }
+
+    /// The columns left out, grouped by reason.
+    fn not_evaluated_lines(&self, s: &mut String) {
         let mut reasons: Vec<&str> = Vec::new();
         for n in &self.not_evaluated {
             if !reasons.contains(&n.reason.as_str()) {
@@ -1491,6 +1578,5 @@ impl EvaluateReport {
                 .collect();
             let _ = writeln!(s, "not evaluated ({r}): {}", columns.join(", "));
         }
-        s
     }
 }
