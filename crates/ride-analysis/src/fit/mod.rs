@@ -34,6 +34,7 @@ use crate::number::show;
 pub mod quantity;
 pub mod target;
 
+use quantity::Scratch;
 pub use quantity::{Quantity, QuantityModel};
 pub use target::TargetPoint;
 
@@ -270,6 +271,62 @@ pub fn fit(
     weights: &[f64],
     mode: FitMode,
 ) -> Result<FitReport> {
+    check_request(params, target, mode)?;
+    let qm = QuantityModel::new(model, quantity, params)?;
+    let p0 = qm.initial();
+    let n = params.len();
+    let (lo, hi) = log_box(&qm, params, &p0, bounds)?;
+    let complex = mode == FitMode::Complex;
+    let per = if complex { 2 } else { 1 };
+    let m = per * target.len();
+    let w: Vec<f64> = target
+        .iter()
+        .zip(weights)
+        .map(|(t, w)| w * t.std.map_or(1.0, |s| t.magnitude / s))
+        .collect();
+    let mut s = qm.scratch();
+    let mut dq = vec![C64::new(0.0, 0.0); n];
+    check_regular(&qm, quantity, &p0, target, &mut dq, &mut s)?;
+    let residuals = |u: &[f64], r: &mut [f64], jac: &mut [f64]| -> std::result::Result<(), ()> {
+        let p: Vec<f64> = u.iter().zip(&p0).map(|(u, p0)| p0 * u.exp()).collect();
+        for (i, t) in target.iter().enumerate() {
+            let Some(q) = qm.evaluate(&p, t.frequency_hz, &mut dq, &mut s) else {
+                r.iter_mut().for_each(|v| *v = f64::NAN);
+                return Ok(());
+            };
+            let lq = q.ln();
+            let row = per * i;
+            r[row] = w[i] * (lq.re - t.magnitude.ln());
+            for k in 0..n {
+                let d = dq[k] / q * p[k];
+                jac[row * n + k] = w[i] * d.re;
+                if complex {
+                    jac[(row + 1) * n + k] = w[i] * d.im;
+                }
+            }
+            if complex {
+                let ph = t.phase_deg.unwrap_or(0.0).to_radians();
+                r[row + 1] = w[i] * wrap_rad(lq.im - ph);
+            }
+        }
+        Ok(())
+    };
+    let u0 = vec![0.0; n];
+    let result =
+        lm::minimise(m, &u0, &lo, &hi, &LmOptions::default(), residuals).map_err(|e| match e {
+            LmError::StartOutsideBounds { index, .. } => AnalysisError::invalid(
+                "bounds",
+                crate::sanitize(&params[index]),
+                "exclude the start (the model's value)",
+            ),
+            other => AnalysisError::failed(format!("the fit could not start: {other:?}")),
+        })?;
+    report(&qm, quantity, params, target, &p0, &result, complex)
+}
+
+/// At least one parameter, no fewer points than parameters, and a phase at every point for a
+/// complex fit.
+fn check_request(params: &[String], target: &[TargetPoint], mode: FitMode) -> Result<()> {
     if params.is_empty() {
         return Err(AnalysisError::missing(
             "params",
@@ -301,8 +358,17 @@ pub fn fit(
             ));
         }
     }
-    let qm = QuantityModel::new(model, quantity, params)?;
-    let p0 = qm.initial();
+    Ok(())
+}
+
+/// The search box in the fitted coordinates u = ln(p/p0): each parameter kind's range, narrowed
+/// by the `bounds` given (each of a fitted parameter, positive, and containing the start `p0`).
+fn log_box(
+    qm: &QuantityModel,
+    params: &[String],
+    p0: &[f64],
+    bounds: &[Bound],
+) -> Result<(Vec<f64>, Vec<f64>)> {
     let n = params.len();
     let (mut lo, mut hi) = (vec![f64::NEG_INFINITY; n], vec![0.0; n]);
     for k in 0..n {
@@ -360,19 +426,21 @@ pub fn fit(
         lo[k] = lo[k].max((b.lo / p0[k]).ln());
         hi[k] = hi[k].min((b.hi / p0[k]).ln());
     }
-    let complex = mode == FitMode::Complex;
-    let per = if complex { 2 } else { 1 };
-    let m = per * target.len();
-    let w: Vec<f64> = target
-        .iter()
-        .zip(weights)
-        .map(|(t, w)| w * t.std.map_or(1.0, |s| t.magnitude / s))
-        .collect();
-    // Refuse a target frequency where the model's response is singular, before the search.
-    let mut s = qm.scratch();
-    let mut dq = vec![C64::new(0.0, 0.0); n];
+    Ok((lo, hi))
+}
+
+/// Refuses a target frequency where the model's response is singular at the start, before the
+/// search.
+fn check_regular(
+    qm: &QuantityModel,
+    quantity: &Quantity,
+    p0: &[f64],
+    target: &[TargetPoint],
+    dq: &mut [C64],
+    s: &mut Scratch,
+) -> Result<()> {
     for (i, t) in target.iter().enumerate() {
-        if qm.evaluate(&p0, t.frequency_hz, &mut dq, &mut s).is_none() {
+        if qm.evaluate(p0, t.frequency_hz, dq, s).is_none() {
             return Err(AnalysisError::invalid(
                 "target",
                 format!("row {} frequency_hz = {}", i + 1, t.frequency_hz),
@@ -383,41 +451,7 @@ pub fn fit(
             ));
         }
     }
-    let residuals = |u: &[f64], r: &mut [f64], jac: &mut [f64]| -> std::result::Result<(), ()> {
-        let p: Vec<f64> = u.iter().zip(&p0).map(|(u, p0)| p0 * u.exp()).collect();
-        for (i, t) in target.iter().enumerate() {
-            let Some(q) = qm.evaluate(&p, t.frequency_hz, &mut dq, &mut s) else {
-                r.iter_mut().for_each(|v| *v = f64::NAN);
-                return Ok(());
-            };
-            let lq = q.ln();
-            let row = per * i;
-            r[row] = w[i] * (lq.re - t.magnitude.ln());
-            for k in 0..n {
-                let d = dq[k] / q * p[k];
-                jac[row * n + k] = w[i] * d.re;
-                if complex {
-                    jac[(row + 1) * n + k] = w[i] * d.im;
-                }
-            }
-            if complex {
-                let ph = t.phase_deg.unwrap_or(0.0).to_radians();
-                r[row + 1] = w[i] * wrap_rad(lq.im - ph);
-            }
-        }
-        Ok(())
-    };
-    let u0 = vec![0.0; n];
-    let result =
-        lm::minimise(m, &u0, &lo, &hi, &LmOptions::default(), residuals).map_err(|e| match e {
-            LmError::StartOutsideBounds { index, .. } => AnalysisError::invalid(
-                "bounds",
-                crate::sanitize(&params[index]),
-                "exclude the start (the model's value)",
-            ),
-            other => AnalysisError::failed(format!("the fit could not start: {other:?}")),
-        })?;
-    report(&qm, quantity, params, target, &p0, &result, complex)
+    Ok(())
 }
 
 fn report(
