@@ -206,6 +206,69 @@ fn issue_16_tables_name_dofs_units_and_the_two_seats() {
     }
 }
 
+/// The most significant digits of any number in `line` (a human table shows six at most).
+fn longest_digits(line: &str) -> usize {
+    line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-' || c == '+'))
+        .filter(|w| w.parse::<f64>().is_ok())
+        .map(|w| {
+            let mantissa = w.split('e').next().unwrap();
+            mantissa
+                .chars()
+                .filter(char::is_ascii_digit)
+                .collect::<String>()
+                .trim_start_matches('0')
+                .len()
+        })
+        .max()
+        .unwrap_or(0)
+}
+
+/// Issue 16 point 4 for `ride fit`'s table: six significant digits (the JSON keeps all), the
+/// interval named, the correlation matrix with its column names.
+#[test]
+fn issue_16_fit_table_reads_at_a_glance() {
+    let root = common::root();
+    let target = root.join("tests/data/fit/apparent_mass_noisy.csv");
+    let (code, table, err) = run(&[
+        "fit",
+        "--params",
+        "k_tp,c_tp,m_ut",
+        "--target",
+        target.to_str().unwrap(),
+        "--quantity",
+        "apparent-mass",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    for line in table.lines() {
+        assert!(longest_digits(line) <= 6, "more than six digits: {line}");
+        assert!(!line.contains("-0.000"), "{line}");
+    }
+    assert!(table.contains("95 % interval"), "{table}");
+    let corr = table.lines().position(|l| l == "correlation:").unwrap();
+    let head = table.lines().nth(corr + 1).unwrap();
+    assert!(
+        head.contains("k_tp") && head.contains("c_tp") && head.contains("m_ut"),
+        "{head}"
+    );
+    // The value shown is the JSON's value to six digits.
+    let (_, json, _) = run(&[
+        "fit",
+        "--params",
+        "k_tp,c_tp,m_ut",
+        "--target",
+        target.to_str().unwrap(),
+        "--quantity",
+        "apparent-mass",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let k = v["parameters"]["k_tp"]["value"].as_f64().unwrap();
+    let row = table.lines().find(|l| l.starts_with("k_tp ")).unwrap();
+    let shown: f64 = row.split_whitespace().nth(2).unwrap().parse().unwrap();
+    assert!(rel(shown, k) <= 5e-6, "{shown} vs {k}");
+}
+
 /// Issue 16 point 4: defaults in plain notation, help written per command.
 #[test]
 fn issue_16_help_texts() {

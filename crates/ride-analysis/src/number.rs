@@ -352,6 +352,37 @@ impl CsvWriter<Vec<u8>> {
     }
 }
 
+/// `v` to `digits` significant digits for a human table: plain from 1e-4 to below 1e6 with the
+/// trailing zeros dropped (`89891.4`, `0.0485389`), exponent form outside (`1.20551e-7`); never
+/// `-0`. Machine outputs (JSON, CSV) keep every digit ([`show`], [`Num`]).
+pub fn significant(v: f64, digits: usize) -> String {
+    let digits = digits.max(1);
+    if v == 0.0 || !v.is_finite() {
+        return if v == 0.0 { "0".into() } else { format!("{v}") };
+    }
+    // The decimal exponent after rounding to `digits` digits (9.999995 becomes 1.00000e1).
+    let e: i32 = format!("{v:.*e}", digits - 1)
+        .rsplit('e')
+        .next()
+        .and_then(|x| x.parse().ok())
+        .unwrap_or(0);
+    let trim = |t: String| {
+        if t.contains('.') {
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            t
+        }
+    };
+    if (-4..6).contains(&e) {
+        let decimals = (digits as i32 - 1 - e).max(0) as usize;
+        trim(format!("{v:.decimals$}"))
+    } else {
+        let t = format!("{v:.*e}", digits - 1);
+        let (m, x) = t.split_once('e').unwrap_or((&t, "0"));
+        format!("{}e{x}", trim(m.to_string()))
+    }
+}
+
 /// `v` with `decimals` decimals (and a `+` on positive values when `signed`), never `-0.000`:
 /// a value that rounds to zero is written `0.000` whatever its sign.
 pub fn fixed(v: f64, decimals: usize, signed: bool) -> String {
@@ -440,6 +471,25 @@ mod tests {
             let digits = (next() % 1_000_000) as f64;
             let exp = (next() % 60) as i32 - 30;
             check(digits * 10f64.powi(exp));
+        }
+    }
+
+    #[test]
+    fn significant_digits_for_tables() {
+        assert_eq!(significant(89891.40014132966, 6), "89891.4");
+        assert_eq!(significant(1205.5073185979961, 6), "1205.51");
+        assert_eq!(significant(0.04853890675455816, 6), "0.0485389");
+        assert_eq!(significant(3099.999999999999, 6), "3100");
+        assert_eq!(significant(9.999995, 6), "10");
+        assert_eq!(significant(999999.7, 6), "1e6");
+        assert_eq!(significant(1.2055073e-7, 6), "1.20551e-7");
+        assert_eq!(significant(-0.00012345678, 3), "-0.000123");
+        assert_eq!(significant(0.0, 6), "0");
+        assert_eq!(significant(-2.5e9, 6), "-2.5e9");
+        // Every value read back is within half a unit of its last digit.
+        for v in [123.456789, 0.000987654321, 5.5e-12, 7.77e13, 1.0 / 3.0] {
+            let back: f64 = significant(v, 6).parse().unwrap();
+            assert!(((back - v) / v).abs() <= 5e-6, "{v} -> {back}");
         }
     }
 

@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize, Serializer};
 
 use crate::error::{AnalysisError, Result};
 use crate::input::read_text;
-use crate::number::show;
+use crate::number::{fixed, show, significant};
 
 pub mod quantity;
 pub mod target;
@@ -560,40 +560,47 @@ impl FitReport {
         use std::fmt::Write as _;
         let mut s = String::new();
         let _ = writeln!(s, "fit of {} ({} points)", self.quantity, self.fitted.len());
+        let g = |v: f64| significant(v, 6);
         let _ = writeln!(
             s,
-            "{:<12} {:>14} {:>14} {:>12} {:>30}  bound",
-            "parameter", "initial", "value", "std_error", "ci95"
+            "{:<12} {:>10} {:>10} {:>10} {:>23}  at bound",
+            "parameter", "initial", "value", "std error", "95 % interval"
         );
         for (name, p) in &self.parameters.0 {
-            let ci = p.ci95.map_or("-".to_string(), |[a, b]| {
-                format!("[{}, {}]", show(a), show(b))
-            });
+            let ci = p
+                .ci95
+                .map_or("-".to_string(), |[a, b]| format!("[{}, {}]", g(a), g(b)));
             let _ = writeln!(
                 s,
-                "{:<12} {:>14} {:>14} {:>12} {:>30}  {}",
+                "{:<12} {:>10} {:>10} {:>10} {:>23}  {}",
                 name,
-                show(p.initial),
-                show(p.value),
-                p.std_error.map_or("-".into(), show),
+                g(p.initial),
+                g(p.value),
+                p.std_error.map_or("-".into(), g),
                 ci,
                 if p.at_bound { "yes" } else { "" }
             );
         }
-        let _ = writeln!(s, "correlation:");
+        let names: Vec<&String> = self.correlation.0.iter().map(|(a, _)| a).collect();
+        let head: Vec<String> = names
+            .iter()
+            .map(|n| format!("{:>6}", n.chars().take(6).collect::<String>()))
+            .collect();
+        let _ = writeln!(s, "correlation:\n  {:<12} {}", "", head.join(" "));
         for (a, row) in &self.correlation.0 {
             let cells: Vec<String> = row
                 .0
                 .iter()
-                .map(|(_, r)| r.map_or("     -".into(), |r| format!("{r:>+6.3}")))
+                .map(|(_, r)| r.map_or("     -".into(), |r| fixed(r, 3, true)))
+                .map(|c| format!("{c:>6}"))
                 .collect();
             let _ = writeln!(s, "  {:<12} {}", a, cells.join(" "));
         }
         let _ = writeln!(
             s,
             "cost {}  rms log residual {}  iterations {}  {}",
-            show(self.cost),
-            show(self.rms_log_residual),
+            g(self.cost),
+            g(self.rms_log_residual),
             self.iterations,
             self.message
         );
