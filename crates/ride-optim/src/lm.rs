@@ -187,23 +187,7 @@ pub fn minimise<E>(
     mut f: impl FnMut(&[f64], &mut [f64], &mut [f64]) -> Result<(), E>,
 ) -> Result<LmResult, LmError<E>> {
     let n = x0.len();
-    assert!(lo.len() == n && hi.len() == n, "one bound per variable");
-    for i in 0..n {
-        if !(lo[i] <= x0[i] && x0[i] <= hi[i]) {
-            return Err(LmError::StartOutsideBounds {
-                index: i,
-                value: x0[i],
-                lo: lo[i],
-                hi: hi[i],
-            });
-        }
-    }
-    if m < n {
-        return Err(LmError::Underdetermined {
-            residuals: m,
-            variables: n,
-        });
-    }
+    check_start(m, x0, lo, hi)?;
     let mut x = x0.to_vec();
     let mut r = vec![0.0; m];
     let mut j = vec![0.0; m * n];
@@ -226,118 +210,48 @@ pub fn minimise<E>(
             stop = LmStop::ZeroResidual;
             break;
         }
-        // Normal equations.
-        for k in 0..n {
-            g[k] = (0..m).map(|i| j[i * n + k] * r[i]).sum();
-            for l in 0..=k {
-                let s: f64 = (0..m).map(|i| j[i * n + k] * j[i * n + l]).sum();
-                a[k * n + l] = s;
-                a[l * n + k] = s;
-            }
-        }
+        normal_equations(m, n, &j, &r, &mut g, &mut a);
+        // Free: not on a bound that the descent direction pushes against.
         let free: Vec<usize> = (0..n)
             .filter(|&k| !((x[k] <= lo[k] && g[k] > 0.0) || (x[k] >= hi[k] && g[k] < 0.0)))
             .collect();
-        // MINPACK's test: the cosine of the angle between r and each free column of J.
-        let rnorm = (2.0 * cost).sqrt();
-        let pg = free
-            .iter()
-            .map(|&k| g[k].abs() / (a[k * n + k].sqrt() * rnorm).max(f64::MIN_POSITIVE))
-            .fold(0.0, f64::max);
-        if pg <= options.gtol {
+        if gradient_cosine(&free, &g, &a, cost) <= options.gtol {
             stop = LmStop::Gradient;
             break;
         }
-        // Moré's scaling: the largest diagonal of JᵀJ seen so far per variable, so that a
-        // variable whose column shrinks keeps its damping (and one that barely acts from the start
-        // gets at least 1e-6 of the largest).
-        let dmax = (0..n).map(|k| a[k * n + k]).fold(0.0, f64::max);
-        for k in 0..n {
-            scale[k] = scale[k].max(a[k * n + k]).max(1e-6 * dmax);
-        }
+        update_scale(&mut scale, &a);
         if mu < 0.0 {
             mu = 1.0;
         }
         iterations += 1;
-        let nf = free.len();
-        let mut af = vec![0.0; nf * nf];
-        // The Gauss–Newton step's predicted improvement `½ gᵀA⁻¹g` bounds what any step can
-        // gain; below the cost's rounding (~50 ε of it) no improvement can be verified: take that
-        // step if it does not visibly raise the cost, and stop (otherwise an inconsistent fit stops
-        // where the cost no longer resolves its improvement, about √ε short of the minimum, or
-        // wanders along a flat valley).
-        for (p, &k) in free.iter().enumerate() {
-            for (q, &l) in free.iter().enumerate() {
-                af[p * nf + q] = a[k * n + l];
+        let mut af = vec![0.0; free.len() * free.len()];
+        let damping = Damping {
+            a: &a,
+            g: &g,
+            scale: &scale,
+            free: &free,
+        };
+        if let Some(xt) = unverifiable_gain(&damping, (&x, lo, hi), cost, &mut af) {
+            f(&xt, &mut rt, &mut jt).map_err(LmError::Problem)?;
+            evaluations += 1;
+            let cost_t = half_norm_sq(&rt);
+            if rt.iter().chain(&jt).all(|v| v.is_finite()) && cost_t <= cost * (1.0 + 1e-14) {
+                x = xt;
+                std::mem::swap(&mut r, &mut rt);
+                std::mem::swap(&mut j, &mut jt);
+                cost = cost_t;
             }
-            af[p * nf + p] += 1e-12 * scale[k];
-        }
-        if cholesky(nf, &mut af) {
-            let mut d: Vec<f64> = free.iter().map(|&k| -g[k]).collect();
-            cholesky_solve(nf, &af, &mut d);
-            let gain: f64 = -0.5 * free.iter().zip(&d).map(|(&k, d)| g[k] * d).sum::<f64>();
-            if gain <= 1e-14 * cost {
-                let mut xt = x.clone();
-                for (p, &k) in free.iter().enumerate() {
-                    xt[k] = (x[k] + d[p]).clamp(lo[k], hi[k]);
-                }
-                f(&xt, &mut rt, &mut jt).map_err(LmError::Problem)?;
-                evaluations += 1;
-                let cost_t = half_norm_sq(&rt);
-                if rt.iter().chain(&jt).all(|v| v.is_finite()) && cost_t <= cost * (1.0 + 1e-14) {
-                    x = xt;
-                    std::mem::swap(&mut r, &mut rt);
-                    std::mem::swap(&mut j, &mut jt);
-                    cost = cost_t;
-                }
-                stop = LmStop::Cost;
-                break;
-            }
-        }
-        // Solve the damped system on the free variables.
-        let mut step = vec![0.0; n];
-        let mut solved = false;
-        while mu < 1e30 {
-            for (p, &k) in free.iter().enumerate() {
-                for (q, &l) in free.iter().enumerate() {
-                    af[p * nf + q] = a[k * n + l];
-                }
-                af[p * nf + p] += mu * scale[k];
-            }
-            if cholesky(nf, &mut af) {
-                let mut d: Vec<f64> = free.iter().map(|&k| -g[k]).collect();
-                cholesky_solve(nf, &af, &mut d);
-                // At most MAX_STEP in any variable (a factor e in ln p for ride fit).
-                let big = d.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-                if big > MAX_STEP {
-                    d.iter_mut().for_each(|v| *v *= MAX_STEP / big);
-                }
-                step.iter_mut().for_each(|s| *s = 0.0);
-                for (p, &k) in free.iter().enumerate() {
-                    step[k] = (x[k] + d[p]).clamp(lo[k], hi[k]) - x[k];
-                }
-                solved = true;
-                break;
-            }
-            mu *= nu;
-            nu *= 2.0;
-        }
-        if !solved {
-            stop = LmStop::Stalled;
+            stop = LmStop::Cost;
             break;
         }
+        let Some(step) = damped_step(damping, (&x, lo, hi), (&mut mu, &mut nu), &mut af) else {
+            stop = LmStop::Stalled;
+            break;
+        };
         let xnorm = x.iter().fold(0.0f64, |s, v| s.max(v.abs()));
         let snorm = step.iter().fold(0.0f64, |s, v| s.max(v.abs()));
         let tiny = snorm <= options.xtol * (1.0 + xnorm);
-        // Predicted reduction of the Gauss–Newton model along the (projected) step.
-        let mut pred = 0.0;
-        for k in 0..n {
-            let mut as_k = 0.0;
-            for l in 0..n {
-                as_k += a[k * n + l] * step[l];
-            }
-            pred -= g[k] * step[k] + 0.5 * step[k] * as_k;
-        }
+        let pred = predicted_reduction(n, &a, &g, &step);
         let xt: Vec<f64> = x.iter().zip(&step).map(|(x, s)| x + s).collect();
         f(&xt, &mut rt, &mut jt).map_err(LmError::Problem)?;
         evaluations += 1;
@@ -402,6 +316,164 @@ pub fn minimise<E>(
         stop,
         at_bound,
     })
+}
+
+/// The start must lie in its box, and there must be no fewer residuals than variables.
+fn check_start<E>(m: usize, x0: &[f64], lo: &[f64], hi: &[f64]) -> Result<(), LmError<E>> {
+    let n = x0.len();
+    assert!(lo.len() == n && hi.len() == n, "one bound per variable");
+    for i in 0..n {
+        if !(lo[i] <= x0[i] && x0[i] <= hi[i]) {
+            return Err(LmError::StartOutsideBounds {
+                index: i,
+                value: x0[i],
+                lo: lo[i],
+                hi: hi[i],
+            });
+        }
+    }
+    if m < n {
+        return Err(LmError::Underdetermined {
+            residuals: m,
+            variables: n,
+        });
+    }
+    Ok(())
+}
+
+/// The normal equations of the Gauss–Newton model: `g = Jᵀr` and `a = JᵀJ` (`n × n`, both
+/// triangles written) from the `m × n` row-major `j`.
+fn normal_equations(m: usize, n: usize, j: &[f64], r: &[f64], g: &mut [f64], a: &mut [f64]) {
+    for k in 0..n {
+        g[k] = (0..m).map(|i| j[i * n + k] * r[i]).sum();
+        for l in 0..=k {
+            let s: f64 = (0..m).map(|i| j[i * n + k] * j[i * n + l]).sum();
+            a[k * n + l] = s;
+            a[l * n + k] = s;
+        }
+    }
+}
+
+/// MINPACK's gradient test: the largest cosine of the angle between `r` (of half squared norm
+/// `cost`) and a free column of `J`, from `g = Jᵀr` and the diagonal of `a = JᵀJ`.
+fn gradient_cosine(free: &[usize], g: &[f64], a: &[f64], cost: f64) -> f64 {
+    let n = g.len();
+    let rnorm = (2.0 * cost).sqrt();
+    free.iter()
+        .map(|&k| g[k].abs() / (a[k * n + k].sqrt() * rnorm).max(f64::MIN_POSITIVE))
+        .fold(0.0, f64::max)
+}
+
+/// Moré's scaling: the largest diagonal of JᵀJ seen so far per variable, so that a variable whose
+/// column shrinks keeps its damping (and one that barely acts from the start gets at least 1e-6
+/// of the largest).
+fn update_scale(scale: &mut [f64], a: &[f64]) {
+    let n = scale.len();
+    let dmax = (0..n).map(|k| a[k * n + k]).fold(0.0, f64::max);
+    for k in 0..n {
+        scale[k] = scale[k].max(a[k * n + k]).max(1e-6 * dmax);
+    }
+}
+
+/// The Gauss–Newton step's predicted improvement `½ gᵀA⁻¹g` bounds what any step can gain; below
+/// the cost's rounding (~50 ε of it) no improvement can be verified. Then the Gauss–Newton point
+/// (clipped to the box), which the search takes if it does not visibly raise the cost, and stops
+/// (otherwise an inconsistent fit stops where the cost no longer resolves its improvement, about
+/// √ε short of the minimum, or wanders along a flat valley); `None` while the gain is verifiable.
+fn unverifiable_gain(
+    d: &Damping<'_>,
+    (x, lo, hi): (&[f64], &[f64], &[f64]),
+    cost: f64,
+    af: &mut [f64],
+) -> Option<Vec<f64>> {
+    let (n, nf) = (x.len(), d.free.len());
+    for (p, &k) in d.free.iter().enumerate() {
+        for (q, &l) in d.free.iter().enumerate() {
+            af[p * nf + q] = d.a[k * n + l];
+        }
+        af[p * nf + p] += 1e-12 * d.scale[k];
+    }
+    if !cholesky(nf, af) {
+        return None;
+    }
+    let mut dx: Vec<f64> = d.free.iter().map(|&k| -d.g[k]).collect();
+    cholesky_solve(nf, af, &mut dx);
+    let gain: f64 = -0.5
+        * d.free
+            .iter()
+            .zip(&dx)
+            .map(|(&k, v)| d.g[k] * v)
+            .sum::<f64>();
+    if gain > 1e-14 * cost {
+        return None;
+    }
+    let mut xt = x.to_vec();
+    for (p, &k) in d.free.iter().enumerate() {
+        xt[k] = (x[k] + dx[p]).clamp(lo[k], hi[k]);
+    }
+    Some(xt)
+}
+
+/// What the damped system is made of: `a = JᵀJ`, `g = Jᵀr`, Moré's per-variable `scale`, and the
+/// variables `free` to move (the others are held on their bounds).
+#[derive(Clone, Copy)]
+struct Damping<'a> {
+    a: &'a [f64],
+    g: &'a [f64],
+    scale: &'a [f64],
+    free: &'a [usize],
+}
+
+/// The Levenberg–Marquardt step on the free variables: `(A_FF + μ·diag(scale)) d = −g_F`, its
+/// largest component at most [`MAX_STEP`], clipped to the box around `x`. Raises `μ` (by `ν`, which
+/// doubles) until the damped matrix factors; `None` when it still does not at μ = 1e30. `af` is
+/// scratch of `|F|²`.
+fn damped_step(
+    d: Damping<'_>,
+    (x, lo, hi): (&[f64], &[f64], &[f64]),
+    (mu, nu): (&mut f64, &mut f64),
+    af: &mut [f64],
+) -> Option<Vec<f64>> {
+    let (n, nf) = (x.len(), d.free.len());
+    let mut step = vec![0.0; n];
+    while *mu < 1e30 {
+        for (p, &k) in d.free.iter().enumerate() {
+            for (q, &l) in d.free.iter().enumerate() {
+                af[p * nf + q] = d.a[k * n + l];
+            }
+            af[p * nf + p] += *mu * d.scale[k];
+        }
+        if cholesky(nf, af) {
+            let mut dx: Vec<f64> = d.free.iter().map(|&k| -d.g[k]).collect();
+            cholesky_solve(nf, af, &mut dx);
+            // At most MAX_STEP in any variable (a factor e in ln p for ride fit).
+            let big = dx.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            if big > MAX_STEP {
+                dx.iter_mut().for_each(|v| *v *= MAX_STEP / big);
+            }
+            for (p, &k) in d.free.iter().enumerate() {
+                step[k] = (x[k] + dx[p]).clamp(lo[k], hi[k]) - x[k];
+            }
+            return Some(step);
+        }
+        *mu *= *nu;
+        *nu *= 2.0;
+    }
+    None
+}
+
+/// The reduction of the Gauss–Newton model `−(gᵀs + ½ sᵀAs)` predicted along the (projected)
+/// step `s`.
+fn predicted_reduction(n: usize, a: &[f64], g: &[f64], step: &[f64]) -> f64 {
+    let mut pred = 0.0;
+    for k in 0..n {
+        let mut as_k = 0.0;
+        for l in 0..n {
+            as_k += a[k * n + l] * step[l];
+        }
+        pred -= g[k] * step[k] + 0.5 * step[k] * as_k;
+    }
+    pred
 }
 
 /// The covariance of a least-squares estimate: `s² (J_FᵀJ_F)⁻¹` over the free variables `F`
