@@ -590,6 +590,7 @@ impl PyModel {
             settle_s: settle,
             welch_segment,
             responses: responses.unwrap_or_default(),
+            track_coherence: Default::default(),
         };
         crate::time::crosscheck(py, &self.model, &config)
     }

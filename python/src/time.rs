@@ -259,6 +259,8 @@ pub fn simulate<'py>(
     config: &SimulateConfig,
     series: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
+    // Several road contacts (issue 18): the CLI simulates them; the package does not yet.
+    ride_analysis::input::single_input(model, "the package's time-domain simulation").py()?;
     let simulation = py.detach(|| Simulation::new(model, config)).py()?;
     let messages = warn(py, simulation.warnings())?;
     let n = simulation.samples();
@@ -347,6 +349,7 @@ pub fn crosscheck<'py>(
     model: &ride_model::Model,
     config: &CrosscheckConfig,
 ) -> PyResult<Bound<'py, PyAny>> {
+    ride_analysis::input::single_input(model, "the package's cross-check").py()?;
     let check = py.detach(|| Crosscheck::new(model, config)).py()?;
     let messages = warn(py, check.warnings())?;
     let (report, columns) = py
@@ -545,6 +548,7 @@ impl<'py> SimulateArgs<'py> {
                 None => Oversample::Auto,
             },
             responses: self.responses.clone(),
+            track_coherence: Default::default(),
         })
     }
 }

@@ -55,6 +55,14 @@ pub struct CrosscheckArgs {
     /// Welch segment length in samples (even), for --psd-out
     #[arg(long, value_name = "N", default_value_t = 4096)]
     pub welch_segment: usize,
+    /// Coherence of a vehicle's two tracks on both sides: identical, independent, or FILE.csv
+    /// (n_cycles_per_m,coherence); used by models with contacts at two lateral offsets
+    #[arg(
+        long,
+        value_name = "identical|independent|FILE.csv",
+        default_value = "identical"
+    )]
+    pub track_coherence: String,
     #[command(flatten)]
     pub responses: ResponseArgs,
     #[command(flatten)]
@@ -95,6 +103,7 @@ impl TryFrom<&CrosscheckArgs> for CrosscheckConfig {
             settle_s: args.settle,
             welch_segment: args.psd_out.as_ref().map(|_| args.welch_segment),
             responses: args.responses.responses.clone(),
+            track_coherence: ride_analysis::tracks::TrackCoherence::parse(&args.track_coherence),
         })
     }
 }

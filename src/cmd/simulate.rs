@@ -96,9 +96,18 @@ pub struct SimulateArgs {
     /// The profile's distance column, by name (ending in _m or _mm) [default: distance_m|distance_mm]
     #[arg(long, value_name = "NAME")]
     pub distance_column: Option<String>,
-    /// The profile's height column, by name (ending in _m or _mm) [default: height_m|height_mm]
+    /// The profile's height column, by name (ending in _m or _mm) [default: height_m|height_mm];
+    /// a vehicle on two tracks takes two, LEFT,RIGHT
     #[arg(long, value_name = "NAME")]
     pub height_column: Option<String>,
+    /// Coherence of a vehicle's two tracks under --excitation road: identical, independent, or
+    /// FILE.csv (n_cycles_per_m,coherence); used by models with contacts at two lateral offsets
+    #[arg(
+        long,
+        value_name = "identical|independent|FILE.csv",
+        default_value = "identical"
+    )]
+    pub track_coherence: String,
     /// Vehicle speed, km/h [default: 30 for bump, pothole, halfsine, profile; 80 for sine, road]
     #[arg(long, value_name = "V")]
     pub speed_kmh: Option<f64>,
@@ -249,6 +258,7 @@ impl TryFrom<&SimulateArgs> for SimulateConfig {
             weighting_method: args.sampling.weighting_method.map(WeightingMethod::method),
             oversample: parse_oversample(&args.sampling.oversample)?,
             responses: args.responses.responses.clone(),
+            track_coherence: ride_analysis::tracks::TrackCoherence::parse(&args.track_coherence),
         })
     }
 }

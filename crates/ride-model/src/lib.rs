@@ -36,7 +36,8 @@ pub use error::ModelError;
 pub use geometry::{Body, Contact, EndTerms, Point};
 pub use matrix::Matrix;
 pub use model::{
-    Dof, Element, ElementKind, Matrices, Model, Node, Parameter, ParameterKind, Roles, StateSpace,
+    Dof, Element, ElementKind, InputsStateSpace, Matrices, Model, Node, Parameter, ParameterKind,
+    Roles, StateSpace,
 };
 pub use model::{
     MAX_DAMPING_N_S_M, MAX_DOFS, MAX_MASS_KG, MAX_NAME_LEN, MAX_STIFFNESS_N_M, MIN_MASS_KG, ROAD,

@@ -274,6 +274,26 @@ impl StateSpace {
     }
 }
 
+/// First-order realisation with one input per road contact, `ẋ = A x + B y` (`y`: the contacts'
+/// displacements in [`Model::contacts`] order), accelerations `q̈ = C_a x + D_a y + E_a ẏ`.
+///
+/// The state is `x = [q; q̇ − M⁻¹ B_c y]`; column `c` of `B`, `D_a`, `E_a` is what
+/// [`StateSpace`]'s vectors are for a model whose only contact is `c` (with one contact the same
+/// numbers, bit for bit).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputsStateSpace {
+    /// State matrix `A` (`2n × 2n`).
+    pub a: Matrix,
+    /// Input matrix `B` (`2n × contacts`), per metre of each contact's displacement.
+    pub b: Matrix,
+    /// Acceleration output matrix `C_a` (`n × 2n`).
+    pub acc_c: Matrix,
+    /// Acceleration feed-through of the contacts' displacements `D_a` (`n × contacts`), 1/s².
+    pub acc_d: Matrix,
+    /// Acceleration feed-through of the contacts' velocities `E_a` (`n × contacts`), 1/s.
+    pub acc_e: Matrix,
+}
+
 /// One DOF or one rigid body, in the order the builder received them.
 #[derive(Debug, Clone)]
 enum Entry {
@@ -1106,6 +1126,34 @@ impl Model {
             a,
             b,
             acc_c,
+            acc_d,
+            acc_e,
+        }
+    }
+
+    /// The first-order realisation with one input per road contact ([`InputsStateSpace`]); `A`
+    /// and `C_a` are those of [`Model::state_space`].
+    pub fn inputs_state_space(&self) -> InputsStateSpace {
+        let m = self.assemble();
+        let ss = self.state_space();
+        let (n, contacts) = (m.len(), m.contacts());
+        let acc_e = Matrix::from_fn(n, contacts, |i, c| m.input_damping[(i, c)] / m.mass[i]);
+        let mut b = Matrix::zeros(2 * n, contacts);
+        for c in 0..contacts {
+            for i in 0..n {
+                b[(i, c)] = acc_e[(i, c)];
+                let mut cme = 0.0; // (C M⁻¹ B_c)_ic
+                for j in 0..n {
+                    cme += m.damping[(i, j)] * acc_e[(j, c)];
+                }
+                b[(n + i, c)] = (m.input_stiffness[(i, c)] - cme) / m.mass[i];
+            }
+        }
+        let acc_d = Matrix::from_fn(n, contacts, |i, c| b[(n + i, c)]);
+        InputsStateSpace {
+            a: ss.a,
+            b,
+            acc_c: ss.acc_c,
             acc_d,
             acc_e,
         }

@@ -169,6 +169,7 @@ impl HalfSine {
 pub struct Sine {
     amplitude_m: f64,
     frequency_hz: f64,
+    advance_s: f64,
 }
 
 impl Sine {
@@ -177,7 +178,14 @@ impl Sine {
         Ok(Sine {
             amplitude_m: positive("amplitude", amplitude_m)?,
             frequency_hz: positive("frequency", frequency_hz)?,
+            advance_s: 0.0,
         })
+    }
+
+    /// The same sine `advance_s` earlier, `A·sin(2π f (t + advance_s))`: what a contact
+    /// `x_i = v·advance_s` ahead of the vehicle reference sees.
+    pub fn advanced(self, advance_s: f64) -> Sine {
+        Sine { advance_s, ..self }
     }
 
     /// By wavelength `λ` (m) at speed `v` (m/s): `f = v/λ`.
@@ -202,7 +210,9 @@ impl Sine {
 
     /// `y(t)`, m.
     pub fn at(&self, t_s: f64) -> f64 {
-        self.amplitude_m * (2.0 * std::f64::consts::PI * self.frequency_hz * t_s).sin()
+        // `t + 0.0` is `t`: the sine of one contact is the same bits as before contacts existed.
+        self.amplitude_m
+            * (2.0 * std::f64::consts::PI * self.frequency_hz * (t_s + self.advance_s)).sin()
     }
 }
 

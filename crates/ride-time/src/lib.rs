@@ -121,6 +121,7 @@ mod discrete;
 pub mod evaluate;
 mod excitation;
 mod expm;
+pub mod inputs;
 mod linalg;
 mod metrics;
 pub mod outputs;
@@ -139,6 +140,7 @@ pub use evaluate::{
 };
 pub use excitation::{Excitation, ExcitationError, HalfSine, Passage, Sine, Trapezoid};
 pub use expm::expm;
+pub use inputs::{InputsDiscretised, InputsSimulation};
 pub use metrics::{Metrics, Summary};
 pub use outputs::{ResponseMetrics, ResponseOutputs, ResponseSummary};
 pub use peaks::{exact_peaks, Peaks};
@@ -147,7 +149,7 @@ pub use recording::{
     Channel, OtherColumn, OtherUnit, ReadOptions, RecordingError, RecordingErrorKind,
     RecordingInfo, RecordingReader, Sampling, Unit,
 };
-pub use road::{Amplitudes, Harmonic, RandomRoad, RoadError, RoadSpec};
+pub use road::{Amplitudes, ContactPlacement, Harmonic, RandomRoad, RoadError, RoadSpec};
 pub use weighting::{
     weight_fft, Extension, FilterBank, MixedFilterBank, RunningRms, SimulationOptions, TimeWarning,
     WeightedMetrics, WeightedSimulation, WeightedSummary, WeightingFilter, MAX_OVERSAMPLE,

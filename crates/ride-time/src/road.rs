@@ -146,6 +146,31 @@ pub struct Harmonic {
     pub phase_rad: f64,
 }
 
+/// Where a contact of a vehicle samples the road ([`RandomRoad::synthesise_contacts`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactPlacement {
+    /// `x_i/v`, s: the contact sees the road `x_i/v` earlier than the vehicle reference.
+    pub advance_s: f64,
+    /// The track: 0 (the first contact's) or 1.
+    pub track: usize,
+}
+
+/// The real inverse FFT of a half spectrum into `n` samples (bins 0 and `N/2` zero).
+fn inverse(
+    c2r: Option<&dyn realfft::ComplexToReal<f64>>,
+    spectrum: &mut [Complex64],
+    n: usize,
+) -> Result<Vec<f64>, RoadError> {
+    let mut samples = try_filled(n, 0.0, n)?;
+    if let Some(c2r) = c2r {
+        let mut scratch = try_filled(c2r.get_scratch_len(), Complex64::new(0.0, 0.0), n)?;
+        // Bins 0 and N/2 are zero (real), as the real transform requires.
+        c2r.process_with_scratch(spectrum, &mut samples, &mut scratch)
+            .expect("a real half spectrum of the planned length");
+    }
+    Ok(samples)
+}
+
 /// A synthesised random road record: samples at `t_j = j/fs`, periodic with its length.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RandomRoad {
@@ -295,13 +320,7 @@ impl RandomRoad {
             let k = (h.frequency_hz * duration).round() as usize;
             spectrum[k] *= 0.5 * h.amplitude_m;
         }
-        let mut samples = try_filled(n, 0.0, n)?;
-        if let Some(c2r) = c2r {
-            let mut scratch = try_filled(c2r.get_scratch_len(), Complex64::new(0.0, 0.0), n)?;
-            // Bins 0 and N/2 are zero (real), as the real transform requires.
-            c2r.process_with_scratch(&mut spectrum, &mut samples, &mut scratch)
-                .expect("a real half spectrum of the planned length");
-        }
+        let samples = inverse(c2r.as_deref(), &mut spectrum, n)?;
         Ok(RandomRoad {
             spec: *spec,
             fs_hz,
@@ -309,6 +328,85 @@ impl RandomRoad {
             harmonics,
             band_mean_square_m2: power_law_integral(g, w, n1, n2),
         })
+    }
+
+    /// The roads under several contacts of a vehicle, synthesised together (see
+    /// [`ContactPlacement`]): contact `i` sees `y_{t(i)}(t + τ_i)` with `τ_i = advance_s`, the
+    /// track `t(i) = 0` the road of [`RandomRoad::synthesise`] (same seed, same phases), the track
+    /// 1 the road whose harmonic `k` is `A_k·(c_k cos(θ_k) − σ_k √(1 − c_k²) sin(θ_k))`, with
+    /// `θ_k = 2π f_k t + φ_k`, `c_k = coherence(f_k/v)` (cycles/m) and a sign `σ_k = ±1` drawn
+    /// per harmonic (the top bit of one more draw of the generator, in ascending `k`, after the
+    /// phases and the Rayleigh draws). Per harmonic both tracks have the amplitude `A_k` and their
+    /// co-spectrum is `c_k·A_k²/2`: exactly the one-sided cross-PSD `c(n)·G` of the bin; the
+    /// quadrature part `±√(1 − c_k²)·A_k²/2` alternates in sign at random, so that it averages
+    /// out of every response. With `c_k = 1` track 1 is track 0, bit for bit.
+    ///
+    /// # Errors
+    /// As [`RandomRoad::synthesise`].
+    pub fn synthesise_contacts(
+        spec: &RoadSpec,
+        fs_hz: f64,
+        n: usize,
+        contacts: &[ContactPlacement],
+        coherence: &dyn Fn(f64) -> f64,
+    ) -> Result<Vec<RandomRoad>, RoadError> {
+        let base = RandomRoad::synthesise(spec, fs_hz, n)?;
+        let duration = n as f64 / fs_hz;
+        // The signs, drawn after every draw `synthesise` made.
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(spec.seed);
+        let count = (n / 2).saturating_sub(1);
+        let draws = count
+            + if spec.amplitudes == Amplitudes::Rayleigh {
+                base.harmonics.len()
+            } else {
+                0
+            };
+        for _ in 0..draws {
+            rng.next_u64();
+        }
+        let mixing: Vec<Complex64> = base
+            .harmonics
+            .iter()
+            .map(|h| {
+                let c = coherence(h.frequency_hz / spec.speed_m_s).clamp(0.0, 1.0);
+                let sign = if rng.next_u64() >> 63 == 1 { -1.0 } else { 1.0 };
+                Complex64::new(c, sign * (1.0 - c * c).max(0.0).sqrt())
+            })
+            .collect();
+        let mut planner = RealFftPlanner::<f64>::new();
+        let c2r = (n > 0).then(|| planner.plan_fft_inverse(n));
+        let half = c2r.as_ref().map_or(0, |f| f.complex_len());
+        let mut out = Vec::with_capacity(contacts.len());
+        for p in contacts {
+            let right = p.track == 1;
+            if p.advance_s == 0.0 && (!right || mixing.iter().all(|m| m.re == 1.0)) {
+                out.push(base.clone());
+                continue;
+            }
+            let mut spectrum = try_filled(half, Complex64::new(0.0, 0.0), n)?;
+            let mut harmonics = base.harmonics.clone();
+            for (h, m) in harmonics.iter_mut().zip(&mixing) {
+                let k = (h.frequency_hz * duration).round() as usize;
+                let mut shift = Complex64::from_polar(
+                    1.0,
+                    2.0 * std::f64::consts::PI * h.frequency_hz * p.advance_s,
+                );
+                if right && m.re != 1.0 {
+                    shift *= m;
+                }
+                let x = Complex64::from_polar(0.5 * h.amplitude_m, h.phase_rad) * shift;
+                spectrum[k] = x;
+                h.phase_rad = x.arg();
+                h.amplitude_m = 2.0 * x.norm();
+            }
+            let samples = inverse(c2r.as_deref(), &mut spectrum, n)?;
+            out.push(RandomRoad {
+                samples,
+                harmonics,
+                ..base.clone()
+            });
+        }
+        Ok(out)
     }
 
     /// What was synthesised.

@@ -16,6 +16,7 @@
 //! discretises the model (its [`Crosscheck::warnings`] are known then); [`Crosscheck::run`]
 //! simulates and integrates into a [`CrosscheckReport`] and, when a Welch segment was asked for,
 //! the Welch estimates beside the analytic PSDs ([`PsdComparison`]).
+mod inputs;
 mod predict;
 mod report;
 
@@ -24,8 +25,9 @@ use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
 use ride_model::Model;
 use ride_model::{Node, Response};
 use ride_time::{
-    weight_fft, Amplitudes, Extension, Hold, Metrics, Psd, RandomRoad, ResponseOutputs, RoadSpec,
-    Sample, SimulationOptions, WeightedMetrics, WeightedSimulation, Welch,
+    weight_fft, Amplitudes, Extension, Hold, InputsSimulation, Metrics, Psd, RandomRoad,
+    ResponseOutputs, RoadSpec, Sample, SimulationOptions, WeightedMetrics, WeightedSimulation,
+    Welch,
 };
 use serde::{Deserialize, Serialize};
 
@@ -45,6 +47,8 @@ use crate::sampling::{
     WeightingChoice, WeightingMethod, MAX_STEPS,
 };
 use crate::simulate::synthesis_band;
+use crate::tracks::TrackCoherence;
+use inputs::CrossInputs;
 use predict::{Predictor, SampledRms, TimeWeighting};
 
 /// Longest Welch segment: every DOF keeps a few segments in memory, and the PSD table has one row
@@ -97,6 +101,10 @@ pub struct CrosscheckConfig {
     /// are; the weighting applies to acceleration responses only.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub responses: Vec<String>,
+    /// Coherence of a vehicle's two tracks on both sides; left out of the config when
+    /// `identical`.
+    #[serde(default, skip_serializing_if = "TrackCoherence::is_identical")]
+    pub track_coherence: TrackCoherence,
 }
 
 fn default_duration() -> f64 {
@@ -130,6 +138,7 @@ impl CrosscheckConfig {
             settle_s: None,
             welch_segment: None,
             responses: Vec::new(),
+            track_coherence: TrackCoherence::Identical,
         }
     }
 }
@@ -149,6 +158,7 @@ pub struct Crosscheck<'m> {
     resolution: Resolved,
     warnings: Vec<Warning>,
     responses: Vec<Response>,
+    inputs: Option<CrossInputs>,
 }
 
 /// The outcome of [`Crosscheck::run`].
@@ -164,7 +174,10 @@ pub struct CrosscheckResult {
 impl<'m> Crosscheck<'m> {
     /// Validates `config` for `model`, synthesises the road and discretises the model.
     pub fn new(model: &'m Model, config: &CrosscheckConfig) -> Result<Self> {
-        crate::input::single_input(model, "the cross-check")?;
+        let several = model.contacts().len() > 1;
+        if several {
+            refuse_single_input_options(config)?;
+        }
         let psd = config.road.require()?;
         let v = speed_m_s(config.speed_kmh)?;
         let temporal = psd.at_speed(v).map_err(|e| {
@@ -235,7 +248,14 @@ impl<'m> Crosscheck<'m> {
             .map(|w| Warning(nyquist_remedy(w)))
             .collect();
         let warmup = warmup(config.settle_s, &sim, duration, n, k)?;
-        let resolution = resolve(model, &modal, &road, &sim, config, choice);
+        let inputs = match several {
+            true => Some(cross_inputs(model, config, &road, choice, k)?),
+            false => None,
+        };
+        let resolution = match &inputs {
+            Some(i) => resolve_inputs(model, &modal, i, &sim, config, choice),
+            None => resolve(model, &modal, &road, &sim, config, choice),
+        };
         warnings.extend(resolution.warnings(fs, k));
         Ok(Crosscheck {
             model,
@@ -250,6 +270,7 @@ impl<'m> Crosscheck<'m> {
             resolution,
             warnings,
             responses,
+            inputs,
         })
     }
 
@@ -263,6 +284,9 @@ impl<'m> Crosscheck<'m> {
     pub fn run(self) -> Result<CrosscheckResult> {
         let time = self.simulate()?;
         let model = self.model;
+        if self.inputs.is_some() {
+            return self.run_inputs(&time);
+        }
         let mut plan = SpectralPlan::with_responses(model, &self.responses)
             .map_err(|e| AnalysisError::freq(model.name(), e))?;
         let (f1, f2) = self.band;
@@ -299,6 +323,34 @@ impl<'m> Crosscheck<'m> {
             )?),
             None => None,
         };
+        Ok(CrosscheckResult { report, psd })
+    }
+
+    /// [`Crosscheck::run`] of a vehicle: the multi-input spectral RMS with the same coherence,
+    /// the prediction from the contacts' own harmonics.
+    fn run_inputs(self, time: &TimeSide) -> Result<CrosscheckResult> {
+        let model = self.model;
+        let i = self.inputs.as_ref().expect("several inputs");
+        let (f1, f2) = self.band;
+        let options = SpectralOptions {
+            band: Band::Hz {
+                f1_hz: f1,
+                f2_hz: f2,
+            },
+            rel_tol: 1e-10,
+            weighting: self.choice.curve,
+            ..SpectralOptions::default()
+        };
+        let spectral = i
+            .plan
+            .evaluate(&self.temporal, &i.coherence, &options)
+            .map_err(|e| AnalysisError::freq(model.name(), e))?;
+        let predicted = self.resolution.sampled.time.clone();
+        let mut report = CrosscheckReport::new(&self, time, &spectral.into(), &predicted)?;
+        report.contacts = Some(i.reports.clone());
+        report.track_coherence = Some(self.config.track_coherence.name());
+        // The Welch estimates are refused for several inputs (refuse_single_input_options).
+        let psd = None;
         Ok(CrosscheckResult { report, psd })
     }
 
@@ -402,7 +454,7 @@ impl<'m> Crosscheck<'m> {
                 }
             }
             None => {
-                self.sim.simulate(fine_road, |s: Sample<'_>, w| {
+                let on_sample = |s: Sample<'_>, w: Option<&[f64]>| {
                     if s.index < end {
                         metrics.observe(&s);
                     }
@@ -416,7 +468,16 @@ impl<'m> Crosscheck<'m> {
                             response_sum_sq[r] += v * v;
                         }
                     }
-                });
+                };
+                match &self.inputs {
+                    Some(i) => {
+                        let steps = i.sim.simulation_samples(end + 1);
+                        i.sim.simulate(steps, |k, y| i.fill(k, y), on_sample);
+                    }
+                    None => {
+                        self.sim.simulate(fine_road, on_sample);
+                    }
+                }
             }
         }
         let roles = model.roles();
@@ -580,6 +641,87 @@ fn resolve(
     } else {
         predictor.rate_within(fine_fs, SAMPLING_TOLERANCE)
     };
+    Resolved {
+        names: model.dof_names().iter().map(|n| n.to_string()).collect(),
+        criterion: Resolution::new(model, Some(modal), fine_fs),
+        sampled,
+        within_tolerance_hz,
+    }
+}
+
+/// Refuses what the cross-check of a vehicle does not offer: responses and the FFT weighting
+/// (they take one road input).
+fn refuse_single_input_options(config: &CrosscheckConfig) -> Result<()> {
+    let what = "; this model has several road contacts (a vehicle)";
+    if let Some(r) = config.responses.first() {
+        return Err(AnalysisError::invalid(
+            "responses",
+            r.clone(),
+            format!("the cross-check's responses take one road input{what}"),
+        ));
+    }
+    if config.weighting_method == Some(WeightingMethod::Fft) {
+        return Err(AnalysisError::invalid(
+            "weighting_method",
+            "fft",
+            format!("the cross-check's FFT weighting takes one road input{what}; use filter"),
+        ));
+    }
+    if let Some(segment) = config.welch_segment {
+        return Err(AnalysisError::invalid(
+            "welch_segment",
+            segment.to_string(),
+            format!("the cross-check's PSD estimates take one road input{what}"),
+        ));
+    }
+    Ok(())
+}
+
+/// The several-input side: the discretisation with one input per contact and the contacts' roads.
+fn cross_inputs(
+    model: &Model,
+    config: &CrosscheckConfig,
+    road: &RandomRoad,
+    choice: WeightingChoice,
+    k: usize,
+) -> Result<CrossInputs> {
+    let sim = InputsSimulation::new(
+        model,
+        &SimulationOptions {
+            fs_hz: config.fs_hz,
+            hold: config.hold,
+            oversample: k,
+            weighting: choice.filter_curve(),
+        },
+    )
+    .map_err(|e| {
+        AnalysisError::failed(format!(
+            "discretisation of model {}: {e}",
+            crate::sanitize(model.name())
+        ))
+    })?;
+    CrossInputs::new(model, road, sim, config.track_coherence.coherence()?)
+}
+
+/// [`resolve`] of a vehicle: the criterion, and the prediction from the contacts' harmonics.
+fn resolve_inputs(
+    model: &Model,
+    modal: &ride_freq::ModalForm,
+    inputs: &CrossInputs,
+    sim: &WeightedSimulation,
+    config: &CrosscheckConfig,
+    choice: WeightingChoice,
+) -> Resolved {
+    let fine_fs = sim.simulation_fs_hz();
+    let continuous = choice.curve.map(Weighting::new);
+    let (sampled, within_tolerance_hz) = inputs.sampled(
+        config.fs_hz,
+        fine_fs,
+        config.hold,
+        sim.filter(),
+        continuous.as_ref(),
+        SAMPLING_TOLERANCE,
+    );
     Resolved {
         names: model.dof_names().iter().map(|n| n.to_string()).collect(),
         criterion: Resolution::new(model, Some(modal), fine_fs),

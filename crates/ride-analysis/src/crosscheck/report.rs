@@ -131,6 +131,12 @@ pub struct CrosscheckReport {
     /// The responses asked for, by label (absent without).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub responses: Option<crate::responses::PerResponse<ResponseComparison>>,
+    /// A vehicle's road contacts (absent with one contact).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contacts: Option<Vec<crate::simulate::contacts::ContactReport>>,
+    /// The coherence of a vehicle's two tracks on both sides (absent with one contact).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub track_coherence: Option<String>,
 }
 
 /// One response compared in both domains.
@@ -268,6 +274,8 @@ impl CrosscheckReport {
             }),
             resolution: resolution(xc, time_rms, &names),
             responses: None,
+            contacts: None,
+            track_coherence: None,
         })
     }
 

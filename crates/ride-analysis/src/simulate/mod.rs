@@ -8,6 +8,7 @@
 //! obstacle: [`crate::resolution`]); [`Simulation::run`] streams the record through a [`SeriesSink`] into a
 //! [`SimulateReport`], whose JSON is what `ride simulate --format json` prints.
 //! [`SimulateRequest`] is the same analysis as the studies evaluate it, once per parameter set.
+pub mod contacts;
 mod describe;
 mod excitation;
 mod record;
@@ -16,7 +17,7 @@ mod request;
 
 use ride_iso::WeightingCurve;
 use ride_model::Model;
-use ride_time::{Excitation, Hold, SimulationOptions, WeightedSimulation};
+use ride_time::{Excitation, Hold, InputsSimulation, SimulationOptions, WeightedSimulation};
 use serde::{Deserialize, Serialize};
 
 pub use describe::{
@@ -42,6 +43,7 @@ use crate::sampling::{
     check_steps, check_stored, hold_serde, nyquist_remedy, samples, sampling_rate, Oversample,
     WeightingChoice, WeightingMethod,
 };
+use crate::tracks::TrackCoherence;
 use record::{replay_fft, Recorder};
 
 /// What `ride simulate` computes.
@@ -82,6 +84,10 @@ pub struct SimulateConfig {
     /// and RMS each, unweighted (the weighting applies to the accelerations' own metrics).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub responses: Vec<String>,
+    /// Coherence of a vehicle's two tracks (a model with contacts at two lateral offsets) for a
+    /// synthesised road; left out of the config when `identical`.
+    #[serde(default, skip_serializing_if = "TrackCoherence::is_identical")]
+    pub track_coherence: TrackCoherence,
 }
 
 fn default_delay() -> f64 {
@@ -108,6 +114,7 @@ impl SimulateConfig {
             weighting_method: None,
             oversample: Oversample::Auto,
             responses: Vec::new(),
+            track_coherence: TrackCoherence::Identical,
         }
     }
 }
@@ -136,6 +143,13 @@ pub(crate) enum Purpose {
 
 impl Setup {
     pub fn new(config: &SimulateConfig, purpose: Purpose) -> Result<Self> {
+        Setup::with_spread(config, purpose, 0.0)
+    }
+
+    /// As [`Setup::new`] for contacts `spread_m` apart (`x_front − x_rear`, m): a profile's
+    /// default record lasts until the rear-most contact has left it, and an obstacle or profile
+    /// the rear-most contact meets after the record ends is refused.
+    pub fn with_spread(config: &SimulateConfig, purpose: Purpose, spread_m: f64) -> Result<Self> {
         let fs = sampling_rate(config.fs_hz)?;
         let choice = WeightingChoice::new(
             config.weighting,
@@ -163,9 +177,17 @@ impl Setup {
                 oversample: k,
             },
         )?;
+        let speed_kmh = config
+            .speed_kmh
+            .unwrap_or_else(|| config.excitation.default_speed_kmh());
+        let lag_s = spread_m / crate::road::speed_m_s(speed_kmh)?;
+        let default_duration = match built.report {
+            ExcitationReport::Profile(_) => built.default_duration_s + lag_s,
+            _ => built.default_duration_s,
+        };
         let duration = positive(
             "duration_s",
-            config.duration_s.unwrap_or(built.default_duration_s),
+            config.duration_s.unwrap_or(default_duration),
             "s",
         )?;
         let n = samples(duration, fs)?;
@@ -179,7 +201,12 @@ impl Setup {
                 "the record of --weighting-method fft (every DOF, unweighted and weighted)",
             )?;
         }
-        let warnings = check_passage(&built.report, duration)?;
+        // Several contacts: the rear-most must meet the input, and the record's flat tail counts
+        // from when it leaves the input.
+        if let (true, Some((delay, _))) = (spread_m > 0.0, built.report.passage()) {
+            contacts::check_rear(delay, lag_s, duration, speed_kmh)?;
+        }
+        let warnings = check_passage(&built.report, duration - lag_s)?;
         let settle = non_negative("settle_s", config.settle_s, "s")?;
         let start = (settle * fs).ceil() as usize;
         if start >= n {
@@ -230,13 +257,33 @@ pub struct Simulation<'m> {
     warnings: Vec<Warning>,
     responses: Vec<ride_model::Response>,
     exact_peaks: bool,
+    inputs: Option<Inputs>,
+}
+
+/// The several-input side of a simulation of a vehicle: the discretisation with one input per
+/// contact and the contacts' roads.
+#[derive(Debug)]
+struct Inputs {
+    sim: InputsSimulation,
+    roads: contacts::ContactRoads,
+    reports: Vec<contacts::ContactReport>,
 }
 
 impl<'m> Simulation<'m> {
     /// Validates `config` for `model` and discretises the model (and the weighting filters).
     pub fn new(model: &'m Model, config: &SimulateConfig) -> Result<Self> {
-        crate::input::single_input(model, "the time-domain simulation")?;
-        let setup = Setup::new(config, Purpose::Run { dofs: model.len() })?;
+        let several = model.contacts().len() > 1;
+        let (config, second) = if several {
+            several_inputs(model, config)?
+        } else {
+            (config.clone(), None)
+        };
+        let config = &config;
+        let purpose = Purpose::Run { dofs: model.len() };
+        let setup = match several {
+            true => Setup::with_spread(config, purpose, contacts::spread_m(model))?,
+            false => Setup::new(config, purpose)?,
+        };
         let responses = crate::responses::resolve(model, &config.responses)?;
         let sim = WeightedSimulation::new(model, &setup.filter_options()).map_err(|e| {
             AnalysisError::failed(format!(
@@ -260,6 +307,10 @@ impl<'m> Simulation<'m> {
             setup.choice.oversample,
             band_limited,
         ));
+        let inputs = match several {
+            true => Some(Inputs::new(model, config, &setup, second.as_ref())?),
+            false => None,
+        };
         Ok(Simulation {
             model,
             setup,
@@ -268,6 +319,7 @@ impl<'m> Simulation<'m> {
             warnings,
             responses,
             exact_peaks: false,
+            inputs,
         })
     }
 
@@ -317,8 +369,17 @@ impl<'m> Simulation<'m> {
             warnings,
             responses,
             exact_peaks,
+            inputs,
             ..
         } = self;
+        if exact_peaks && inputs.is_some() {
+            return Err(AnalysisError::invalid(
+                "peaks",
+                "exact",
+                "the exact peaks between samples take one road input; this model has several \
+                 road contacts (use the sampled peaks)",
+            ));
+        }
         let fs = setup.options.fs_hz;
         let n = setup.samples;
         let mut rec = Recorder::new(
@@ -335,6 +396,21 @@ impl<'m> Simulation<'m> {
             .excitation
             .samples(sim.simulation_fs_hz(), sim.simulation_samples(n));
         match setup.choice.fft_curve() {
+            _ if inputs.is_some() => {
+                let i = inputs.as_ref().expect("several inputs");
+                let fine_fs = i.sim.simulation_fs_hz();
+                let mut metrics =
+                    std::mem::replace(&mut rec.metrics, ride_time::Metrics::new(0, 0));
+                i.sim.simulate(
+                    i.sim.simulation_samples(n),
+                    |k, y| i.roads.fill(k, fine_fs, y),
+                    |s, w| {
+                        metrics.observe(&s);
+                        rec.record_observed(&s, w)
+                    },
+                );
+                rec.metrics = metrics;
+            }
             Some(curve) => replay_fft(&sim, road, n, curve, &mut rec)?,
             None => {
                 // The unweighted metrics are accumulated inside the stepping kernel.
@@ -361,6 +437,7 @@ impl<'m> Simulation<'m> {
         if let Some(rs) = &response_summary {
             report.responses = Some(report::response_report(&responses, rs)?);
         }
+        report.contacts = inputs.map(|i| i.reports);
         if exact_peaks {
             let k = sim.oversample();
             let road = setup
@@ -382,6 +459,104 @@ impl<'m> Simulation<'m> {
             report.peaks_between_samples = Some(report::peaks_report(model, &peaks, &summary)?);
         }
         Ok(report)
+    }
+}
+
+/// A config for a model with several road contacts: responses and the FFT weighting refused
+/// (they take one road input), a measured profile on two tracks split into its two height
+/// columns (`LEFT,RIGHT`; the second returned apart).
+fn several_inputs(
+    model: &Model,
+    config: &SimulateConfig,
+) -> Result<(SimulateConfig, Option<ride_time::Profile>)> {
+    let what = "; this model has several road contacts (a vehicle)";
+    if let Some(r) = config.responses.first() {
+        return Err(AnalysisError::invalid(
+            "responses",
+            r.clone(),
+            format!("the time-domain responses take one road input{what}"),
+        ));
+    }
+    if config.weighting_method == Some(WeightingMethod::Fft) {
+        return Err(AnalysisError::invalid(
+            "weighting_method",
+            "fft",
+            format!("the FFT weighting of a simulation takes one road input{what}; use filter"),
+        ));
+    }
+    let ExcitationConfig::Profile { profile, format } = &config.excitation else {
+        return Ok((config.clone(), None));
+    };
+    let two = contacts::tracks(model).iter().any(|t| *t == 1);
+    let columns = format.height_column.as_deref().map(|c| c.split_once(','));
+    match (two, columns) {
+        (false, Some(Some(_))) => Err(AnalysisError::invalid(
+            "height_column",
+            format.height_column.clone().unwrap_or_default(),
+            "two height columns need a model whose contacts lie on two tracks; this one has one",
+        )),
+        (false, _) => Ok((config.clone(), None)),
+        (true, Some(Some((left, right)))) => {
+            let with = |column: &str| ExcitationConfig::Profile {
+                profile: profile.clone(),
+                format: ProfileFormat {
+                    height_column: Some(column.trim().to_string()),
+                    ..format.clone()
+                },
+            };
+            let mut first = config.clone();
+            first.excitation = with(left);
+            let right = build_excitation(
+                &with(right),
+                &Passing {
+                    speed_kmh: config.speed_kmh,
+                    delay_s: config.delay_s,
+                    duration_s: config.duration_s,
+                    fs_hz: config.fs_hz,
+                    oversample: 1,
+                },
+            )?;
+            let Excitation::Profile(p, _) = right.excitation else {
+                unreachable!("a profile config builds a profile")
+            };
+            Ok((first, Some(p)))
+        }
+        (true, _) => Err(AnalysisError::invalid(
+            "height_column",
+            format
+                .height_column
+                .clone()
+                .unwrap_or_else(|| "height_m".into()),
+            "the model's contacts lie on two tracks: give one height column per track, \
+             LEFT,RIGHT (the left track has the larger Y)",
+        )),
+    }
+}
+
+impl Inputs {
+    fn new(
+        model: &Model,
+        config: &SimulateConfig,
+        setup: &Setup,
+        second: Option<&ride_time::Profile>,
+    ) -> Result<Self> {
+        let sim = InputsSimulation::new(model, &setup.filter_options()).map_err(|e| {
+            AnalysisError::failed(format!(
+                "discretisation of model {}: {e}",
+                crate::sanitize(model.name())
+            ))
+        })?;
+        let speed_kmh = config
+            .speed_kmh
+            .unwrap_or_else(|| config.excitation.default_speed_kmh());
+        let v = crate::road::speed_m_s(speed_kmh)?;
+        let coherence = config.track_coherence.coherence()?;
+        let roads = contacts::ContactRoads::new(model, &setup.excitation, v, &coherence, second)?;
+        Ok(Inputs {
+            sim,
+            roads,
+            reports: contacts::contact_reports(model, v),
+        })
     }
 }
 

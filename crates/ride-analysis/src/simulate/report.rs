@@ -44,6 +44,9 @@ pub struct SimulateReport {
     pub model: String,
     /// The road input.
     pub excitation: ExcitationReport,
+    /// A vehicle's road contacts, where each meets the road (absent with one contact).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contacts: Option<Vec<super::contacts::ContactReport>>,
     /// `foh` or `zoh`.
     pub hold: &'static str,
     /// Output rate, Hz.
@@ -282,6 +285,7 @@ impl SimulateReport {
             }),
             responses: None,
             peaks_between_samples: None,
+            contacts: None,
         }
     }
 
