@@ -77,20 +77,6 @@ fn track_coherence_orders_the_roll_and_is_checked() {
 #[test]
 fn single_input_commands_refuse_several_contacts_naming_why() {
     for args in [
-        vec![
-            "simulate",
-            "--preset",
-            "half-car-driver",
-            "--excitation",
-            "bump",
-        ],
-        vec![
-            "crosscheck",
-            "--preset",
-            "half-car-driver",
-            "--road-class",
-            "E",
-        ],
         vec!["gradient", "--preset", "half-car-driver"],
         vec!["frf", "--preset", "half-car-driver"],
         vec!["spectral", "--preset", "half-car-driver", "--band", "full"],
@@ -148,5 +134,148 @@ fn frf_at_speed_is_the_delayed_sum_of_the_per_input_columns() {
                 row[0]
             );
         }
+    }
+}
+
+/// Issue 18 point 4 at the CLI: simulate and crosscheck take the vehicles; what they cannot do
+/// with several inputs is refused naming the flag (exit 2).
+#[test]
+fn simulate_takes_vehicles_and_refuses_what_needs_one_input() {
+    for p in ["half-car-driver", "full-car-driver"] {
+        let j = json(&[
+            "simulate",
+            "--preset",
+            p,
+            "--excitation",
+            "bump",
+            "--format",
+            "json",
+        ]);
+        let contacts = j["contacts"].as_array().unwrap();
+        assert_eq!(contacts.len(), if p == "half-car-driver" { 2 } else { 4 });
+        // The rear contacts meet the bump (2.7 m at 30 km/h) 0.324 s after the front ones.
+        let lags: Vec<f64> = contacts
+            .iter()
+            .map(|c| c["lag_s"].as_f64().unwrap())
+            .collect();
+        assert!(
+            lags.iter().any(|l| (l - 2.7 / (30.0 / 3.6)).abs() < 1e-12),
+            "{lags:?}"
+        );
+        assert!(lags.contains(&0.0));
+    }
+    let refused = |args: &[&str], flag: &str| {
+        let r = ride(args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stdout.is_empty());
+        assert!(r.stderr.contains(flag), "{args:?}: {}", r.stderr);
+    };
+    let dir = scratch("vehicles-time");
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("coherence.csv");
+    std::fs::write(&bad, "n_cycles_per_m,coherence\n0.1,-0.5\n").unwrap();
+    let profile = dir.join("profile.csv");
+    std::fs::write(
+        &profile,
+        "distance_m,left_m,right_m\n0,0,0\n10,0.01,0.02\n20,0,0\n",
+    )
+    .unwrap();
+    let prof = profile.to_str().unwrap();
+    let base = ["simulate", "--preset", "full-car-driver"];
+    let with = |extra: &[&str]| -> Vec<String> {
+        base.iter().chain(extra).map(|s| s.to_string()).collect()
+    };
+    for (extra, flag) in [
+        (
+            vec![
+                "--excitation",
+                "bump",
+                "--speed-kmh",
+                "1",
+                "--duration",
+                "5",
+            ],
+            "--speed-kmh",
+        ),
+        (
+            vec![
+                "--excitation",
+                "profile",
+                "--profile",
+                prof,
+                "--height-column",
+                "left_m",
+            ],
+            "--height-column",
+        ),
+        (
+            vec![
+                "--excitation",
+                "road",
+                "--road-class",
+                "E",
+                "--duration",
+                "20",
+                "--track-coherence",
+                bad.to_str().unwrap(),
+            ],
+            "must be in [0, 1]",
+        ),
+        (
+            vec!["--excitation", "bump", "--response", "rel:car.z:u_fl"],
+            "--response",
+        ),
+        (vec!["--excitation", "bump", "--peaks", "exact"], "--peaks"),
+    ] {
+        let args = with(&extra);
+        let args: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+        refused(&args, flag);
+    }
+    // A profile on two tracks, one column each.
+    let j = json(&[
+        "simulate",
+        "--preset",
+        "full-car-driver",
+        "--excitation",
+        "profile",
+        "--profile",
+        prof,
+        "--height-column",
+        "left_m,right_m",
+        "--format",
+        "json",
+    ]);
+    assert!(
+        j["metrics"].is_object() || j["max_acceleration_m_s2"].is_object(),
+        "{j}"
+    );
+}
+
+/// The acceptance of issue 18 point 4 through the CLI: the time RMS of every DOF within 2 % of
+/// the multi-input spectral RMS (the Rust test `vehicles_time` holds the same in the library).
+#[test]
+fn crosscheck_takes_vehicles_with_the_track_coherence() {
+    for (p, c) in [
+        ("half-car-driver", "identical"),
+        ("full-car-driver", "independent"),
+    ] {
+        let j = json(&[
+            "crosscheck",
+            "--preset",
+            p,
+            "--road-class",
+            "E",
+            "--speed-kmh",
+            "80",
+            "--duration",
+            "600",
+            "--track-coherence",
+            c,
+            "--format",
+            "json",
+        ]);
+        let worst = j["max_abs_relative_difference"].as_f64().unwrap();
+        assert!(worst < 0.02, "{p}: {worst}");
+        assert_eq!(j["track_coherence"], c);
     }
 }
