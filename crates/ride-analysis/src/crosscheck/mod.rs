@@ -562,6 +562,8 @@ struct Resolved {
     /// The lowest simulation rate keeping every DOF within [`SAMPLING_TOLERANCE`] (the current
     /// one when it does; `None` when no rate ride offers does).
     within_tolerance_hz: Option<f64>,
+    /// How the prediction was made, in the warning's words.
+    predicted_from: &'static str,
 }
 
 impl Resolved {
@@ -588,11 +590,11 @@ impl Resolved {
         }
         let head = Phrase::text(format!(
             "resolution: at the simulation rate {} Hz the samples move the time RMS of {} by {} % \
-             from the continuous response on this road (predicted from the model's poles with the \
-             hold and its images; the largest of every DOF); ",
+             from the continuous response on this road (predicted {}; the largest of every DOF); ",
             crate::show(fine_fs),
             self.names[worst],
-            crate::show((1000.0 * err).round() / 10.0)
+            crate::show((1000.0 * err).round() / 10.0),
+            self.predicted_from
         ));
         v.push(Warning(match needed {
             Some(rate) => head
@@ -646,6 +648,7 @@ fn resolve(
         criterion: Resolution::new(model, Some(modal), fine_fs),
         sampled,
         within_tolerance_hz,
+        predicted_from: "from the model's poles with the hold and its images",
     }
 }
 
@@ -727,6 +730,8 @@ fn resolve_inputs(
         criterion: Resolution::new(model, Some(modal), fine_fs),
         sampled,
         within_tolerance_hz,
+        predicted_from: "from the contacts' harmonics with the hold's attenuation, its images \
+                         left out",
     }
 }
 

@@ -487,7 +487,7 @@ fn several_inputs(
     let ExcitationConfig::Profile { profile, format } = &config.excitation else {
         return Ok((config.clone(), None));
     };
-    let two = contacts::tracks(model).iter().any(|t| *t == 1);
+    let two = contacts::tracks(model).contains(&1);
     let columns = format.height_column.as_deref().map(|c| c.split_once(','));
     match (two, columns) {
         (false, Some(Some(_))) => Err(AnalysisError::invalid(
