@@ -231,6 +231,15 @@ fn simulate_takes_vehicles_and_refuses_what_needs_one_input() {
         let args: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
         refused(&args, flag);
     }
+    // A study's simulate analysis steps one road input: it refuses a vehicle (it once ran the
+    // common input, every contact in phase).
+    refused(
+        &[
+            "sweep", "--param", "k_s_f", "--from", "20000", "--to", "30000", "--steps", "2",
+            "--quiet", "simulate", "--preset", "half-car-driver", "--excitation", "bump",
+        ],
+        "one road input",
+    );
     // A profile on two tracks, one column each.
     let j = json(&[
         "simulate",

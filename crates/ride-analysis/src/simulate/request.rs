@@ -20,6 +20,10 @@ pub struct SimulateRequest {
     responses: Vec<String>,
 }
 
+/// What a study's simulation names when it refuses a vehicle: its stepping takes one road input
+/// (`ride simulate` takes several, `super::Simulation`).
+const STUDY_SIMULATION: &str = "a study's time-domain simulation";
+
 impl SimulateRequest {
     /// Validates `config` exactly as [`super::Simulation::new`] does; the FFT weighting is refused
     /// (studies weight with the discretised filters).
@@ -88,6 +92,7 @@ impl SimulateRequest {
 
     /// Discretises `model` and hands every output sample (and its weighted accelerations) to `sink`.
     fn simulate(&self, model: &Model, sink: impl FnMut(Sample<'_>, Option<&[f64]>)) -> Result<()> {
+        crate::input::single_input(model, STUDY_SIMULATION)?;
         let sim = WeightedSimulation::new(model, &self.options).map_err(AnalysisError::Time)?;
         let road = self
             .excitation
@@ -107,6 +112,7 @@ impl SimulateRequest {
         &self,
         model: &Model,
     ) -> Result<(Summary, Option<WeightedSummary>, Option<ResponseSummary>)> {
+        crate::input::single_input(model, STUDY_SIMULATION)?;
         let rs = crate::responses::resolve(model, &self.responses)?;
         let outputs = ResponseOutputs::new(model, &rs);
         let mut values = vec![0.0; rs.len()];
