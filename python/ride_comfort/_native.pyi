@@ -217,6 +217,8 @@ class Model:
         weighting: Optional[WeightingName] = None,
         weighting_method: Optional[Literal["filter", "fft"]] = None,
         oversample: Union[int, Literal["auto"], None] = None,
+        responses: Optional[Sequence[str]] = None,
+        track_coherence: Optional[str] = None,
         series: bool = True,
     ) -> dict[str, Any]:
         """The time response to a road input (exact ZOH/FOH discretisation).
@@ -246,6 +248,8 @@ class Model:
         oversample: Union[int, Literal["auto"], None] = None,
         settle: Optional[float] = None,
         welch_segment: Optional[int] = None,
+        responses: Optional[Sequence[str]] = None,
+        track_coherence: Optional[str] = None,
     ) -> dict[str, Any]:
         """The time domain against the frequency domain on the same ISO 8608 road: the dict of
         ``ride crosscheck --format json``; with ``welch_segment``, also ``"psd"`` (arrays keyed

@@ -469,7 +469,7 @@ impl PyModel {
     /// and listed in ``summary["warnings"]``. ``responses`` as in :meth:`spectral`: the result
     /// gains ``responses`` (label → array, each in its unit, unweighted) and the summary their
     /// ``max``, ``min`` and ``rms``. The GIL is released while it runs.
-    #[pyo3(signature = (excitation, *, height = None, depth = None, length = None, ramp = None, amplitude = None, frequency_hz = None, wavelength = None, road_class = None, gd0 = None, phi0 = None, waviness = 2.0, seed = 1, band = None, amplitudes = "deterministic".to_string(), profile = None, speed_kmh = None, delay = 0.5, duration = None, fs = 200.0, hold = "foh".to_string(), settle = 0.0, weighting = None, weighting_method = None, oversample = None, responses = None, series = true))]
+    #[pyo3(signature = (excitation, *, height = None, depth = None, length = None, ramp = None, amplitude = None, frequency_hz = None, wavelength = None, road_class = None, gd0 = None, phi0 = None, waviness = 2.0, seed = 1, band = None, amplitudes = "deterministic".to_string(), profile = None, speed_kmh = None, delay = 0.5, duration = None, fs = 200.0, hold = "foh".to_string(), settle = 0.0, weighting = None, weighting_method = None, oversample = None, responses = None, track_coherence = None, series = true))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -500,6 +500,7 @@ impl PyModel {
         weighting_method: Option<String>,
         oversample: Option<Bound<'py, PyAny>>,
         responses: Option<Vec<String>>,
+        track_coherence: Option<String>,
         series: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let args = crate::time::SimulateArgs {
@@ -529,6 +530,7 @@ impl PyModel {
             weighting_method,
             oversample,
             responses: responses.unwrap_or_default(),
+            track_coherence,
         };
         let config = args.config(py)?;
         crate::time::simulate(py, &self.model, &config, series)
@@ -546,7 +548,7 @@ impl PyModel {
     /// samples): adds ``"psd"``, the Welch PSD of the road and of every DOF beside the analytic
     /// ones, as arrays keyed by the CLI's ``--psd-out`` columns. ``responses`` as in
     /// :meth:`spectral`: ``responses`` maps each label to its ``spectral_rms`` and ``time_rms``.
-    #[pyo3(signature = (road_class = None, *, gd0 = None, phi0 = None, waviness = 2.0, speed_kmh, duration = 600.0, seed = 1, band = None, fs = 200.0, hold = "foh", amplitudes = "deterministic", weighting = None, weighting_method = None, oversample = None, settle = None, welch_segment = None, responses = None))]
+    #[pyo3(signature = (road_class = None, *, gd0 = None, phi0 = None, waviness = 2.0, speed_kmh, duration = 600.0, seed = 1, band = None, fs = 200.0, hold = "foh", amplitudes = "deterministic", weighting = None, weighting_method = None, oversample = None, settle = None, welch_segment = None, responses = None, track_coherence = None))]
     #[allow(clippy::too_many_arguments)]
     fn crosscheck<'py>(
         &self,
@@ -568,6 +570,7 @@ impl PyModel {
         settle: Option<f64>,
         welch_segment: Option<usize>,
         responses: Option<Vec<String>>,
+        track_coherence: Option<String>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let config = ride_analysis::crosscheck::CrosscheckConfig {
             road: args::road(road_class, gd0, phi0, waviness)?,
@@ -590,7 +593,7 @@ impl PyModel {
             settle_s: settle,
             welch_segment,
             responses: responses.unwrap_or_default(),
-            track_coherence: Default::default(),
+            track_coherence: crate::time::track_coherence(track_coherence.as_deref()),
         };
         crate::time::crosscheck(py, &self.model, &config)
     }

@@ -259,8 +259,6 @@ pub fn simulate<'py>(
     config: &SimulateConfig,
     series: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    // Several road contacts (issue 18): the CLI simulates them; the package does not yet.
-    ride_analysis::input::single_input(model, "the package's time-domain simulation").py()?;
     let simulation = py.detach(|| Simulation::new(model, config)).py()?;
     let messages = warn(py, simulation.warnings())?;
     let n = simulation.samples();
@@ -349,7 +347,6 @@ pub fn crosscheck<'py>(
     model: &ride_model::Model,
     config: &CrosscheckConfig,
 ) -> PyResult<Bound<'py, PyAny>> {
-    ride_analysis::input::single_input(model, "the package's cross-check").py()?;
     let check = py.detach(|| Crosscheck::new(model, config)).py()?;
     let messages = warn(py, check.warnings())?;
     let (report, columns) = py
@@ -419,6 +416,7 @@ pub struct SimulateArgs<'py> {
     pub weighting_method: Option<String>,
     pub oversample: Option<Bound<'py, PyAny>>,
     pub responses: Vec<String>,
+    pub track_coherence: Option<String>,
 }
 
 impl<'py> SimulateArgs<'py> {
@@ -451,6 +449,7 @@ impl<'py> SimulateArgs<'py> {
             weighting_method: None,
             oversample: None,
             responses: Vec::new(),
+            track_coherence: None,
         }
     }
 
@@ -488,6 +487,7 @@ impl<'py> SimulateArgs<'py> {
         a.weighting_method = kw.get("weighting_method")?;
         a.oversample = kw.any("oversample")?;
         a.responses = kw.get("responses")?.unwrap_or_default();
+        a.track_coherence = kw.get("track_coherence")?;
         let series = kw.get("series")?.unwrap_or(false);
         kw.finish()?;
         Ok((a, series))
@@ -548,7 +548,16 @@ impl<'py> SimulateArgs<'py> {
                 None => Oversample::Auto,
             },
             responses: self.responses.clone(),
-            track_coherence: Default::default(),
+            track_coherence: track_coherence(self.track_coherence.as_deref()),
         })
     }
+}
+
+/// `track_coherence`: `"identical"` (default), `"independent"` or a CSV path, as the CLI's
+/// `--track-coherence` (a vehicle's two tracks).
+pub fn track_coherence(value: Option<&str>) -> ride_analysis::tracks::TrackCoherence {
+    value.map_or(
+        ride_analysis::tracks::TrackCoherence::Identical,
+        ride_analysis::tracks::TrackCoherence::parse,
+    )
 }

@@ -207,3 +207,36 @@ def test_a_crosscheck_without_a_road_level_names_the_same_three_fields_as_the_cl
         paper.crosscheck(speed_kmh=80.0)
     text = str(e.value)
     assert all(f in text for f in ("road_class", "gd0", "phi0")) and "road level" in text
+
+
+VEHICLE_TIME = [
+    ("half-car-driver", {"excitation": "bump"}, ["--excitation", "bump"]),
+    ("full-car-driver", {"excitation": "road", "road_class": "D", "duration": 20.0, "track_coherence": "independent"}, ["--excitation", "road", "--road-class", "D", "--duration", "20", "--track-coherence", "independent"]),
+]
+
+
+@pytest.mark.filterwarnings("ignore::UserWarning")
+@pytest.mark.parametrize("preset, kwargs, flags", VEHICLE_TIME)
+def test_vehicle_simulate_equals_the_cli(tmp_path, preset, kwargs, flags):
+    # Issue 18 point 4: several road contacts, one input each; the package's dicts are the CLI's.
+    m = rc.Model.preset(preset)
+    out = tmp_path / "series.csv"
+    cli = keyword_warnings(ride_json("simulate", "--preset", preset, *flags, "--out", str(out)))
+    r = m.simulate(**kwargs)
+    same(r["summary"], cli)
+    assert len(r["summary"]["contacts"]) == (2 if preset == "half-car-driver" else 4)
+    _, table = series_csv(out)
+    n = len(m.dofs)
+    assert np.array_equal(r["road_m"], table[:, 1])
+    assert np.array_equal(r["acceleration_m_s2"], table[:, 2 : 2 + n])
+
+
+@pytest.mark.filterwarnings("ignore::UserWarning")
+@pytest.mark.parametrize("coherence", ["identical", "independent"])
+def test_vehicle_crosscheck_equals_the_cli(coherence):
+    m = rc.Model.preset("full-car-driver")
+    flags = ["--road-class", "E", "--speed-kmh", "80", "--duration", "60", "--track-coherence", coherence]
+    cli = keyword_warnings(ride_json("crosscheck", "--preset", "full-car-driver", *flags))
+    r = m.crosscheck("E", speed_kmh=80.0, duration=60.0, track_coherence=coherence)
+    same(r, cli)
+    assert r["track_coherence"] == coherence
