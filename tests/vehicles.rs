@@ -235,8 +235,21 @@ fn simulate_takes_vehicles_and_refuses_what_needs_one_input() {
     // common input, every contact in phase).
     refused(
         &[
-            "sweep", "--param", "k_s_f", "--from", "20000", "--to", "30000", "--steps", "2",
-            "--quiet", "simulate", "--preset", "half-car-driver", "--excitation", "bump",
+            "sweep",
+            "--param",
+            "k_s_f",
+            "--from",
+            "20000",
+            "--to",
+            "30000",
+            "--steps",
+            "2",
+            "--quiet",
+            "simulate",
+            "--preset",
+            "half-car-driver",
+            "--excitation",
+            "bump",
         ],
         "one road input",
     );

@@ -177,11 +177,11 @@ pub fn check_rear(delay_s: f64, lag_s: f64, duration_s: f64, speed_kmh: f64) -> 
             "speed_kmh",
             crate::show(speed_kmh),
             Phrase::text(format!(
-                "the rear-most contact meets the input at {rear} s (the ",
+                "the rear-most contact meets the input at {rear:.4} s (the ",
             ))
             .and("delay_s")
             .then(format!(
-                " {delay_s} s plus {lag_s} s behind the front contact), after the record ends ("
+                " {delay_s} s plus {lag_s:.4} s behind the front contact), after the record ends ("
             ))
             .and("duration_s")
             .then(format!(
