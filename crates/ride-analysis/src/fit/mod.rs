@@ -29,11 +29,12 @@ use serde::{Deserialize, Serialize, Serializer};
 
 use crate::error::{AnalysisError, Result};
 use crate::input::read_text;
-use crate::number::show;
+use crate::number::{fixed, show, significant};
 
 pub mod quantity;
 pub mod target;
 
+use quantity::Scratch;
 pub use quantity::{Quantity, QuantityModel};
 pub use target::TargetPoint;
 
@@ -270,6 +271,62 @@ pub fn fit(
     weights: &[f64],
     mode: FitMode,
 ) -> Result<FitReport> {
+    check_request(params, target, mode)?;
+    let qm = QuantityModel::new(model, quantity, params)?;
+    let p0 = qm.initial();
+    let n = params.len();
+    let (lo, hi) = log_box(&qm, params, &p0, bounds)?;
+    let complex = mode == FitMode::Complex;
+    let per = if complex { 2 } else { 1 };
+    let m = per * target.len();
+    let w: Vec<f64> = target
+        .iter()
+        .zip(weights)
+        .map(|(t, w)| w * t.std.map_or(1.0, |s| t.magnitude / s))
+        .collect();
+    let mut s = qm.scratch();
+    let mut dq = vec![C64::new(0.0, 0.0); n];
+    check_regular(&qm, quantity, &p0, target, &mut dq, &mut s)?;
+    let residuals = |u: &[f64], r: &mut [f64], jac: &mut [f64]| -> std::result::Result<(), ()> {
+        let p: Vec<f64> = u.iter().zip(&p0).map(|(u, p0)| p0 * u.exp()).collect();
+        for (i, t) in target.iter().enumerate() {
+            let Some(q) = qm.evaluate(&p, t.frequency_hz, &mut dq, &mut s) else {
+                r.iter_mut().for_each(|v| *v = f64::NAN);
+                return Ok(());
+            };
+            let lq = q.ln();
+            let row = per * i;
+            r[row] = w[i] * (lq.re - t.magnitude.ln());
+            for k in 0..n {
+                let d = dq[k] / q * p[k];
+                jac[row * n + k] = w[i] * d.re;
+                if complex {
+                    jac[(row + 1) * n + k] = w[i] * d.im;
+                }
+            }
+            if complex {
+                let ph = t.phase_deg.unwrap_or(0.0).to_radians();
+                r[row + 1] = w[i] * wrap_rad(lq.im - ph);
+            }
+        }
+        Ok(())
+    };
+    let u0 = vec![0.0; n];
+    let result =
+        lm::minimise(m, &u0, &lo, &hi, &LmOptions::default(), residuals).map_err(|e| match e {
+            LmError::StartOutsideBounds { index, .. } => AnalysisError::invalid(
+                "bounds",
+                crate::sanitize(&params[index]),
+                "exclude the start (the model's value)",
+            ),
+            other => AnalysisError::failed(format!("the fit could not start: {other:?}")),
+        })?;
+    report(&qm, quantity, params, target, &p0, &result, complex)
+}
+
+/// At least one parameter, no fewer points than parameters, and a phase at every point for a
+/// complex fit.
+fn check_request(params: &[String], target: &[TargetPoint], mode: FitMode) -> Result<()> {
     if params.is_empty() {
         return Err(AnalysisError::missing(
             "params",
@@ -301,8 +358,17 @@ pub fn fit(
             ));
         }
     }
-    let qm = QuantityModel::new(model, quantity, params)?;
-    let p0 = qm.initial();
+    Ok(())
+}
+
+/// The search box in the fitted coordinates u = ln(p/p0): each parameter kind's range, narrowed
+/// by the `bounds` given (each of a fitted parameter, positive, and containing the start `p0`).
+fn log_box(
+    qm: &QuantityModel,
+    params: &[String],
+    p0: &[f64],
+    bounds: &[Bound],
+) -> Result<(Vec<f64>, Vec<f64>)> {
     let n = params.len();
     let (mut lo, mut hi) = (vec![f64::NEG_INFINITY; n], vec![0.0; n]);
     for k in 0..n {
@@ -360,19 +426,21 @@ pub fn fit(
         lo[k] = lo[k].max((b.lo / p0[k]).ln());
         hi[k] = hi[k].min((b.hi / p0[k]).ln());
     }
-    let complex = mode == FitMode::Complex;
-    let per = if complex { 2 } else { 1 };
-    let m = per * target.len();
-    let w: Vec<f64> = target
-        .iter()
-        .zip(weights)
-        .map(|(t, w)| w * t.std.map_or(1.0, |s| t.magnitude / s))
-        .collect();
-    // Refuse a target frequency where the model's response is singular, before the search.
-    let mut s = qm.scratch();
-    let mut dq = vec![C64::new(0.0, 0.0); n];
+    Ok((lo, hi))
+}
+
+/// Refuses a target frequency where the model's response is singular at the start, before the
+/// search.
+fn check_regular(
+    qm: &QuantityModel,
+    quantity: &Quantity,
+    p0: &[f64],
+    target: &[TargetPoint],
+    dq: &mut [C64],
+    s: &mut Scratch,
+) -> Result<()> {
     for (i, t) in target.iter().enumerate() {
-        if qm.evaluate(&p0, t.frequency_hz, &mut dq, &mut s).is_none() {
+        if qm.evaluate(p0, t.frequency_hz, dq, s).is_none() {
             return Err(AnalysisError::invalid(
                 "target",
                 format!("row {} frequency_hz = {}", i + 1, t.frequency_hz),
@@ -383,41 +451,7 @@ pub fn fit(
             ));
         }
     }
-    let residuals = |u: &[f64], r: &mut [f64], jac: &mut [f64]| -> std::result::Result<(), ()> {
-        let p: Vec<f64> = u.iter().zip(&p0).map(|(u, p0)| p0 * u.exp()).collect();
-        for (i, t) in target.iter().enumerate() {
-            let Some(q) = qm.evaluate(&p, t.frequency_hz, &mut dq, &mut s) else {
-                r.iter_mut().for_each(|v| *v = f64::NAN);
-                return Ok(());
-            };
-            let lq = q.ln();
-            let row = per * i;
-            r[row] = w[i] * (lq.re - t.magnitude.ln());
-            for k in 0..n {
-                let d = dq[k] / q * p[k];
-                jac[row * n + k] = w[i] * d.re;
-                if complex {
-                    jac[(row + 1) * n + k] = w[i] * d.im;
-                }
-            }
-            if complex {
-                let ph = t.phase_deg.unwrap_or(0.0).to_radians();
-                r[row + 1] = w[i] * wrap_rad(lq.im - ph);
-            }
-        }
-        Ok(())
-    };
-    let u0 = vec![0.0; n];
-    let result =
-        lm::minimise(m, &u0, &lo, &hi, &LmOptions::default(), residuals).map_err(|e| match e {
-            LmError::StartOutsideBounds { index, .. } => AnalysisError::invalid(
-                "bounds",
-                crate::sanitize(&params[index]),
-                "exclude the start (the model's value)",
-            ),
-            other => AnalysisError::failed(format!("the fit could not start: {other:?}")),
-        })?;
-    report(&qm, quantity, params, target, &p0, &result, complex)
+    Ok(())
 }
 
 fn report(
@@ -526,40 +560,47 @@ impl FitReport {
         use std::fmt::Write as _;
         let mut s = String::new();
         let _ = writeln!(s, "fit of {} ({} points)", self.quantity, self.fitted.len());
+        let g = |v: f64| significant(v, 6);
         let _ = writeln!(
             s,
-            "{:<12} {:>14} {:>14} {:>12} {:>30}  bound",
-            "parameter", "initial", "value", "std_error", "ci95"
+            "{:<12} {:>10} {:>10} {:>10} {:>23}  at bound",
+            "parameter", "initial", "value", "std error", "95 % interval"
         );
         for (name, p) in &self.parameters.0 {
-            let ci = p.ci95.map_or("-".to_string(), |[a, b]| {
-                format!("[{}, {}]", show(a), show(b))
-            });
+            let ci = p
+                .ci95
+                .map_or("-".to_string(), |[a, b]| format!("[{}, {}]", g(a), g(b)));
             let _ = writeln!(
                 s,
-                "{:<12} {:>14} {:>14} {:>12} {:>30}  {}",
+                "{:<12} {:>10} {:>10} {:>10} {:>23}  {}",
                 name,
-                show(p.initial),
-                show(p.value),
-                p.std_error.map_or("-".into(), show),
+                g(p.initial),
+                g(p.value),
+                p.std_error.map_or("-".into(), g),
                 ci,
                 if p.at_bound { "yes" } else { "" }
             );
         }
-        let _ = writeln!(s, "correlation:");
+        let names: Vec<&String> = self.correlation.0.iter().map(|(a, _)| a).collect();
+        let head: Vec<String> = names
+            .iter()
+            .map(|n| format!("{:>6}", n.chars().take(6).collect::<String>()))
+            .collect();
+        let _ = writeln!(s, "correlation:\n  {:<12} {}", "", head.join(" "));
         for (a, row) in &self.correlation.0 {
             let cells: Vec<String> = row
                 .0
                 .iter()
-                .map(|(_, r)| r.map_or("     -".into(), |r| format!("{r:>+6.3}")))
+                .map(|(_, r)| r.map_or("     -".into(), |r| fixed(r, 3, true)))
+                .map(|c| format!("{c:>6}"))
                 .collect();
             let _ = writeln!(s, "  {:<12} {}", a, cells.join(" "));
         }
         let _ = writeln!(
             s,
             "cost {}  rms log residual {}  iterations {}  {}",
-            show(self.cost),
-            show(self.rms_log_residual),
+            g(self.cost),
+            g(self.rms_log_residual),
             self.iterations,
             self.message
         );
