@@ -287,3 +287,98 @@ fn issue_16_messages() {
     assert_eq!(code, 2);
     assert!(err.contains("did you mean \"k_tp\"?"), "{err}");
 }
+
+/// `ride optimise` of the paper's seat (issue 19): the seat's Wk RMS over `k_cf, c_cf` in 0.5×–2×
+/// the paper's values (31 000 N/m, 830 N·s/m), class E at 80 km/h, the RMS travel `rel:cf:s` at
+/// most `limit`; `c_cf` ends on its upper bound with the travel limit binding.
+fn issue_19_seat(band: &str, limit: f64) -> serde_json::Value {
+    let constraint = format!("rms_rel_cf_s<={limit}");
+    json(&[
+        "optimise",
+        "--params",
+        "k_cf,c_cf",
+        "--objective",
+        "rms_st",
+        "--weighting",
+        "wk",
+        "--constraint",
+        &constraint,
+        "--bounds",
+        "k_cf=15500,62000",
+        "--bounds",
+        "c_cf=415,1660",
+        "--band",
+        band,
+        "--starts",
+        "0",
+        "--format",
+        "json",
+    ])
+}
+
+#[test]
+fn issue_19_seat_optimum_with_a_bound_and_the_travel_limit_active_converges() {
+    // Over the full band this stopped after 14 911 evaluations with a KKT residual of 0.15 and
+    // a multiplier of 0 while the limit bound (the multiplier had collapsed under ρ = 1e12).
+    let limit = 0.010937;
+    let value = |v: &serde_json::Value| v["objective"]["value"].as_f64().unwrap();
+    let full = issue_19_seat("full", limit);
+    assert_eq!(full["converged"], true, "{full}");
+    assert!(full["kkt_residual"].as_f64().unwrap() <= 1e-8, "{full}");
+    assert_eq!(full["parameters"]["c_cf"]["at_bound"], true);
+    assert_eq!(
+        full["parameters"]["c_cf"]["value"].as_f64().unwrap(),
+        1660.0
+    );
+    let con = &full["constraints"][0];
+    assert_eq!(con["active"], true);
+    let mu = con["multiplier"].as_f64().unwrap();
+    assert!(mu > 0.0, "{full}");
+    // μ = −∂f*/∂limit by central differences over ±0.1 % of the limit: the truncation is
+    // O(h²) ≈ 1e-6 relative, the optimum values' error (KKT 1e-8 of the scaled problem, ≈ 1e-8
+    // of f*) over their difference (≈ 2hμ = 1.7e-3 m/s²) ≈ 1e-5.
+    let h = 1e-3 * limit;
+    let slope = (value(&issue_19_seat("full", limit + h))
+        - value(&issue_19_seat("full", limit - h)))
+        / (2.0 * h);
+    assert!(rel(mu, -slope) < 1e-4, "{mu} vs {}", -slope);
+    // The band's optimum, moved to the full band by first-order perturbation: the objective's
+    // truncation δf at the band's optimum plus μ times the travel's δm (the full band's travel
+    // exceeds the limit by δm there, as a limit lowered by δm would). Observed: the prediction
+    // explains 99.4 % of f*_full − f*_band (4.5e-3 m/s²; δm/limit = 3.3e-3); the rest is second
+    // order.
+    let band = issue_19_seat("0.5,80", limit);
+    assert_eq!(band["converged"], true, "{band}");
+    let param = |v: &serde_json::Value, n: &str| v["parameters"][n]["value"].as_f64().unwrap();
+    let (k, c) = (param(&band, "k_cf"), param(&band, "c_cf"));
+    let at = json(&[
+        "spectral",
+        "--set",
+        &format!("k_cf={k:?}"),
+        "--set",
+        &format!("c_cf={c:?}"),
+        "--band",
+        "full",
+        "--weighting",
+        "wk",
+        "--response",
+        "rel:cf:s",
+        "--format",
+        "json",
+    ]);
+    let band_con = &band["constraints"][0];
+    let df = at["rms_acceleration_m_s2"]["st"].as_f64().unwrap() - value(&band);
+    let dm =
+        at["responses"]["rel_cf_s"]["rms"].as_f64().unwrap() - band_con["value"].as_f64().unwrap();
+    let predicted = value(&band) + df + band_con["multiplier"].as_f64().unwrap() * dm;
+    let moved = value(&full) - value(&band);
+    assert!(
+        (value(&full) - predicted).abs() <= 0.02 * moved.abs(),
+        "full {} band {} predicted {predicted}",
+        value(&full),
+        value(&band)
+    );
+    // The multipliers differ by what the band leaves out (observed 0.9 %).
+    let mu_band = band_con["multiplier"].as_f64().unwrap();
+    assert!(rel(mu_band, mu) < 0.02, "{mu_band} vs {mu}");
+}

@@ -3,9 +3,19 @@
 //! ## Method
 //! The Powell–Hestenes–Rockafellar augmented Lagrangian of the inequality constraints,
 //! `φ(x) = f(x) + Σ_i (max(0, λ_i + ρ g_i(x))² − λ_i²)/(2ρ)`, is minimised over the box for fixed
-//! multipliers `λ` and penalty `ρ` by a projected BFGS method ([`minimise_box`]); then
-//! `λ_i ← max(0, λ_i + ρ g_i)`, and `ρ` grows tenfold when the constraint violation did not shrink
-//! to a quarter. The subproblem tolerance tightens with the outer iterations.
+//! multipliers `λ` and penalty `ρ` by a projected BFGS method ([`minimise_box`]), warm-started
+//! from the previous subproblem's Hessian approximation. Then `λ_i ← max(0, λ_i + ρ g_i)`, or
+//! the first-order (least-squares) estimate from `∇f` and the `∇g_i` of the constraints near
+//! their limits on the variables no bound holds, whichever gives the smaller KKT residual; and
+//! `ρ` grows tenfold when the constraint violation did not shrink to a quarter and still exceeds
+//! the tolerance (the penalty's curvature `Δρ ∇g ∇gᵀ` added to the warm start). The subproblem
+//! tolerance tightens with the outer iterations.
+//!
+//! The least-squares estimate is what lets a search end whose subproblems are limited by
+//! rounding: near a tolerance of 1e-8 the decrease of `φ` a step buys is below `φ`'s last digit,
+//! the update `λ + ρ g` is only as good as the subproblem's solution, and growing `ρ` on a point
+//! that no longer moves only worsens it (issue 19: a seat optimum with the travel limit and a
+//! bound active at once ended there with `λ = 0`, `ρ = 10¹²` and a KKT residual of 0.15).
 //!
 //! ## The KKT residual
 //! Of the result, with the final multipliers: the largest of the projected stationarity
@@ -15,6 +25,8 @@
 //! the `g_i` to order one (`ride optimise` divides the objective by its value at the start and
 //! writes each constraint as `metric/limit − 1`).
 use std::fmt;
+
+use crate::dense;
 
 /// `f`, `∇f`, the constraints `g` and their gradients at a point.
 #[derive(Debug, Clone, PartialEq)]
@@ -155,18 +167,135 @@ pub struct BoxResult {
     pub value: f64,
     /// `∇φ` there.
     pub grad: Vec<f64>,
+    /// The quasi-Newton approximation `B` of `∇²φ` there (row-major `n × n`): the warm start of
+    /// a next search on a nearby function.
+    pub hessian: Vec<f64>,
     /// Iterations.
     pub iterations: usize,
     /// True when the projected gradient reached the tolerance.
     pub converged: bool,
 }
 
-/// Minimises a smooth `φ` over the box by projected BFGS: the quasi-Newton direction on the
-/// variables not held at a bound (held: on a bound with the gradient pointing out), a projected
-/// Armijo backtracking search, the inverse-Hessian update when the curvature `sᵀy` is positive,
-/// and a restart from the scaled identity when the direction is not one of descent. `phi(x)`
-/// returns `(φ, ∇φ)`. It stops when `‖x − P(x − ∇φ)‖∞ ≤ tol`, or when no step of the line search
-/// lowers `φ` (then `converged` says whether the tolerance was met).
+/// Relative change of `φ` below which its rounding may hide a decrease: there the line search
+/// judges a step by the slopes (the approximate Wolfe conditions).
+const ROUNDING: f64 = 1e-12;
+
+/// A point the box search evaluated: `φ`, `∇φ` and what the caller keeps of the evaluation.
+struct Point<T> {
+    x: Vec<f64>,
+    v: f64,
+    g: Vec<f64>,
+    payload: T,
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(a, b)| a * b).sum()
+}
+
+fn identity(n: usize, scale: f64) -> Vec<f64> {
+    let mut h = vec![0.0; n * n];
+    for k in 0..n {
+        h[k * n + k] = scale;
+    }
+    h
+}
+
+/// The variables a bound holds: on it, with the descent direction `−d` pointing out of the box.
+fn held(x: &[f64], d: &[f64], lo: &[f64], hi: &[f64]) -> Vec<bool> {
+    (0..x.len())
+        .map(|k| (x[k] <= lo[k] && d[k] > 0.0) || (x[k] >= hi[k] && d[k] < 0.0))
+        .collect()
+}
+
+/// The quasi-Newton step on the free variables, `B_FF d_F = −g_F` (the reduced Hessian, not the
+/// free block of its inverse: the two differ when a held variable is coupled to a free one), zero
+/// on the held ones; `None` when `B_FF` is not positive definite.
+fn newton_direction(b: &[f64], g: &[f64], held: &[bool]) -> Option<Vec<f64>> {
+    let n = g.len();
+    let free: Vec<usize> = (0..n).filter(|&k| !held[k]).collect();
+    let m = free.len();
+    let mut a: Vec<f64> = free
+        .iter()
+        .flat_map(|&k| free.iter().map(move |&l| b[k * n + l]))
+        .collect();
+    if !dense::cholesky(m, &mut a) {
+        return None;
+    }
+    let mut r: Vec<f64> = free.iter().map(|&k| -g[k]).collect();
+    dense::cholesky_solve(m, &a, &mut r);
+    let mut d = vec![0.0; n];
+    for (i, &k) in free.iter().enumerate() {
+        d[k] = r[i];
+    }
+    Some(d)
+}
+
+/// `B ← B − B s sᵀ B/(sᵀ B s) + y yᵀ/(yᵀ s)`, when the curvature `sᵀy` is positive.
+fn bfgs_update(b: &mut [f64], s: &[f64], y: &[f64]) {
+    let n = s.len();
+    let sy = dot(s, y);
+    let bs: Vec<f64> = (0..n).map(|k| dot(&b[k * n..(k + 1) * n], s)).collect();
+    let sbs = dot(s, &bs);
+    if sy > 1e-12 * (dot(s, s) * dot(y, y)).sqrt() && sbs > 0.0 {
+        for k in 0..n {
+            for l in 0..n {
+                b[k * n + l] += y[k] * y[l] / sy - bs[k] * bs[l] / sbs;
+            }
+        }
+    }
+}
+
+/// Backtracking along the projected path `P(x + α d)`, `α = 1, ½, …`: the first trial with
+/// Armijo's decrease `φ(x_t) ≤ φ(x) + 10⁻⁴ ∇φᵀs` (`s = x_t − x`), or, where the decrease is below
+/// what the rounding of `φ` resolves, with the approximate Wolfe conditions of Hager and Zhang
+/// (2005): `φ(x_t) ≤ φ(x) + ε|φ(x)|` and `0.9 ∇φ(x)ᵀs ≤ ∇φ(x_t)ᵀs ≤ (1 − 2·10⁻⁴)|∇φ(x)ᵀs|`.
+/// Without the second test a search that asks for a projected gradient near `√ε_f` of `φ`'s
+/// scale stalls on rounding.
+#[allow(clippy::type_complexity)]
+fn line_search<T, E>(
+    at: &Point<T>,
+    d: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    phi: &mut impl FnMut(&[f64]) -> Result<(f64, Vec<f64>, T), E>,
+) -> Result<Option<Point<T>>, E> {
+    let mut alpha = 1.0;
+    for _ in 0..60 {
+        let mut xt: Vec<f64> = at.x.iter().zip(d).map(|(x, d)| x + alpha * d).collect();
+        project(&mut xt, lo, hi);
+        if xt == at.x {
+            break;
+        }
+        let s: Vec<f64> = xt.iter().zip(&at.x).map(|(a, b)| a - b).collect();
+        let slope = dot(&at.g, &s);
+        let (vt, gt, payload) = phi(&xt)?;
+        if vt.is_finite() {
+            let armijo = vt <= at.v + 1e-4 * slope;
+            let wolfe = vt <= at.v + ROUNDING * at.v.abs() && {
+                let st = dot(&gt, &s);
+                0.9 * slope <= st && st <= -(1.0 - 2e-4) * slope
+            };
+            if armijo || wolfe {
+                return Ok(Some(Point {
+                    x: xt,
+                    v: vt,
+                    g: gt,
+                    payload,
+                }));
+            }
+        }
+        alpha *= 0.5;
+    }
+    Ok(None)
+}
+
+/// Minimises a smooth `φ` over the box by projected BFGS: the quasi-Newton step of the reduced
+/// Hessian on the variables not held at a bound (held: on a bound with the gradient pointing
+/// out), a projected backtracking search (Armijo, or the approximate Wolfe conditions where `φ`'s
+/// rounding hides the decrease), the BFGS update of the Hessian approximation when the curvature
+/// `sᵀy` is positive, and a restart from the identity when the step is not one of descent or the
+/// search fails. `phi(x)` returns `(φ, ∇φ)`. It stops when `‖x − P(x − ∇φ)‖∞ ≤ tol`, or when no
+/// step of the line search lowers `φ` (then `converged` says whether the tolerance was met).
 pub fn minimise_box<E>(
     x0: &[f64],
     lo: &[f64],
@@ -175,115 +304,161 @@ pub fn minimise_box<E>(
     max_iterations: usize,
     mut phi: impl FnMut(&[f64]) -> Result<(f64, Vec<f64>), E>,
 ) -> Result<BoxResult, E> {
-    let n = x0.len();
-    let mut x = x0.to_vec();
-    project(&mut x, lo, hi);
-    let (mut v, mut g) = phi(&x)?;
-    let identity = |scale: f64| -> Vec<f64> {
-        let mut h = vec![0.0; n * n];
-        for k in 0..n {
-            h[k * n + k] = scale;
-        }
-        h
+    let search = BoxSearch {
+        lo,
+        hi,
+        tol,
+        max_iterations,
     };
-    let mut h = identity(1.0);
-    let mut fresh = true;
-    let mut iterations = 0;
-    let mut converged = false;
-    while iterations < max_iterations {
-        if projected_norm(&x, &g, lo, hi) <= tol {
-            converged = true;
-            break;
-        }
-        iterations += 1;
-        let held: Vec<bool> = (0..n)
-            .map(|k| (x[k] <= lo[k] && g[k] > 0.0) || (x[k] >= hi[k] && g[k] < 0.0))
-            .collect();
-        let direction = |h: &[f64]| -> Vec<f64> {
-            (0..n)
-                .map(|k| {
-                    if held[k] {
-                        0.0
-                    } else {
-                        -(0..n)
-                            .filter(|&l| !held[l])
-                            .map(|l| h[k * n + l] * g[l])
-                            .sum::<f64>()
-                    }
-                })
-                .collect()
+    Ok(search.run(x0, None, |x| phi(x).map(|(v, g)| (v, g, ())))?.0)
+}
+
+/// The box, tolerance and iteration limit of one projected BFGS search.
+struct BoxSearch<'a> {
+    lo: &'a [f64],
+    hi: &'a [f64],
+    tol: f64,
+    max_iterations: usize,
+}
+
+impl BoxSearch<'_> {
+    /// [`minimise_box`] from `x0` with the Hessian approximation `hessian` (the identity when
+    /// `None`), returning also the payload `phi` gave at the solution.
+    fn run<T, E>(
+        &self,
+        x0: &[f64],
+        hessian: Option<Vec<f64>>,
+        mut phi: impl FnMut(&[f64]) -> Result<(f64, Vec<f64>, T), E>,
+    ) -> Result<(BoxResult, T), E> {
+        let (lo, hi) = (self.lo, self.hi);
+        let n = x0.len();
+        let mut x = x0.to_vec();
+        project(&mut x, lo, hi);
+        let (v, g, payload) = phi(&x)?;
+        let mut at = Point { x, v, g, payload };
+        let (mut b, mut fresh) = match hessian {
+            Some(b) if b.len() == n * n => (b, false),
+            _ => (identity(n, 1.0), true),
         };
-        let mut d = direction(&h);
-        if d.iter().zip(&g).map(|(d, g)| d * g).sum::<f64>() >= 0.0 {
-            h = identity(1.0);
-            fresh = true;
-            d = direction(&h);
-        }
-        // A first step of at most 1 in any variable (the problem is scaled to order one).
-        let dmax = d.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-        if fresh && dmax > 1.0 {
-            d.iter_mut().for_each(|v| *v /= dmax);
-        }
-        let mut alpha = 1.0;
-        let mut accepted = None;
-        for _ in 0..60 {
-            let mut xt: Vec<f64> = x.iter().zip(&d).map(|(x, d)| x + alpha * d).collect();
-            project(&mut xt, lo, hi);
-            let decrease: f64 = (0..n).map(|k| g[k] * (xt[k] - x[k])).sum();
-            if xt == x {
+        let mut iterations = 0;
+        let mut converged = false;
+        while iterations < self.max_iterations {
+            if projected_norm(&at.x, &at.g, lo, hi) <= self.tol {
+                converged = true;
                 break;
             }
-            let (vt, gt) = phi(&xt)?;
-            if vt.is_finite() && vt <= v + 1e-4 * decrease {
-                accepted = Some((xt, vt, gt));
+            iterations += 1;
+            let held = held(&at.x, &at.g, lo, hi);
+            let d = match newton_direction(&b, &at.g, &held).filter(|d| dot(d, &at.g) < 0.0) {
+                Some(d) => d,
+                None => {
+                    b = identity(n, 1.0);
+                    fresh = true;
+                    (0..n)
+                        .map(|k| if held[k] { 0.0 } else { -at.g[k] })
+                        .collect()
+                }
+            };
+            // A first step of at most 1 in any variable (the problem is scaled to order one).
+            let dmax = d.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            let d: Vec<f64> = if fresh && dmax > 1.0 {
+                d.iter().map(|v| v / dmax).collect()
+            } else {
+                d
+            };
+            let Some(next) = line_search(&at, &d, lo, hi, &mut phi)? else {
+                if !fresh {
+                    // Retry once along the steepest descent.
+                    b = identity(n, 1.0);
+                    fresh = true;
+                    continue;
+                }
+                converged = projected_norm(&at.x, &at.g, lo, hi) <= self.tol;
                 break;
-            }
-            alpha *= 0.5;
-        }
-        let Some((xt, vt, gt)) = accepted else {
-            if !fresh {
-                // Retry once along the steepest descent.
-                h = identity(1.0);
-                fresh = true;
-                continue;
-            }
-            converged = projected_norm(&x, &g, lo, hi) <= tol;
-            break;
-        };
-        let s: Vec<f64> = xt.iter().zip(&x).map(|(a, b)| a - b).collect();
-        let y: Vec<f64> = gt.iter().zip(&g).map(|(a, b)| a - b).collect();
-        let sy: f64 = s.iter().zip(&y).map(|(a, b)| a * b).sum();
-        let yy: f64 = y.iter().map(|v| v * v).sum();
-        let ss: f64 = s.iter().map(|v| v * v).sum();
-        if sy > 1e-12 * (ss * yy).sqrt() {
-            if fresh {
-                h = identity(sy / yy);
+            };
+            let s: Vec<f64> = next.x.iter().zip(&at.x).map(|(a, b)| a - b).collect();
+            let y: Vec<f64> = next.g.iter().zip(&at.g).map(|(a, b)| a - b).collect();
+            let sy = dot(&s, &y);
+            if fresh && sy > 1e-12 * (dot(&s, &s) * dot(&y, &y)).sqrt() {
+                b = identity(n, dot(&y, &y) / sy);
                 fresh = false;
             }
-            // H ← (I − ρ s yᵀ) H (I − ρ y sᵀ) + ρ s sᵀ.
-            let rho = 1.0 / sy;
-            let hy: Vec<f64> = (0..n)
-                .map(|k| (0..n).map(|l| h[k * n + l] * y[l]).sum())
-                .collect();
-            let yhy: f64 = y.iter().zip(&hy).map(|(a, b)| a * b).sum();
-            for k in 0..n {
-                for l in 0..n {
-                    h[k * n + l] += -rho * (hy[k] * s[l] + s[k] * hy[l])
-                        + (rho * rho * yhy + rho) * s[k] * s[l];
-                }
-            }
+            bfgs_update(&mut b, &s, &y);
+            at = next;
         }
-        x = xt;
-        v = vt;
-        g = gt;
+        let result = BoxResult {
+            x: at.x,
+            value: at.v,
+            grad: at.g,
+            hessian: b,
+            iterations,
+            converged,
+        };
+        Ok((result, at.payload))
     }
-    Ok(BoxResult {
-        x,
-        value: v,
-        grad: g,
-        iterations,
-        converged,
-    })
+}
+
+/// `φ` of the augmented Lagrangian and its gradient from an evaluation (module documentation).
+fn augmented(e: &Evaluation, lambda: &[f64], rho: f64) -> (f64, Vec<f64>) {
+    let mut v = e.f;
+    let mut d = e.grad.clone();
+    for (i, l) in lambda.iter().enumerate() {
+        let t = (l + rho * e.g[i]).max(0.0);
+        v += (t * t - l * l) / (2.0 * rho);
+        for (dk, gk) in d.iter_mut().zip(&e.g_grad[i]) {
+            *dk += t * gk;
+        }
+    }
+    (v, d)
+}
+
+/// The first-order multiplier estimate: the `λ ≥ 0`, zero off `active`, that minimise
+/// `‖(∇f + Σ λ_i ∇g_i)_F‖₂` over the free variables `F` (those a bound does not hold under
+/// `∇_x L` of `lambda`), by the normal equations, dropping the most negative multiplier until
+/// none is; `None` when the normal equations are singular. Where the augmented Lagrangian's own
+/// update `max(0, λ + ρ g)` is only as good as the subproblem's solution (rounding-limited near
+/// the tolerance), this one is as good as the point.
+fn least_squares_multipliers(
+    x: &[f64],
+    e: &Evaluation,
+    lambda: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    active: &[bool],
+) -> Option<Vec<f64>> {
+    let holds = held(x, &lagrangian_gradient(e, lambda), lo, hi);
+    let free: Vec<usize> = (0..x.len()).filter(|&k| !holds[k]).collect();
+    let mut set: Vec<usize> = (0..lambda.len()).filter(|&i| active[i]).collect();
+    loop {
+        let m = set.len();
+        let mut a = vec![0.0; m * m];
+        let mut r = vec![0.0; m];
+        for (p, &i) in set.iter().enumerate() {
+            for (q, &j) in set.iter().enumerate() {
+                a[p * m + q] = free.iter().map(|&k| e.g_grad[i][k] * e.g_grad[j][k]).sum();
+            }
+            r[p] = -free
+                .iter()
+                .map(|&k| e.g_grad[i][k] * e.grad[k])
+                .sum::<f64>();
+        }
+        if !dense::cholesky(m, &mut a) {
+            return None;
+        }
+        dense::cholesky_solve(m, &a, &mut r);
+        let worst = (0..m)
+            .filter(|&p| r[p] < 0.0)
+            .min_by(|&p, &q| r[p].total_cmp(&r[q]));
+        if let Some(p) = worst {
+            set.remove(p);
+            continue;
+        }
+        let mut out = vec![0.0; lambda.len()];
+        for (p, &i) in set.iter().enumerate() {
+            out[i] = r[p];
+        }
+        return Some(out);
+    }
 }
 
 /// Minimises `f` subject to `g_i ≤ 0` over `lo ≤ x ≤ hi` from `x0` (module documentation).
@@ -307,6 +482,7 @@ pub fn minimise<E>(
     if !finite(&start) {
         return Err(AlError::NonFiniteStart);
     }
+    let n = x0.len();
     let mc = start.g.len();
     let mut lambda = vec![0.0; mc];
     let mut rho = 10.0;
@@ -316,45 +492,66 @@ pub fn minimise<E>(
     let mut inner_tol = 1e-3f64.max(options.tol);
     let mut violation_prev = f64::INFINITY;
     let mut at = start;
+    let mut hessian = None;
     let mut kkt = kkt_residual(&x, &at, &lambda, lo, hi);
     for _ in 0..options.max_outer {
         if kkt <= options.tol {
             break;
         }
-        let r = minimise_box(&x, lo, hi, inner_tol, options.max_inner, |xt| {
-            let e = problem(xt)?;
-            evaluations += 1;
-            if !finite(&e) {
-                return Ok((f64::INFINITY, vec![0.0; xt.len()]));
-            }
-            let mut v = e.f;
-            let mut d = e.grad.clone();
-            for i in 0..mc {
-                let t = (lambda[i] + rho * e.g[i]).max(0.0);
-                v += (t * t - lambda[i] * lambda[i]) / (2.0 * rho);
-                for (dk, gk) in d.iter_mut().zip(&e.g_grad[i]) {
-                    *dk += t * gk;
+        let search = BoxSearch {
+            lo,
+            hi,
+            tol: inner_tol,
+            max_iterations: options.max_inner,
+        };
+        let (r, e) = search
+            .run(&x, hessian.take(), |xt| {
+                let e = problem(xt)?;
+                evaluations += 1;
+                if !finite(&e) {
+                    return Ok((f64::INFINITY, vec![0.0; n], e));
                 }
-            }
-            Ok((v, d))
-        })
-        .map_err(AlError::Problem)?;
+                let (v, d) = augmented(&e, &lambda, rho);
+                Ok((v, d, e))
+            })
+            .map_err(AlError::Problem)?;
         iterations += r.iterations;
         x = r.x;
-        // The last evaluation is not necessarily at the returned point (a rejected trial may
-        // follow it): evaluate there.
-        evaluations += 1;
-        at = problem(&x).map_err(AlError::Problem)?;
+        at = e;
         let violation = (0..mc)
             .map(|i| at.g[i].max(-lambda[i] / rho).abs())
             .fold(0.0, f64::max);
-        for i in 0..mc {
-            lambda[i] = (lambda[i] + rho * at.g[i]).max(0.0);
+        let updated: Vec<f64> = (0..mc)
+            .map(|i| (lambda[i] + rho * at.g[i]).max(0.0))
+            .collect();
+        let near = options.tol.sqrt();
+        let active: Vec<bool> = (0..mc)
+            .map(|i| updated[i] > 0.0 || at.g[i] > -near)
+            .collect();
+        kkt = kkt_residual(&x, &at, &updated, lo, hi);
+        lambda = updated;
+        if let Some(estimate) = least_squares_multipliers(&x, &at, &lambda, lo, hi, &active) {
+            let k = kkt_residual(&x, &at, &estimate, lo, hi);
+            if k < kkt {
+                kkt = k;
+                lambda = estimate;
+            }
         }
-        kkt = kkt_residual(&x, &at, &lambda, lo, hi);
-        if violation > 0.25 * violation_prev {
-            rho = (10.0 * rho).min(1e12);
+        let mut b = r.hessian;
+        if violation > 0.25 * violation_prev && violation > options.tol {
+            // The penalty's curvature ρ ∇g ∇gᵀ grows with ρ on the constraints it acts on.
+            let grown = (10.0 * rho).min(1e12);
+            for i in (0..mc).filter(|&i| lambda[i] + grown * at.g[i] > 0.0) {
+                let gg = &at.g_grad[i];
+                for k in 0..n {
+                    for l in 0..n {
+                        b[k * n + l] += (grown - rho) * gg[k] * gg[l];
+                    }
+                }
+            }
+            rho = grown;
         }
+        hessian = Some(b);
         violation_prev = violation;
         inner_tol = (0.1 * inner_tol).max(0.1 * options.tol);
     }
@@ -455,5 +652,56 @@ mod tests {
         assert!(r.converged, "{r:?}");
         assert!((r.x[0] - 0.8).abs() < 1e-8 && r.x[1] == 0.6, "{:?}", r.x);
         assert!((r.multipliers[0] - 0.625).abs() < 1e-7);
+    }
+
+    /// Issue 19's failure in miniature: a bound and a constraint active at once (a vertex), an
+    /// objective of order ten at the optimum (so the decrease near the tolerance is below its
+    /// rounding). min 10 + (x0 − 2)² + (x1 − 2)² s.t. x0² + x1² ≤ 1, x1 ≤ 0.6: the optimum
+    /// (0.8, 0.6); stationarity in x0, 2(0.8 − 2) + 1.6 λ = 0, gives λ = 1.5, and in x1 the
+    /// bound's multiplier 2·1.4 − 1.2 λ = 1 > 0. The multiplier is −∂f*/∂r of the limit r of
+    /// x0² + x1² ≤ r: f*(r) = 10 + (√(r − 0.36) − 2)² + 1.96, f*'(1) = (0.8 − 2)/0.8 = −1.5.
+    #[test]
+    fn a_bound_and_a_constraint_active_at_a_vertex() {
+        let r = minimise(
+            &[0.0, 0.0],
+            &[-2.0, -2.0],
+            &[2.0, 0.6],
+            &AlOptions::default(),
+            |x| {
+                Ok::<_, ()>(Evaluation {
+                    f: 10.0 + (x[0] - 2.0).powi(2) + (x[1] - 2.0).powi(2),
+                    grad: vec![2.0 * (x[0] - 2.0), 2.0 * (x[1] - 2.0)],
+                    g: vec![x[0] * x[0] + x[1] * x[1] - 1.0],
+                    g_grad: vec![vec![2.0 * x[0], 2.0 * x[1]]],
+                })
+            },
+        )
+        .unwrap();
+        assert!(r.converged && r.kkt_residual <= 1e-9, "{r:?}");
+        assert!((r.x[0] - 0.8).abs() < 1e-9 && r.x[1] == 0.6, "{:?}", r.x);
+        assert!((r.multipliers[0] - 1.5).abs() < 1e-8, "{:?}", r.multipliers);
+        // f* to λ times the violation the KKT tolerance allows.
+        assert!((r.at.f - 13.4).abs() <= 1.5e-9, "{}", r.at.f);
+        // The search before the reduced Hessian, the warm start and the slope test took 325.
+        assert!(r.evaluations <= 100, "{}", r.evaluations);
+    }
+
+    /// The reduced Hessian, not the free block of the inverse: on the coupled quadratic
+    /// ½ xᵀ A x − bᵀx with A = [[2, 1.9], [1.9, 2]] and x1 held at its bound 0, the minimum in
+    /// x0 is b0/A00. BFGS learns A from the first steps; the search must then reach the reduced
+    /// minimum without wandering.
+    #[test]
+    fn box_search_uses_the_reduced_hessian() {
+        let (a, b) = ([2.0, 1.9, 1.9, 2.0], [1.0, 3.0]);
+        let r = minimise_box(&[0.0, -1.0], &[-5.0, -5.0], &[5.0, 0.0], 1e-12, 100, |x| {
+            let ax = [a[0] * x[0] + a[1] * x[1], a[2] * x[0] + a[3] * x[1]];
+            let v = 0.5 * (x[0] * ax[0] + x[1] * ax[1]) - b[0] * x[0] - b[1] * x[1];
+            Ok::<_, ()>((v, vec![ax[0] - b[0], ax[1] - b[1]]))
+        })
+        .unwrap();
+        assert!(r.converged, "{r:?}");
+        assert_eq!(r.x[1], 0.0);
+        assert!((r.x[0] - 0.5).abs() < 1e-12, "{:?}", r.x);
+        assert!(r.iterations <= 20, "{r:?}");
     }
 }
