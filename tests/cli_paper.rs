@@ -453,6 +453,8 @@ fn identify_matches_the_commands(dir: &std::path::Path, report: &str) {
         "wk",
         "--response",
         "rel:cf:s",
+        "--band",
+        "full",
         "--format",
         "json",
     ]);
@@ -467,6 +469,28 @@ fn identify_matches_the_commands(dir: &std::path::Path, report: &str) {
         j["responses"]["rel_cf_s"]["rms"].as_f64().unwrap(),
         1e-12,
         "paper travel",
+    );
+    // The paper seat over ISO 2631-1's band, stated beside the full band's.
+    let j = common::json(&[
+        "spectral",
+        "--weighting",
+        "wk",
+        "--response",
+        "rel:cf:s",
+        "--format",
+        "json",
+    ]);
+    close(
+        col("seat_wk_rms_paper_0.5_80hz_m_s2"),
+        j["rms_acceleration_m_s2"]["st"].as_f64().unwrap(),
+        1e-12,
+        "paper Wk, 0.5-80 Hz",
+    );
+    close(
+        col("travel_rms_paper_0.5_80hz_m"),
+        j["responses"]["rel_cf_s"]["rms"].as_f64().unwrap(),
+        1e-12,
+        "paper travel, 0.5-80 Hz",
     );
     let (k, c) = (col("k_cf_paper_n_m"), col("c_cf_paper_n_s_m"));
     let limit = format!(
@@ -491,6 +515,8 @@ fn identify_matches_the_commands(dir: &std::path::Path, report: &str) {
         "wk",
         "--constraint",
         &limit,
+        "--band",
+        "full",
         "--starts",
         "0",
         "--format",

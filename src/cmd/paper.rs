@@ -56,10 +56,54 @@ impl TryFrom<&PaperArgs> for PaperConfig {
     }
 }
 
+/// With `RIDE_PAPER_TIMING` set, each progress line (printed even with `--quiet`) is preceded by
+/// the wall and CPU time (user + sys, every thread) of the section that ended there: a profile
+/// per section without a profiler (docs/PERFORMANCE.md).
+struct Sections {
+    last: std::cell::Cell<(std::time::Instant, f64)>,
+}
+
+impl Sections {
+    fn new() -> Option<Self> {
+        std::env::var_os("RIDE_PAPER_TIMING").map(|_| Sections {
+            last: std::cell::Cell::new((std::time::Instant::now(), cpu_seconds())),
+        })
+    }
+
+    fn lap(&self) {
+        let (t, c) = self.last.get();
+        let now = (std::time::Instant::now(), cpu_seconds());
+        crate::common::say(&format!(
+            "ride paper: timing: {:.1} ms wall, {:.1} ms CPU",
+            1e3 * (now.0 - t).as_secs_f64(),
+            1e3 * (now.1 - c)
+        ));
+        self.last.set(now);
+    }
+}
+
+/// CPU time of the process's live threads, s, from `/proc/self/task/*/schedstat` (Linux; 0
+/// elsewhere).
+fn cpu_seconds() -> f64 {
+    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else {
+        return 0.0;
+    };
+    tasks
+        .flatten()
+        .filter_map(|t| std::fs::read_to_string(t.path().join("schedstat")).ok())
+        .filter_map(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .sum::<f64>()
+        * 1e-9
+}
+
 pub fn run(args: &PaperArgs) -> CliResult {
     crate::output::check_report_dir("--out", &args.out, args.force.force)?;
+    let timing = Sections::new();
     let say = |m: &str| {
-        if !args.quiet {
+        if let Some(t) = &timing {
+            t.lap();
+        }
+        if !args.quiet || timing.is_some() {
             crate::common::say(&format!("ride paper: {m}"));
         }
     };
@@ -75,7 +119,14 @@ pub fn run(args: &PaperArgs) -> CliResult {
         } => crate::common::CliError::input(format!("{}: {rule}", args.model.given())),
         e => e.into(),
     })?;
+    if let Some(t) = &timing {
+        t.lap();
+        crate::common::say("ride paper: writing the report directory");
+    }
     crate::output::write_report_dir("--out", &args.out, "paper", &files, args.force.force)?;
+    if let Some(t) = &timing {
+        t.lap();
+    }
     if !args.quiet {
         crate::common::say(&format!(
             "ride paper: wrote {} files to {}",

@@ -10,10 +10,15 @@
 //!
 //! **Seat optimum.** [`crate::optimise::run`] (what `ride optimise` runs) minimises the seat
 //! surface's Wk-weighted RMS acceleration (`rms_st`) over `k_cf, c_cf` on the class E road at
-//! 80 km/h (0.5–80 Hz), with the RMS seat-suspension travel `rel:cf:s` at most the paper seat's
-//! own, in the box 0.5×–2× the paper's values (the design triangle's range), from the paper's seat.
+//! 80 km/h over the full band (the chain closed form and its adjoint: exact, microseconds per
+//! evaluation), with the RMS seat-suspension travel `rel:cf:s` at most the paper seat's own, in
+//! the box 0.5×–2× the paper's values (the design triangle's range), from the paper's seat. The
+//! paper seat's values over ISO 2631-1's 0.5–80 Hz are reported beside, so that the difference
+//! the band makes is stated: the Wk weighting leaves little acceleration outside it, the travel
+//! (unweighted) a little more (0.06 % and 0.18 % at the paper's seat).
 use std::fmt::Write as _;
 
+use ride_freq::Band;
 use ride_iso::WeightingCurve;
 use ride_model::Model;
 
@@ -92,6 +97,8 @@ pub struct SeatOptimum {
     pub paper_wk_m_s2: f64,
     /// RMS seat travel of the paper's seat, m (the limit).
     pub paper_travel_m: f64,
+    /// Seat Wk RMS and RMS seat travel of the paper's seat over 0.5–80 Hz (m/s², m).
+    pub paper_in_band: (f64, f64),
     /// What `ride optimise` reports.
     pub report: OptimiseReport,
 }
@@ -172,6 +179,7 @@ fn one_fit(
 pub fn seat_analysis() -> GradientConfig {
     GradientConfig {
         weighting: Some(WeightingCurve::Wk),
+        band: Band::Full,
         ..GradientConfig::default()
     }
 }
@@ -250,6 +258,8 @@ fn seat_optimum(model: &Model) -> Result<SeatOptimum> {
     ];
     let (values, _) = metric::Source::new(model, &analysis, &params)?.evaluate(&p0, &metrics)?;
     let (paper_wk_m_s2, paper_travel_m) = (values[0], values[1]);
+    analysis.band = Band::DEFAULT;
+    let (in_band, _) = metric::Source::new(model, &analysis, &params)?.evaluate(&p0, &metrics)?;
     let config = OptimiseConfig {
         bounds: params
             .iter()
@@ -273,6 +283,7 @@ fn seat_optimum(model: &Model) -> Result<SeatOptimum> {
     Ok(SeatOptimum {
         paper_wk_m_s2,
         paper_travel_m,
+        paper_in_band: (in_band[0], in_band[1]),
         report: optimise::run(model, &config)?,
     })
 }
@@ -378,6 +389,8 @@ fn seat_csv(seat: &SeatOptimum) -> String {
         "multiplier_m_s2_per_m",
         "kkt_residual",
         "converged",
+        "seat_wk_rms_paper_0.5_80hz_m_s2",
+        "travel_rms_paper_0.5_80hz_m",
     ]));
     put(csv.numbers(&[k.initial, c.initial, k.value, c.value]));
     put(csv.text(k.at_bound.to_string()));
@@ -392,6 +405,7 @@ fn seat_csv(seat: &SeatOptimum) -> String {
         r.kkt_residual,
     ]));
     put(csv.text(r.converged.to_string()));
+    put(csv.numbers(&[seat.paper_in_band.0, seat.paper_in_band.1]));
     put(csv.end_row());
     csv.finish_string()
 }
@@ -586,7 +600,7 @@ pub fn markdown(md: &mut String, section: &IdentifySection) {
         md,
         "#### The optimal seat suspension under the paper seat's travel\n"
     );
-    let _ = writeln!(md, "`ride optimise --params k_cf,c_cf --objective rms_st --weighting wk --constraint rms_rel_cf_s<=LIMIT --bounds k_cf={}×,{}× --bounds c_cf={}×,{}× --starts 0` on the class E road at 80 km/h (0.5–80 Hz): the seat surface's Wk-weighted RMS acceleration minimised with the RMS seat-suspension travel `rel:cf:s` at most the paper seat's own, {} mm. The limit is the paper's seat because the paper gives no stroke: the question is then what the same travel could buy. The box is the design triangle's range, 0.5× to 2× the paper's values; the seat stays one whose static sag is at most twice the paper's (a decade box, `ride optimise`'s default, puts k_cf on its lower bound, a cushion that sags ten times as far). `identify/seat_optimum.csv`.\n", SEAT_BOX.0, SEAT_BOX.1, SEAT_BOX.0, SEAT_BOX.1, fmt(1e3 * seat.paper_travel_m));
+    let _ = writeln!(md, "`ride optimise --params k_cf,c_cf --objective rms_st --weighting wk --constraint rms_rel_cf_s<=LIMIT --bounds k_cf={}×,{}× --bounds c_cf={}×,{}× --band full --starts 0` on the class E road at 80 km/h over the full band (`--band full`: the exact closed form): the seat surface's Wk-weighted RMS acceleration minimised with the RMS seat-suspension travel `rel:cf:s` at most the paper seat's own, {} mm. Over ISO 2631-1's 0.5–80 Hz the paper seat's are {} m/s² and {} mm: the full band adds {:.2} % to the Wk RMS and {:.2} % to the travel, so the question is the same one, without the band's truncation. The limit is the paper's seat because the paper gives no stroke: the question is then what the same travel could buy. The box is the design triangle's range, 0.5× to 2× the paper's values; the seat stays one whose static sag is at most twice the paper's (a decade box, `ride optimise`'s default, puts k_cf on its lower bound, a cushion that sags ten times as far). `identify/seat_optimum.csv`.\n", SEAT_BOX.0, SEAT_BOX.1, SEAT_BOX.0, SEAT_BOX.1, fmt(1e3 * seat.paper_travel_m), fmt(seat.paper_in_band.0), fmt(1e3 * seat.paper_in_band.1), 100.0 * (seat.paper_wk_m_s2 / seat.paper_in_band.0 - 1.0), 100.0 * (seat.paper_travel_m / seat.paper_in_band.1 - 1.0));
     let _ = writeln!(md, "| seat | k_cf [N/m] | c_cf [N·s/m] | seat Wk RMS [m/s²] | travel RMS [mm] |\n|---|---|---|---|---|");
     let _ = writeln!(
         md,

@@ -6,6 +6,7 @@ use ride_model::Model;
 use ride_study::oat::{linspace, summary, sweep, PAPER_STEPS, PAPER_TABLE5};
 
 use super::excitations::{obstacle, PaperExcitation};
+use super::sweeps::Sweeps;
 use crate::error::{AnalysisError, Result};
 use crate::simulate::SimulateRequest;
 
@@ -62,8 +63,14 @@ pub struct IncrementRow {
     pub range_4800: f64,
 }
 
-/// The damping increment's effect on the periodic excitation's head RMS.
-pub fn damping_increment(model: &Model, periodic: &PaperExcitation) -> Result<Vec<IncrementRow>> {
+/// The damping increment's effect on the periodic excitation's head RMS. A range whose values
+/// `sweeps` holds already (Table 5 sweeps the four dampers over 400–5000 N·s/m in the same steps)
+/// is read from there instead of being simulated again.
+pub fn damping_increment(
+    model: &Model,
+    periodic: &PaperExcitation,
+    sweeps: &Sweeps,
+) -> Result<Vec<IncrementRow>> {
     ["c_h", "c_ut", "c_lt", "c_tp"]
         .into_iter()
         .map(|p| {
@@ -76,6 +83,13 @@ pub fn damping_increment(model: &Model, periodic: &PaperExcitation) -> Result<Ve
                 })?;
             let range_for = |to: f64| -> Result<f64> {
                 let vals = linspace(400.0, to, PAPER_STEPS);
+                let swept = sweeps
+                    .by_excitation
+                    .get(periodic.key)
+                    .and_then(|list| list.iter().find(|r| r.param == p && r.values == vals));
+                if let Some(r) = swept {
+                    return Ok(summary(&r.series("rms_h")).range);
+                }
                 let ys = sweep(&vals, |v| {
                     let mut m = model.clone();
                     m.set_index(idx, v)

@@ -387,7 +387,8 @@ pub fn run(model: &Model, config: &PaperConfig, say: &dyn Fn(&str)) -> Result<Pa
         (0.2, 30.0, 3000),
     )?;
     let ramps = investigations::ramp_dependence(model, config.obstacle_duration_s)?;
-    let increments = investigations::damping_increment(model, &excitations[position("periodic")])?;
+    let increments =
+        investigations::damping_increment(model, &excitations[position("periodic")], &sweeps)?;
     let outside = investigations::masses_outside(model);
     let grade_e = investigations::GradeE::new(
         defaults[position("grade_e")]["rms_h"],
