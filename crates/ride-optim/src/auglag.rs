@@ -9,7 +9,11 @@
 //! their limits on the variables no bound holds, whichever gives the smaller KKT residual; and
 //! `ρ` grows tenfold when the constraint violation did not shrink to a quarter and still exceeds
 //! the tolerance (the penalty's curvature `Δρ ∇g ∇gᵀ` added to the warm start). The subproblem
-//! tolerance tightens with the outer iterations.
+//! tolerance tightens with the outer iterations. Once the KKT residual is below 0.1, each
+//! subproblem is followed by equality-constrained quasi-Newton (SQP) steps on the active set
+//! (kept while each halves the KKT residual): the multiplier iteration converges
+//! linearly at a rate set by `ρ` (a factor of about 8 per subproblem with `ρ = 10` on the quarter
+//! car), Newton's step on the active constraints quadratically.
 //!
 //! The least-squares estimate is what lets a search end whose subproblems are limited by
 //! rounding: near a tolerance of 1e-8 the decrease of `φ` a step buys is below `φ`'s last digit,
@@ -461,6 +465,72 @@ fn least_squares_multipliers(
     }
 }
 
+/// The constraints the multiplier estimates and the active-set step treat as active: a positive
+/// multiplier, or within `near` of the limit (or beyond it).
+fn active_set(e: &Evaluation, lambda: &[f64], near: f64) -> Vec<bool> {
+    (0..lambda.len())
+        .map(|i| lambda[i] > 0.0 || e.g[i] > -near)
+        .collect()
+}
+
+/// The equality-constrained quasi-Newton (SQP) step on the active set: with `F` the variables no
+/// bound holds under `∇_x L` of `lambda` and `A` the `active` constraints,
+/// `[B_FF J_AFᵀ; J_AF 0] [d_F; μ] = [−∇f_F; −g_A]`, zero on the held variables. `B` may carry the
+/// penalty's curvature `ρ J_Aᵀ J_A` too: on `J_AF d = −g_A` it adds a constant, so `d` is the
+/// same. `None` when the system is singular.
+fn active_set_step(
+    x: &[f64],
+    e: &Evaluation,
+    b: &[f64],
+    lambda: &[f64],
+    bounds: (&[f64], &[f64]),
+    active: &[bool],
+) -> Option<Vec<f64>> {
+    let n = x.len();
+    let holds = held(x, &lagrangian_gradient(e, lambda), bounds.0, bounds.1);
+    let free: Vec<usize> = (0..n).filter(|&k| !holds[k]).collect();
+    let act: Vec<usize> = (0..lambda.len()).filter(|&i| active[i]).collect();
+    let (nf, m) = (free.len(), free.len() + act.len());
+    let mut a = vec![0.0; m * m];
+    let mut r = vec![0.0; m];
+    for (p, &k) in free.iter().enumerate() {
+        for (q, &l) in free.iter().enumerate() {
+            a[p * m + q] = b[k * n + l];
+        }
+        for (q, &i) in act.iter().enumerate() {
+            a[p * m + nf + q] = e.g_grad[i][k];
+            a[(nf + q) * m + p] = e.g_grad[i][k];
+        }
+        r[p] = -e.grad[k];
+    }
+    for (q, &i) in act.iter().enumerate() {
+        r[nf + q] = -e.g[i];
+    }
+    if nf == 0 || !dense::lu_solve(m, &mut a, &mut r) {
+        return None;
+    }
+    let mut d = vec![0.0; n];
+    for (p, &k) in free.iter().enumerate() {
+        d[k] = r[p];
+    }
+    Some(d)
+}
+
+/// KKT residual below which the active-set step is tried.
+const POLISH_BELOW: f64 = 0.1;
+/// Largest active-set step (scaled variables).
+const POLISH_STEP: f64 = 0.5;
+/// Most active-set steps after one subproblem.
+const POLISH_STEPS: usize = 8;
+
+/// The point, its evaluation, multipliers and KKT residual, as the outer iteration carries them.
+struct Iterate {
+    x: Vec<f64>,
+    at: Evaluation,
+    lambda: Vec<f64>,
+    kkt: f64,
+}
+
 /// Minimises `f` subject to `g_i ≤ 0` over `lo ≤ x ≤ hi` from `x0` (module documentation).
 /// `problem(x)` evaluates everything at `x`; an error it returns ends the search.
 pub fn minimise<E>(
@@ -524,10 +594,7 @@ pub fn minimise<E>(
         let updated: Vec<f64> = (0..mc)
             .map(|i| (lambda[i] + rho * at.g[i]).max(0.0))
             .collect();
-        let near = options.tol.sqrt();
-        let active: Vec<bool> = (0..mc)
-            .map(|i| updated[i] > 0.0 || at.g[i] > -near)
-            .collect();
+        let active = active_set(&at, &updated, options.tol.sqrt());
         kkt = kkt_residual(&x, &at, &updated, lo, hi);
         lambda = updated;
         if let Some(estimate) = least_squares_multipliers(&x, &at, &lambda, lo, hi, &active) {
@@ -538,6 +605,15 @@ pub fn minimise<E>(
             }
         }
         let mut b = r.hessian;
+        if kkt > options.tol && kkt < POLISH_BELOW {
+            let it = Iterate { x, at, lambda, kkt };
+            let it = polish(it, &b, (lo, hi), options.tol, &mut |xt: &[f64]| {
+                evaluations += 1;
+                problem(xt)
+            })
+            .map_err(AlError::Problem)?;
+            (x, at, lambda, kkt) = (it.x, it.at, it.lambda, it.kkt);
+        }
         if violation > 0.25 * violation_prev && violation > options.tol {
             // The penalty's curvature ρ ∇g ∇gᵀ grows with ρ on the constraints it acts on.
             let grown = (10.0 * rho).min(1e12);
@@ -564,6 +640,55 @@ pub fn minimise<E>(
         iterations,
         evaluations,
     })
+}
+
+/// Newton's method on the active set after a subproblem: the [`active_set_step`] from the
+/// iterate, kept while each step at least halves the KKT residual (with the least-squares
+/// multipliers of the new point), up to [`POLISH_STEPS`] of them. Where the active set is right,
+/// this converges quadratically in the constraints (at a vertex, where as many constraints and
+/// bounds are active as there are variables, `d` is Newton's step on `g_A = 0` alone), where the
+/// multiplier iteration converges linearly at a rate set by `ρ`.
+fn polish<E>(
+    mut it: Iterate,
+    b: &[f64],
+    bounds: (&[f64], &[f64]),
+    tol: f64,
+    problem: &mut impl FnMut(&[f64]) -> Result<Evaluation, E>,
+) -> Result<Iterate, E> {
+    let (lo, hi) = bounds;
+    let near = tol.sqrt();
+    for _ in 0..POLISH_STEPS {
+        if it.kkt <= tol {
+            break;
+        }
+        let active = active_set(&it.at, &it.lambda, near);
+        let Some(d) = active_set_step(&it.x, &it.at, b, &it.lambda, bounds, &active) else {
+            break;
+        };
+        if !d.iter().all(|v| v.abs() <= POLISH_STEP) {
+            break;
+        }
+        let mut xt: Vec<f64> = it.x.iter().zip(&d).map(|(x, d)| x + d).collect();
+        project(&mut xt, lo, hi);
+        let et = problem(&xt)?;
+        if !finite(&et) {
+            break;
+        }
+        let active_t = active_set(&et, &it.lambda, near);
+        let lt = least_squares_multipliers(&xt, &et, &it.lambda, lo, hi, &active_t)
+            .unwrap_or_else(|| it.lambda.clone());
+        let kt = kkt_residual(&xt, &et, &lt, lo, hi);
+        if kt.is_nan() || kt > 0.5 * it.kkt {
+            break;
+        }
+        it = Iterate {
+            x: xt,
+            at: et,
+            lambda: lt,
+            kkt: kt,
+        };
+    }
+    Ok(it)
 }
 
 #[cfg(test)]

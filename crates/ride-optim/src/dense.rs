@@ -63,6 +63,41 @@ pub fn spd_inverse(n: usize, a: &[f64]) -> Option<Vec<f64>> {
     Some(inv)
 }
 
+/// Solves the square system `a x = b` in place (`b` becomes `x`) by Gaussian elimination with
+/// partial pivoting, for the small indefinite (KKT) systems Cholesky does not take. Returns
+/// `false` when `a` is singular (a pivot below `1e-14` of the largest entry, or not finite).
+pub fn lu_solve(n: usize, a: &mut [f64], b: &mut [f64]) -> bool {
+    debug_assert_eq!(a.len(), n * n);
+    let scale = a.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    for j in 0..n {
+        let p = (j..n)
+            .max_by(|&r, &q| a[r * n + j].abs().total_cmp(&a[q * n + j].abs()))
+            .expect("a row");
+        let pivot = a[p * n + j];
+        if !(pivot.abs() > 1e-14 * scale && pivot.is_finite()) {
+            return false;
+        }
+        if p != j {
+            for k in 0..n {
+                a.swap(j * n + k, p * n + k);
+            }
+            b.swap(j, p);
+        }
+        for r in j + 1..n {
+            let f = a[r * n + j] / pivot;
+            for k in j..n {
+                a[r * n + k] -= f * a[j * n + k];
+            }
+            b[r] -= f * b[j];
+        }
+    }
+    for j in (0..n).rev() {
+        let s: f64 = (j + 1..n).map(|k| a[j * n + k] * b[k]).sum();
+        b[j] = (b[j] - s) / a[j * n + j];
+    }
+    true
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -79,5 +114,16 @@ mod tests {
             }
         }
         assert!(spd_inverse(2, &[1.0, 2.0, 2.0, 1.0]).is_none());
+    }
+    #[test]
+    fn lu_solves_an_indefinite_kkt_system() {
+        // [[2, 0, 1], [0, 2, 1], [1, 1, 0]] x = [2, 4, 1]: x = (0, 1, 2).
+        let mut a = [2.0, 0.0, 1.0, 0.0, 2.0, 1.0, 1.0, 1.0, 0.0];
+        let mut b = [2.0, 4.0, 1.0];
+        assert!(lu_solve(3, &mut a, &mut b));
+        for (x, e) in b.iter().zip([0.0, 1.0, 2.0]) {
+            assert!((x - e).abs() < 1e-15, "{b:?}");
+        }
+        assert!(!lu_solve(2, &mut [1.0, 2.0, 2.0, 4.0], &mut [1.0, 1.0]));
     }
 }
