@@ -12,7 +12,19 @@ Writes (deterministic, seed 19):
         frequencies 0.5-20 Hz, times exp(0.05 N(0,1))  (frequency_hz,magnitude)
     tests/data/fit/scipy_reference.json     least_squares optimum of k_tp,c_tp,m_ut,c_ut on it;
         SLSQP optimum of the quarter car (c_s, k_s) under a travel limit
-and prints the timings (best of 7) that docs/PERFORMANCE.md records.
+and prints the timings that docs/PERFORMANCE.md records: the best of N runs (7 for the fit, 50 for
+the optimisation), and for the optimisation also best-of-50 repeated three times in the same
+process, so that a run's spread on a shared machine shows (`ride bench` reports the best of 50 of
+its optimisation likewise).
+
+Same problem as ride's bench (ride_analysis::bench::fit_and_optimise), checked below: the same
+start (the preset's c_s = 2000 N·s/m, k_s = 20000 N/m, u = 0), the same box (a decade either side,
+in u = ln(p/p0)), the same scaling (objective / its start, constraint 1 - travel/limit >= 0, ride's
+travel/limit - 1 <= 0), the same limit; the tolerances differ in kind (SLSQP's ftol = 1e-14 on the
+objective, ride's KKT residual 1e-8, which it overshoots to ~1e-12), so the script prints how far
+SLSQP's optimum is from its own constraint and how close both optima are (ride's test
+crates/ride-analysis/tests/scipy_reference.rs holds them to 1e-6 in the parameters, 1e-8 in the
+objective).
 
 Model (independent of ride's code): the body h, ut, lt, tp of the paper's chain driven by the seat
 displacement x_st: Z(w) H = F with Z = K - w^2 M + j w C (dense numpy solve), F the seat couplings
@@ -60,6 +72,7 @@ def apparent_mass(p, f):
 
 
 def best_of(fn, n=7):
+    """Best wall time of n runs of fn, and its last result."""
     t = []
     for _ in range(n):
         s = time.perf_counter()
@@ -116,10 +129,17 @@ def main():
         return 1.0 - math.sqrt(variances(*(q0 * np.exp(u)))[1]) / limit
 
     bounds = [(-math.log(10), math.log(10))] * 2
-    t_opt, sq = best_of(lambda: minimize(obj, np.zeros(2), method="SLSQP", bounds=bounds,
-                                         constraints=[{"type": "ineq", "fun": con}], options={"ftol": 1e-14, "maxiter": 500}))
+    def slsqp():
+        return minimize(obj, np.zeros(2), method="SLSQP", bounds=bounds,
+                        constraints=[{"type": "ineq", "fun": con}], options={"ftol": 1e-14, "maxiter": 500})
+
+    rounds = [best_of(slsqp, n=50) for _ in range(3)]
+    t_opt, sq = min(rounds, key=lambda r: r[0])
     opt = q0 * np.exp(sq.x)
-    print(f"SLSQP, 2 params, 1 constraint, Lyapunov full band: {t_opt*1e3:.2f} ms, nfev {sq.nfev}")
+    print(f"SLSQP, 2 params, 1 constraint, Lyapunov full band: {t_opt*1e3:.2f} ms best of 3 x 50 "
+          f"(rounds {', '.join(f'{r[0]*1e3:.2f}' for r in rounds)} ms), nfev {sq.nfev}, nit {sq.nit}")
+    print(f"  SLSQP optimum c_s = {float(opt[0])!r}, k_s = {float(opt[1])!r} (lower bound {float(q0[1]) / 10!r}), "
+          f"constraint 1 - travel/limit = {con(sq.x):.3e}")
     ref = {
         "fit": {"names": names, "start": p0, "least_squares": fitted, "cost": float(0.5 * np.sum(ls.fun ** 2))},
         "optimise": {"travel_limit_m": limit, "c_s": float(opt[0]), "k_s": float(opt[1]),

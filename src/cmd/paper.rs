@@ -56,29 +56,38 @@ impl TryFrom<&PaperArgs> for PaperConfig {
     }
 }
 
-/// With `RIDE_PAPER_TIMING` set, each progress line (printed even with `--quiet`) is preceded by
-/// the wall and CPU time (user + sys, every thread) of the section that ended there: a profile
-/// per section without a profiler (docs/PERFORMANCE.md).
+/// With `RIDE_PAPER_TIMING` set, a line per section on stderr (even with `--quiet`): its wall and
+/// CPU time (user + sys, every thread): a profile per section without a profiler
+/// (docs/PERFORMANCE.md).
 struct Sections {
-    last: std::cell::Cell<(std::time::Instant, f64)>,
+    last: std::cell::RefCell<(std::time::Instant, f64, String)>,
 }
 
 impl Sections {
     fn new() -> Option<Self> {
         std::env::var_os("RIDE_PAPER_TIMING").map(|_| Sections {
-            last: std::cell::Cell::new((std::time::Instant::now(), cpu_seconds())),
+            last: std::cell::RefCell::new((
+                std::time::Instant::now(),
+                cpu_seconds(),
+                "loading".to_string(),
+            )),
         })
     }
 
-    fn lap(&self) {
-        let (t, c) = self.last.get();
-        let now = (std::time::Instant::now(), cpu_seconds());
+    /// Ends the section under way and starts `next`.
+    fn lap(&self, next: &str) {
+        let (t, c, label) =
+            self.last
+                .replace((std::time::Instant::now(), cpu_seconds(), next.to_string()));
+        let (now, cpu) = {
+            let l = self.last.borrow();
+            (l.0, l.1)
+        };
         crate::common::say(&format!(
-            "ride paper: timing: {:.1} ms wall, {:.1} ms CPU",
-            1e3 * (now.0 - t).as_secs_f64(),
-            1e3 * (now.1 - c)
+            "ride paper: timing: {label}: {:.1} ms wall, {:.1} ms CPU",
+            1e3 * (now - t).as_secs_f64(),
+            1e3 * (cpu - c)
         ));
-        self.last.set(now);
     }
 }
 
@@ -101,9 +110,9 @@ pub fn run(args: &PaperArgs) -> CliResult {
     let timing = Sections::new();
     let say = |m: &str| {
         if let Some(t) = &timing {
-            t.lap();
+            t.lap(m);
         }
-        if !args.quiet || timing.is_some() {
+        if !args.quiet {
             crate::common::say(&format!("ride paper: {m}"));
         }
     };
@@ -120,12 +129,11 @@ pub fn run(args: &PaperArgs) -> CliResult {
         e => e.into(),
     })?;
     if let Some(t) = &timing {
-        t.lap();
-        crate::common::say("ride paper: writing the report directory");
+        t.lap("writing the report directory");
     }
     crate::output::write_report_dir("--out", &args.out, "paper", &files, args.force.force)?;
     if let Some(t) = &timing {
-        t.lap();
+        t.lap("");
     }
     if !args.quiet {
         crate::common::say(&format!(

@@ -101,6 +101,8 @@ fn vehicle<E: From<AnalysisError>>(
 
 /// Points of the benchmark fit.
 pub const FIT_POINTS: usize = 200;
+/// Repeats of the benchmark optimisation (best and median reported), quick or not.
+pub const OPTIMISE_REPEATS: usize = 50;
 
 /// `ride fit` and `ride optimise` end to end (planning included), on fixed problems whatever the
 /// model: a 4-parameter fit of `paper-8dof`'s apparent mass (k_tp, c_tp, m_ut, c_ut from
@@ -187,13 +189,15 @@ fn fit_and_optimise<E: From<AnalysisError>>(
         seed: 0,
     };
     let mut evaluations = 0;
-    let (best, median) = time(repeats, || {
+    // A fraction of a millisecond: many repeats, so that the best is the machine's and not the
+    // load's (bench/python/bench_fit.py takes SLSQP's best of 50 likewise).
+    let (best, median) = time(OPTIMISE_REPEATS, || {
         let r = optimise::run(&qc, &config).expect("the benchmark optimisation runs");
         evaluations = r.evaluations;
         black_box(r);
     });
     emit(&format!(
-        "optimise: 2 parameters, 1 constraint, full band closed form, 1 start ({evaluations} evaluations): {:.3} / {:.3} ms",
+        "optimise: 2 parameters, 1 constraint, full band closed form, 1 start ({evaluations} evaluations), best / median of {OPTIMISE_REPEATS}: {:.3} / {:.3} ms",
         best * 1e3,
         median * 1e3
     ))
