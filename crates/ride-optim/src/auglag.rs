@@ -531,6 +531,45 @@ struct Iterate {
     kkt: f64,
 }
 
+/// The multipliers after a subproblem and their KKT residual: the augmented Lagrangian's update
+/// `max(0, λ + ρ g)`, or the least-squares estimate when its KKT residual is smaller.
+fn next_multipliers(
+    x: &[f64],
+    at: &Evaluation,
+    lambda: &[f64],
+    rho: f64,
+    bounds: (&[f64], &[f64]),
+    tol: f64,
+) -> (Vec<f64>, f64) {
+    let (lo, hi) = bounds;
+    let updated: Vec<f64> = (0..lambda.len())
+        .map(|i| (lambda[i] + rho * at.g[i]).max(0.0))
+        .collect();
+    let kkt = kkt_residual(x, at, &updated, lo, hi);
+    let active = active_set(at, &updated, tol.sqrt());
+    if let Some(estimate) = least_squares_multipliers(x, at, &updated, lo, hi, &active) {
+        let k = kkt_residual(x, at, &estimate, lo, hi);
+        if k < kkt {
+            return (estimate, k);
+        }
+    }
+    (updated, kkt)
+}
+
+/// `B += Δρ Σ ∇g_i ∇g_iᵀ` over the constraints the penalty `rho` acts on (`λ_i + ρ g_i > 0`):
+/// the curvature the penalty's growth by `delta` adds to the warm start.
+fn add_penalty_curvature(b: &mut [f64], at: &Evaluation, lambda: &[f64], rho: f64, delta: f64) {
+    let n = at.grad.len();
+    for i in (0..lambda.len()).filter(|&i| lambda[i] + rho * at.g[i] > 0.0) {
+        let gg = &at.g_grad[i];
+        for k in 0..n {
+            for l in 0..n {
+                b[k * n + l] += delta * gg[k] * gg[l];
+            }
+        }
+    }
+}
+
 /// Minimises `f` subject to `g_i ≤ 0` over `lo ≤ x ≤ hi` from `x0` (module documentation).
 /// `problem(x)` evaluates everything at `x`; an error it returns ends the search.
 pub fn minimise<E>(
@@ -591,19 +630,7 @@ pub fn minimise<E>(
         let violation = (0..mc)
             .map(|i| at.g[i].max(-lambda[i] / rho).abs())
             .fold(0.0, f64::max);
-        let updated: Vec<f64> = (0..mc)
-            .map(|i| (lambda[i] + rho * at.g[i]).max(0.0))
-            .collect();
-        let active = active_set(&at, &updated, options.tol.sqrt());
-        kkt = kkt_residual(&x, &at, &updated, lo, hi);
-        lambda = updated;
-        if let Some(estimate) = least_squares_multipliers(&x, &at, &lambda, lo, hi, &active) {
-            let k = kkt_residual(&x, &at, &estimate, lo, hi);
-            if k < kkt {
-                kkt = k;
-                lambda = estimate;
-            }
-        }
+        (lambda, kkt) = next_multipliers(&x, &at, &lambda, rho, (lo, hi), options.tol);
         let mut b = r.hessian;
         if kkt > options.tol && kkt < POLISH_BELOW {
             let it = Iterate { x, at, lambda, kkt };
@@ -615,16 +642,8 @@ pub fn minimise<E>(
             (x, at, lambda, kkt) = (it.x, it.at, it.lambda, it.kkt);
         }
         if violation > 0.25 * violation_prev && violation > options.tol {
-            // The penalty's curvature ρ ∇g ∇gᵀ grows with ρ on the constraints it acts on.
             let grown = (10.0 * rho).min(1e12);
-            for i in (0..mc).filter(|&i| lambda[i] + grown * at.g[i] > 0.0) {
-                let gg = &at.g_grad[i];
-                for k in 0..n {
-                    for l in 0..n {
-                        b[k * n + l] += (grown - rho) * gg[k] * gg[l];
-                    }
-                }
-            }
+            add_penalty_curvature(&mut b, &at, &lambda, grown, grown - rho);
             rho = grown;
         }
         hessian = Some(b);
