@@ -56,9 +56,62 @@ impl TryFrom<&PaperArgs> for PaperConfig {
     }
 }
 
+/// With `RIDE_PAPER_TIMING` set, a line per section on stderr (even with `--quiet`): its wall and
+/// CPU time (user + sys, every thread): a profile per section without a profiler
+/// (docs/PERFORMANCE.md).
+struct Sections {
+    last: std::cell::RefCell<(std::time::Instant, f64, String)>,
+}
+
+impl Sections {
+    fn new() -> Option<Self> {
+        std::env::var_os("RIDE_PAPER_TIMING").map(|_| Sections {
+            last: std::cell::RefCell::new((
+                std::time::Instant::now(),
+                cpu_seconds(),
+                "loading".to_string(),
+            )),
+        })
+    }
+
+    /// Ends the section under way and starts `next`.
+    fn lap(&self, next: &str) {
+        let (t, c, label) =
+            self.last
+                .replace((std::time::Instant::now(), cpu_seconds(), next.to_string()));
+        let (now, cpu) = {
+            let l = self.last.borrow();
+            (l.0, l.1)
+        };
+        crate::common::say(&format!(
+            "ride paper: timing: {label}: {:.1} ms wall, {:.1} ms CPU",
+            1e3 * (now - t).as_secs_f64(),
+            1e3 * (cpu - c)
+        ));
+    }
+}
+
+/// CPU time of the process's live threads, s, from `/proc/self/task/*/schedstat` (Linux; 0
+/// elsewhere).
+fn cpu_seconds() -> f64 {
+    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else {
+        return 0.0;
+    };
+    tasks
+        .flatten()
+        .filter_map(|t| std::fs::read_to_string(t.path().join("schedstat")).ok())
+        .filter_map(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .sum::<f64>()
+        * 1e-9
+}
+
 pub fn run(args: &PaperArgs) -> CliResult {
     crate::output::check_report_dir("--out", &args.out, args.force.force)?;
+    let timing = Sections::new();
     let say = |m: &str| {
+        if let Some(t) = &timing {
+            t.lap(m);
+        }
         if !args.quiet {
             crate::common::say(&format!("ride paper: {m}"));
         }
@@ -75,7 +128,13 @@ pub fn run(args: &PaperArgs) -> CliResult {
         } => crate::common::CliError::input(format!("{}: {rule}", args.model.given())),
         e => e.into(),
     })?;
+    if let Some(t) = &timing {
+        t.lap("writing the report directory");
+    }
     crate::output::write_report_dir("--out", &args.out, "paper", &files, args.force.force)?;
+    if let Some(t) = &timing {
+        t.lap("");
+    }
     if !args.quiet {
         crate::common::say(&format!(
             "ride paper: wrote {} files to {}",
