@@ -269,6 +269,51 @@ fn issue_16_fit_table_reads_at_a_glance() {
     assert!(rel(shown, k) <= 5e-6, "{shown} vs {k}");
 }
 
+/// Issue 16 point 4 for `ride optimise`'s table: six significant digits, the objective's change
+/// in per cent, and the shown optimum the JSON's to six digits.
+#[test]
+fn issue_16_optimise_table_reads_at_a_glance() {
+    let args = [
+        "optimise",
+        "--params",
+        "k_cf,c_cf",
+        "--objective",
+        "rms_st",
+        "--weighting",
+        "wk",
+        "--constraint",
+        "rms_rel_cf_s<=0.011",
+        "--road-class",
+        "E",
+        "--speed-kmh",
+        "80",
+        "--band",
+        "full",
+        "--starts",
+        "1",
+    ];
+    let (code, table, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    for line in table.lines() {
+        assert!(longest_digits(line) <= 6, "more than six digits: {line}");
+    }
+    let (_, json, _) = run(&[&args[..], &["--format", "json"]].concat());
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let (a, b) = (
+        v["objective"]["initial"].as_f64().unwrap(),
+        v["objective"]["value"].as_f64().unwrap(),
+    );
+    let first = table.lines().next().unwrap();
+    assert!(
+        first.contains(&format!("({:+.2} %)", 100.0 * (b / a - 1.0))),
+        "{first}"
+    );
+    let row = table.lines().find(|l| l.starts_with("c_cf ")).unwrap();
+    let shown: f64 = row.split_whitespace().nth(2).unwrap().parse().unwrap();
+    let c = v["parameters"]["c_cf"]["value"].as_f64().unwrap();
+    assert!(rel(shown, c) <= 5e-6, "{shown} vs {c}");
+}
+
 /// Issue 16 point 4: defaults in plain notation, help written per command.
 #[test]
 fn issue_16_help_texts() {

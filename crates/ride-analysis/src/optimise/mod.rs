@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{AnalysisError, Result};
 use crate::fit::{Bound, ByName};
 use crate::gradient::GradientConfig;
-use crate::number::show;
+use crate::number::{fixed, show, significant};
 use crate::plot::{Axis, Plot, Series};
 
 pub mod metric;
@@ -580,47 +580,60 @@ impl Pareto {
 }
 
 impl OptimiseReport {
-    /// The human table.
+    /// The human table: six significant digits (the JSON keeps every digit).
     pub fn table(&self) -> String {
         use std::fmt::Write as _;
+        let g = |v: f64| significant(v, 6);
         let mut s = String::new();
+        let change = if self.objective.initial != 0.0 {
+            format!(
+                " ({} %)",
+                fixed(
+                    100.0 * (self.objective.value / self.objective.initial - 1.0),
+                    2,
+                    true
+                )
+            )
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             s,
-            "minimise {}: {} -> {}",
+            "minimise {}: {} -> {}{change}",
             self.objective.metric,
-            show(self.objective.initial),
-            show(self.objective.value)
+            g(self.objective.initial),
+            g(self.objective.value)
         );
         for c in &self.constraints {
             let _ = writeln!(
                 s,
                 "  subject to {} <= {}: {}  {}  multiplier {}",
                 c.metric,
-                show(c.limit),
-                show(c.value),
+                g(c.limit),
+                g(c.value),
                 if c.active { "active" } else { "inactive" },
-                show(c.multiplier)
+                g(c.multiplier)
             );
         }
         let _ = writeln!(
             s,
-            "{:<12} {:>14} {:>14}  bound",
+            "{:<12} {:>10} {:>10}  at bound",
             "parameter", "initial", "value"
         );
         for (n, p) in &self.parameters.0 {
             let _ = writeln!(
                 s,
-                "{:<12} {:>14} {:>14}  {}",
+                "{:<12} {:>10} {:>10}  {}",
                 n,
-                show(p.initial),
-                show(p.value),
+                g(p.initial),
+                g(p.value),
                 if p.at_bound { "yes" } else { "" }
             );
         }
         let _ = writeln!(
             s,
             "kkt residual {}  iterations {}  evaluations {}  {}",
-            show(self.kkt_residual),
+            g(self.kkt_residual),
             self.iterations,
             self.evaluations,
             if self.converged {
