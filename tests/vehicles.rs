@@ -91,7 +91,7 @@ fn single_input_commands_refuse_several_contacts_naming_why() {
             "--road-class",
             "E",
         ],
-        vec!["gradient", "--preset", "half-car-driver"],
+        vec!["gradient", "--preset", "half-car-driver", "--band", "full"],
         vec!["frf", "--preset", "half-car-driver"],
         vec!["spectral", "--preset", "half-car-driver", "--band", "full"],
         vec!["frf", "--preset", "paper-8dof", "--speed-kmh", "80"],
@@ -106,6 +106,59 @@ fn single_input_commands_refuse_several_contacts_naming_why() {
                 || first.contains("--speed-kmh"),
             "{args:?}: {first}"
         );
+    }
+}
+
+/// `ride gradient` of a vehicle against central differences of `ride spectral --set` (the CLI is
+/// the oracle: the multi-input quadrature at `--tol 1e-12`, steps of 1e-4 of the parameter): the
+/// elasticities agree within 1e-6, for the body's mass and inertias, a tire, a suspension damper
+/// and the seat, on identical and on partly coherent tracks.
+#[test]
+fn gradient_of_a_vehicle_is_the_central_difference_of_spectral() {
+    let dir = scratch("vehicle-gradient");
+    let table = dir.join("coherence.csv");
+    std::fs::write(
+        &table,
+        "n_cycles_per_m,coherence\n0.05,0.9\n0.5,0.4\n5,0.05\n",
+    )
+    .unwrap();
+    let table = table.to_str().unwrap();
+    for (preset, coherence, params) in [
+        (
+            "half-car-driver",
+            "identical",
+            &["m_car", "I_pitch_car", "c_s_r", "k_cf"][..],
+        ),
+        (
+            "full-car-driver",
+            table,
+            &["I_roll_car", "k_u_fl", "c_st"][..],
+        ),
+    ] {
+        let common = ["--preset", preset, "--weighting", "wk", "--speed-kmh", "60"];
+        let coh = ["--track-coherence", coherence, "--format", "json"];
+        let g = json(&[&["gradient"][..], &common, &coh].concat());
+        let rms = |set: &str| {
+            let mut args = [&["spectral"][..], &common, &coh, &["--tol", "1e-12"]].concat();
+            args.extend(["--set", set]);
+            json(&args)["rms_acceleration_m_s2"].clone()
+        };
+        for p in params {
+            let gp = &g["parameters"][p];
+            let v = gp["value"].as_f64().unwrap();
+            let h = 1e-4 * v;
+            let (up, down) = (
+                rms(&format!("{p}={}", v + h)),
+                rms(&format!("{p}={}", v - h)),
+            );
+            for (dof, j) in g["rms_acceleration_m_s2"].as_object().unwrap() {
+                let j = j.as_f64().unwrap();
+                let fd = (up[dof].as_f64().unwrap() - down[dof].as_f64().unwrap()) / (2.0 * h);
+                let d = gp[format!("d_rms_{dof}")].as_f64().unwrap();
+                let e = (d - fd).abs() * v / j;
+                assert!(e <= 1e-6, "{preset} {p} {dof}: {d:e} vs {fd:e}: {e:e}");
+            }
+        }
     }
 }
 

@@ -442,6 +442,7 @@ impl PyModel {
             },
             weighting: args::weighting(weighting)?,
             responses: responses.unwrap_or_default(),
+            ..GradientConfig::default()
         };
         let report = py
             .detach(|| ride_analysis::gradient::run(&self.model, &config))

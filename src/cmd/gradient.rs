@@ -34,6 +34,14 @@ pub struct GradientArgs {
     /// Write the output here instead of stdout
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// Coherence of a vehicle's two tracks: identical, independent, or FILE.csv
+    /// (n_cycles_per_m,coherence); used by models with contacts at two lateral offsets
+    #[arg(
+        long,
+        value_name = "identical|independent|FILE.csv",
+        default_value = "identical"
+    )]
+    pub track_coherence: String,
     #[command(flatten)]
     pub responses: ResponseArgs,
     #[command(flatten)]
@@ -50,6 +58,7 @@ impl TryFrom<&GradientArgs> for GradientConfig {
             band: parse_band(&args.spectral.band)?,
             weighting: road::parse_weighting("weighting", &args.spectral.weighting)?,
             responses: args.responses.responses.clone(),
+            track_coherence: ride_analysis::tracks::TrackCoherence::parse(&args.track_coherence),
         })
     }
 }

@@ -97,6 +97,7 @@ impl TryFrom<&OptimiseArgs> for OptimiseConfig {
                 band: parse_band(&args.spectral.band)?,
                 weighting: road::parse_weighting("weighting", &args.spectral.weighting)?,
                 responses: args.responses.responses.clone(),
+                ..GradientConfig::default()
             },
             starts: args.starts,
             seed: args.seed,

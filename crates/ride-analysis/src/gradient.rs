@@ -16,6 +16,7 @@ use crate::metrics::{Metrics, PerDof};
 use crate::number::{show, CsvWriter};
 use crate::responses::{self, PerResponse};
 use crate::road::{band_serde, check_band, weighting_serde, BandReport, RoadConfig, RoadReport};
+use crate::tracks::TrackCoherence;
 
 /// What `ride gradient` computes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -37,6 +38,10 @@ pub struct GradientConfig {
     /// acceleration responses only.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub responses: Vec<String>,
+    /// Coherence of a vehicle's two tracks (a model with contacts at two lateral offsets); left
+    /// out of the config when `identical`.
+    #[serde(default, skip_serializing_if = "TrackCoherence::is_identical")]
+    pub track_coherence: TrackCoherence,
 }
 
 fn default_speed() -> f64 {
@@ -55,6 +60,7 @@ impl Default for GradientConfig {
             band: default_band(),
             weighting: None,
             responses: Vec::new(),
+            track_coherence: TrackCoherence::Identical,
         }
     }
 }
@@ -96,6 +102,9 @@ pub fn gradients(model: &Model, config: &GradientConfig) -> Result<Gradients> {
     let band = check_band(config.band)?;
     require_stable(model)?;
     let rs = responses::resolve(model, &config.responses)?;
+    if model.contacts().len() > 1 {
+        return several_inputs(model, config, &road, band, rs);
+    }
     Ok(match band {
         Band::Full => {
             if road.white_velocity_level().is_none() {
@@ -155,6 +164,49 @@ pub fn gradients(model: &Model, config: &GradientConfig) -> Result<Gradients> {
                 method: "adjoint dH/dp = -Z^-1 (dZ/dp) H, Gauss-Kronrod on the converged quadrature partition",
             }
         }
+    })
+}
+
+/// The band gradient of a model with several road contacts (a vehicle): the adjoint over the
+/// multi-input cross-PSD with the tracks' coherence ([`ride_freq::inputs::gradient`]). The full
+/// band is refused: with the wheelbase delays the PSD is not rational, so no closed form applies.
+fn several_inputs(
+    model: &Model,
+    config: &GradientConfig,
+    road: &ride_iso::TemporalRoadPsd,
+    band: Band,
+    rs: Vec<Response>,
+) -> Result<Gradients> {
+    if band == Band::Full {
+        return Err(AnalysisError::invalid(
+            "band",
+            "full",
+            format!(
+                "model {} has {} road contacts: with the wheelbase delays the PSD is not rational \
+                 and no closed form applies; give a finite band F1,F2",
+                crate::sanitize(model.name()),
+                model.contacts().len()
+            ),
+        ));
+    }
+    let options = SpectralOptions {
+        band,
+        weighting: config.weighting,
+        rel_tol: 1e-10,
+        ..SpectralOptions::default()
+    };
+    let coherence = config.track_coherence.coherence()?;
+    let r = ride_freq::inputs::gradient::band_gradient(model, &rs, road, &coherence, &options)
+        .map_err(|e| AnalysisError::freq(model.name(), e))?;
+    Ok(Gradients {
+        response_rms: r.result.response_rms.clone(),
+        d_response_rms: r.d_response_rms,
+        responses: rs,
+        metrics: r.result.into(),
+        d_rms: r.d_rms,
+        d_seat: r.d_seat,
+        d_stht: r.d_stht,
+        method: "adjoint over several road inputs: dH_t/dp = Z^-1 (dF_t/dp - (dZ/dp) H_t) per track, the cross-PSD with the track coherence, Gauss-Kronrod on the converged quadrature partition",
     })
 }
 

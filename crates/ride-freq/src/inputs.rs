@@ -21,6 +21,8 @@ use ride_model::{Model, Response};
 use crate::spectral::{Band, Integration, SpectralOptions, SpectralResult, WG, WGK, XGK};
 use crate::{FreqError, ModalForm};
 
+pub mod gradient;
+
 /// Most tracks a model may run on: one coherence function relates two.
 pub const MAX_TRACKS: usize = 2;
 
@@ -356,6 +358,18 @@ impl InputsPlan {
         coherence: &Coherence,
         options: &SpectralOptions,
     ) -> Result<SpectralResult, FreqError> {
+        self.evaluate_partitioned(road, coherence, options)
+            .map(|(r, _)| r)
+    }
+
+    /// [`InputsPlan::evaluate`] with the converged partition, `(ln f_a, ln f_b)` per panel (the
+    /// band gradient integrates its derivatives on it).
+    fn evaluate_partitioned(
+        &self,
+        road: &TemporalRoadPsd,
+        coherence: &Coherence,
+        options: &SpectralOptions,
+    ) -> Result<(SpectralResult, Vec<(f64, f64)>), FreqError> {
         let (f1, f2) = match options.band {
             Band::Hz { f1_hz, f2_hz } if f1_hz > 0.0 && f1_hz < f2_hz && f2_hz.is_finite() => {
                 (f1_hz, f2_hz)
@@ -376,8 +390,9 @@ impl InputsPlan {
             coherence,
             weighting: weighting.as_ref(),
         };
-        let (ms, err, evaluations, intervals, converged) =
+        let (ms, err, evaluations, partition, converged) =
             q.integrate(f1, f2, options.rel_tol, options.max_intervals)?;
+        let intervals = partition.len();
         let n = self.n;
         let rms: Vec<f64> = ms.iter().map(|v| v.max(0.0).sqrt()).collect();
         let rel: Vec<f64> = ms
@@ -386,7 +401,7 @@ impl InputsPlan {
             .map(|(m, e)| if *m > 0.0 { 0.5 * e / m } else { 0.0 })
             .collect();
         let ratio = |a: Option<usize>, b: Option<usize>| a.zip(b).map(|(a, b)| rms[a] / rms[b]);
-        Ok(SpectralResult {
+        let result = SpectralResult {
             seat: ratio(self.roles.seat_surface, self.roles.seat_base),
             stht: ratio(self.roles.head, self.roles.seat_surface),
             rms_m_s2: rms[..n].to_vec(),
@@ -398,7 +413,8 @@ impl InputsPlan {
             response_rms: rms[n..].to_vec(),
             response_rel_error: rel[n..].to_vec(),
             responses_converged: converged,
-        })
+        };
+        Ok((result, partition))
     }
 }
 
@@ -418,7 +434,8 @@ struct Panel {
     error: Vec<f64>,
 }
 
-type Integrated = (Vec<f64>, Vec<f64>, usize, usize, bool);
+/// Mean squares, their error estimates, evaluations, the partition `(ln f_a, ln f_b)`, converged.
+type Integrated = (Vec<f64>, Vec<f64>, usize, Vec<(f64, f64)>, bool);
 
 impl Quadrature<'_> {
     fn channels(&self) -> usize {
@@ -514,7 +531,8 @@ impl Quadrature<'_> {
             let ok = |c: usize| error[c] <= tol * total[c].abs() || total[c] == 0.0;
             let done = (0..nc).all(ok);
             if done || panels.len() >= max {
-                return Ok((total, error, evaluations, panels.len(), done));
+                let partition = panels.iter().map(|p| (p.a, p.b)).collect();
+                return Ok((total, error, evaluations, partition, done));
             }
             // Split the panel with the largest error relative to its channel's total.
             let worst = panels
