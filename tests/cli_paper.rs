@@ -201,6 +201,7 @@ fn paper_writes_the_whole_report_and_its_tables_match_the_commands() {
     assert!(html.contains("The model against a recording"));
     assert!(html.contains("recording.csv"));
     identify_matches_the_commands(&dir, &report);
+    vehicle_section_matches_spectral(&dir, &report);
     // A second run replaces the directory and leaves no temporary directory behind.
     let (code, _, err) = ride(&[
         "paper",
@@ -528,4 +529,49 @@ fn identify_matches_the_commands(dir: &std::path::Path, report: &str) {
         "multiplier",
     );
     assert!(j["converged"].as_bool().unwrap());
+}
+
+/// The quarter-car vs half-car section (issue 18 point 5) against `ride spectral`: rows of
+/// `vehicle/quarter_vs_half.csv` re-evaluated by the CLI (`--preset half-car-driver` for the half
+/// car, the default model for the quarter car) at their speed, within 1e-12: head RMS, SEAT, STHT
+/// and the seat's Wk RMS (the comfort value).
+fn vehicle_section_matches_spectral(dir: &std::path::Path, report: &str) {
+    let (h, rows) = csv(&dir.join("vehicle/quarter_vs_half.csv"));
+    assert_eq!(
+        h,
+        [
+            "model",
+            "speed_kmh",
+            "rms_h_m_s2",
+            "seat",
+            "stht",
+            "seat_wk_rms_m_s2"
+        ]
+    );
+    assert_eq!(rows.len(), 22);
+    assert!(report.contains("### Quarter-car driver vs half-car driver at the same seat"));
+    for file in ["plots/vehicle_speed.svg", "plots/vehicle_wheelbase_psd.svg"] {
+        assert!(report.contains(file), "{file}");
+        assert!(dir.join(file).is_file(), "{file}");
+    }
+    for r in rows
+        .iter()
+        .filter(|r| ["20", "60", "120"].contains(&r[1].as_str()))
+    {
+        let mut args = vec!["spectral", "--speed-kmh", &r[1], "--format", "json"];
+        if r[0] == "half-car" {
+            args.extend(["--preset", "half-car-driver"]);
+        }
+        let j = common::json(&args);
+        let cli = [
+            j["rms_acceleration_m_s2"]["h"].as_f64().unwrap(),
+            j["seat"].as_f64().unwrap(),
+            j["stht"].as_f64().unwrap(),
+            j["comfort"]["value_m_s2"].as_f64().unwrap(),
+        ];
+        for (cell, c) in r[2..].iter().zip(cli) {
+            let v: f64 = cell.parse().unwrap();
+            assert!((v - c).abs() <= 1e-12 * c.abs(), "{r:?}: {v} vs {c}");
+        }
+    }
 }

@@ -218,7 +218,11 @@ fn every_figure_of_the_report_and_of_frf_passes_the_structural_check() {
         .into_iter()
         .filter(|(n, _)| n.ends_with(".svg"))
         .collect();
-    assert!(svgs.len() >= 29, "{} figures", svgs.len());
+    // 29, and the quarter-car vs half-car section's speed and wheelbase-filter figures.
+    assert!(svgs.len() >= 31, "{} figures", svgs.len());
+    for name in ["plots/vehicle_speed.svg", "plots/vehicle_wheelbase_psd.svg"] {
+        assert!(svgs.iter().any(|(n, _)| n == name), "{name} missing");
+    }
     for (kind, db) in [
         (PlotKind::Magnitude, false),
         (PlotKind::Bode, false),

@@ -36,6 +36,7 @@ pub fn report(r: &PaperResults, figures: &[String]) -> String {
     super::design::markdown(&mut md, &r.design);
     recording(&mut md, r);
     super::identify::markdown(&mut md, &r.identify);
+    super::vehicle::markdown(&mut md, &r.vehicle);
     md
 }
 

@@ -21,6 +21,7 @@ pub mod region;
 pub mod render;
 pub mod sine;
 pub mod sweeps;
+pub mod vehicle;
 
 use std::collections::BTreeMap;
 
@@ -270,6 +271,8 @@ pub struct PaperResults {
     pub peaks: Vec<PeakRow>,
     /// Identifiability of the driver from its apparent mass and the optimal seat.
     pub identify: identify::IdentifySection,
+    /// The quarter-car driver against the half-car driver.
+    pub vehicle: vehicle::VehicleSection,
 }
 
 /// Table 3's `max_h` of one obstacle read at the samples (the paper's definition at its rate) and
@@ -406,6 +409,8 @@ pub fn run(model: &Model, config: &PaperConfig, say: &dyn Fn(&str)) -> Result<Pa
     say("the design triangle, the driver's identifiability and the optimal seat");
     let (design, identify) = rayon::join(|| design::compute(model), || identify::compute(model));
     let (design, identify) = (design?, identify?);
+    say("the quarter-car driver against the half-car driver");
+    let vehicle = vehicle::compute(model)?;
     Ok(PaperResults {
         config: config.clone(),
         model: model.name().to_string(),
@@ -447,6 +452,7 @@ pub fn run(model: &Model, config: &PaperConfig, say: &dyn Fn(&str)) -> Result<Pa
         design,
         recording,
         identify,
+        vehicle,
     })
 }
 

@@ -56,6 +56,7 @@ pub fn files(r: &PaperResults) -> Vec<(String, String)> {
     for (name, text) in super::design::files(&r.design)
         .into_iter()
         .chain(super::identify::files(&r.identify))
+        .chain(super::vehicle::files(&r.vehicle))
     {
         add(&name, text);
     }
