@@ -50,7 +50,12 @@ pub fn run<E: From<AnalysisError>>(
     time_domain(model, repeats, quick, &mut emit)?;
     planning(model, repeats, quick, &mut emit)?;
     fit_and_optimise(repeats, &mut emit)?;
-    vehicle(&ride_model::presets::full_car_driver(), repeats, &mut emit)
+    vehicle(&ride_model::presets::full_car_driver(), repeats, &mut emit)?;
+    vehicle(
+        &ride_model::presets::full_car_two_occupants(),
+        repeats,
+        &mut emit,
+    )
 }
 
 /// Issue 18: the multi-input spectral evaluation (dense LU per frequency, one right-hand side per

@@ -26,6 +26,10 @@ pub mod gradient;
 /// Most tracks a model may run on: one coherence function relates two.
 pub const MAX_TRACKS: usize = 2;
 
+/// A DOF's band mean square below this fraction of the largest DOF's is rounding, not a response
+/// (an RMS below 1e-10 of the largest): the quadrature does not try to converge it.
+pub const NEGLIGIBLE_MEAN_SQUARE: f64 = 1e-20;
+
 /// Modes less damped than this get a break of the initial partition at their frequency.
 pub const SHARP_MODE_RATIO: f64 = 0.1;
 
@@ -528,7 +532,13 @@ impl Quadrature<'_> {
                     error[c] += p.error[c];
                 }
             }
-            let ok = |c: usize| error[c] <= tol * total[c].abs() || total[c] == 0.0;
+            // A DOF whose mean square is at the rounding level of the largest (the roll of a
+            // laterally symmetric car on identical tracks: zero but for rounding) has no digits
+            // to converge; it neither blocks convergence nor steers the bisection.
+            let floor = NEGLIGIBLE_MEAN_SQUARE
+                * total[..self.plan.n].iter().fold(0.0, |m: f64, v| m.max(*v));
+            let live = |c: usize| total[c] > 0.0 && (c >= self.plan.n || total[c] > floor);
+            let ok = |c: usize| error[c] <= tol * total[c].abs() || !live(c);
             let done = (0..nc).all(ok);
             if done || panels.len() >= max {
                 let partition = panels.iter().map(|p| (p.a, p.b)).collect();
@@ -540,7 +550,7 @@ impl Quadrature<'_> {
                 .enumerate()
                 .map(|(i, p)| {
                     let r = (0..nc)
-                        .filter(|&c| total[c] > 0.0)
+                        .filter(|&c| live(c))
                         .map(|c| p.error[c] / total[c])
                         .fold(0.0, f64::max);
                     (i, r)
@@ -558,7 +568,14 @@ impl Quadrature<'_> {
 
 /// Solves `A X = B` for `r` right-hand sides (`b`: rhs-major, `r × n`) by LU with partial pivoting,
 /// in place. Returns false when a pivot is exactly zero.
+///
+/// A vehicle's dynamic stiffness is sparse (chains of occupants and wheels on a few body DOFs,
+/// which come last), so the updates loop over the pivot row's non-zeros only: a zero entry's
+/// update `a − f·0` would leave `a` unchanged, so the result is the dense elimination's, bit for
+/// bit, at a fraction of its cost.
 fn lu_solve_many(n: usize, r: usize, a: &mut [C64], b: &mut [C64]) -> bool {
+    let zero = C64::new(0.0, 0.0);
+    let mut nz: Vec<usize> = Vec::with_capacity(n);
     for k in 0..n {
         let mut p = k;
         let mut best = a[k * n + k].norm_sqr();
@@ -580,14 +597,19 @@ fn lu_solve_many(n: usize, r: usize, a: &mut [C64], b: &mut [C64]) -> bool {
                 b.swap(q * n + k, q * n + p);
             }
         }
+        nz.clear();
+        nz.extend((k + 1..n).filter(|&j| a[k * n + j] != zero));
         let inv = a[k * n + k].inv();
         for i in k + 1..n {
+            if a[i * n + k] == zero {
+                continue;
+            }
             let f = a[i * n + k] * inv;
-            if f == C64::new(0.0, 0.0) {
+            if f == zero {
                 continue;
             }
             a[i * n + k] = f;
-            for j in k + 1..n {
+            for &j in &nz {
                 let t = a[k * n + j];
                 a[i * n + j] -= f * t;
             }
@@ -601,7 +623,10 @@ fn lu_solve_many(n: usize, r: usize, a: &mut [C64], b: &mut [C64]) -> bool {
         for i in (0..n).rev() {
             let mut v = b[q * n + i];
             for j in i + 1..n {
-                v -= a[i * n + j] * b[q * n + j];
+                let u = a[i * n + j];
+                if u != zero {
+                    v -= u * b[q * n + j];
+                }
             }
             b[q * n + i] = v / a[i * n + i];
         }

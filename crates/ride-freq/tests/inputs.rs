@@ -313,3 +313,39 @@ fn half_car_driver_matches_the_numpy_reference() {
     }
     assert_eq!((psd_rows, rms_rows), (20, 10));
 }
+
+/// `full-car-two-occupants` (19 DOFs): the passenger is the driver's mirror image, so on identical
+/// tracks the car does not roll (its mean square is rounding, which the quadrature must not try to
+/// converge) and each passenger DOF has its driver DOF's RMS.
+#[test]
+fn two_mirrored_occupants_on_identical_tracks_do_not_roll_and_feel_the_same() {
+    let m = presets::full_car_two_occupants();
+    assert_eq!((m.len(), m.contacts().len()), (19, 4));
+    let road = RoadPsd::from_gd0(4096e-6, 2.0)
+        .unwrap()
+        .at_speed(80.0 / 3.6)
+        .unwrap();
+    let plan = InputsPlan::new(&m, &[]).unwrap();
+    let r = plan
+        .evaluate(&road, &Coherence::Identical, &SpectralOptions::default())
+        .unwrap();
+    assert!(r.converged, "{} intervals", r.intervals);
+    let rms = |d: &str| r.rms_m_s2[m.dof_index(d).unwrap()];
+    assert!(
+        rms("car.roll") <= 1e-10 * rms("car.z"),
+        "{}",
+        rms("car.roll")
+    );
+    for d in ["h", "ut", "lt", "tp", "st", "cf"] {
+        let (a, b) = (rms(d), rms(&format!("p_{d}")));
+        assert!((a - b).abs() <= 1e-9 * a, "{d}: {a} vs {b}");
+    }
+    // On independent tracks the car rolls and the two seats still feel the same.
+    let r = plan
+        .evaluate(&road, &Coherence::Independent, &SpectralOptions::default())
+        .unwrap();
+    let rms = |d: &str| r.rms_m_s2[m.dof_index(d).unwrap()];
+    assert!(rms("car.roll") > 1e-3 * rms("car.z"));
+    let (a, b) = (rms("h"), rms("p_h"));
+    assert!((a - b).abs() <= 1e-8 * a, "{a} vs {b}");
+}

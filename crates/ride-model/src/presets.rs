@@ -8,6 +8,7 @@
 //! | `driver-rigid-seat` | h, ut, lt, tp | the Boileau–Rakheja driver on a rigid seat (the seat is the base) |
 //! | `half-car-driver` | h, ut, lt, tp, st, cf, u_f, u_r, car.z, car.pitch | the paper's driver and seat on a half car (body heave and pitch, two axles, two road contacts) |
 //! | `full-car-driver` | h, ut, lt, tp, st, cf, u_fl, u_fr, u_rl, u_rr, car.z, car.pitch, car.roll | the paper's driver and seat on a full car (four wheels, two tracks) |
+//! | `full-car-two-occupants` | the 13 above, then p_h, p_ut, p_lt, p_tp, p_st, p_cf | the same with a passenger on a second seat at `Y = −0.37` m (19 DOFs) |
 //!
 //! Every preset is also a file in `data/` (`data/<name>.toml`); tests hold them equal. The values of
 //! the chains are the seed paper's (Section 2.1).
@@ -50,7 +51,7 @@
 //! `driver-rigid-seat` the seat is rigid and *is* the base: the "road" input is the seat-surface
 //! motion, so the head's transmissibility `H_h` is itself the seat-to-head transmissibility; the
 //! model names only the head role, and SEAT and STHT (which need seat DOFs) are omitted.
-use crate::Model;
+use crate::{ElementKind, Model};
 
 /// Names of the built-in presets.
 pub const NAMES: &[&str] = &[
@@ -60,6 +61,7 @@ pub const NAMES: &[&str] = &[
     "driver-rigid-seat",
     "half-car-driver",
     "full-car-driver",
+    "full-car-two-occupants",
 ];
 
 /// The preset called `name`, if there is one.
@@ -71,6 +73,7 @@ pub fn by_name(name: &str) -> Option<Model> {
         "driver-rigid-seat" => Some(driver_rigid_seat()),
         "half-car-driver" => Some(half_car_driver()),
         "full-car-driver" => Some(full_car_driver()),
+        "full-car-two-occupants" => Some(full_car_two_occupants()),
         _ => None,
     }
 }
@@ -228,18 +231,22 @@ struct Wheel {
     road: &'static str,
 }
 
-/// The occupant and seat on a body `car` with the given wheels (each the paper's quarter car) and
-/// the seat frame mounted at `seat`.
+/// The occupants and seats on a body `car` with the given wheels (each the paper's quarter car):
+/// per seat its DOFs' prefix (`""` for the driver, `p_` for a passenger: `p_h`, …, `p_cf`) and
+/// the body point its frame is mounted at.
 fn vehicle(
     name: &str,
     description: &str,
     (mass_kg, pitch, roll): (f64, Option<f64>, Option<f64>),
-    seat: &str,
+    seats: &[(&str, &str)],
     wheels: &[Wheel],
 ) -> Model {
     let mut b = Model::builder(name).description(description);
-    for (n, d, m) in OCCUPANT {
-        b = b.dof(n, d, &format!("m_{n}"), m);
+    for (prefix, _) in seats {
+        for (n, d, m) in OCCUPANT {
+            let n = format!("{prefix}{n}");
+            b = b.dof(&n, d, &format!("m_{n}"), m);
+        }
     }
     for w in wheels {
         let u = format!("u_{}", w.suffix);
@@ -251,25 +258,55 @@ fn vehicle(
         );
     }
     b = b.body("car", "vehicle body", mass_kg, pitch, roll);
-    for i in 0..5 {
-        let (upper, lower) = (OCCUPANT[i].0, OCCUPANT[i + 1].0);
-        b = b.spring(&format!("k_{upper}"), upper, lower, OCCUPANT_K[i]);
-    }
-    b = b.spring("k_cf", "cf", seat, 31000.0);
-    for w in wheels {
-        let u = format!("u_{}", w.suffix);
-        b = b.spring(&format!("k_s_{}", w.suffix), w.point, &u, 20000.0);
-        b = b.spring(&format!("k_u_{}", w.suffix), &u, w.road, 160000.0);
-    }
-    for i in 0..5 {
-        let (upper, lower) = (OCCUPANT[i].0, OCCUPANT[i + 1].0);
-        b = b.damper(&format!("c_{upper}"), upper, lower, OCCUPANT_C[i]);
-    }
-    b = b.damper("c_cf", "cf", seat, 830.0);
-    for w in wheels {
-        let u = format!("u_{}", w.suffix);
-        b = b.damper(&format!("c_s_{}", w.suffix), w.point, &u, 2000.0);
-        b = b.damper(&format!("c_u_{}", w.suffix), &u, w.road, 0.0);
+    // Springs, then dampers: per seat the occupant's chain and the frame's mount, then the wheels.
+    for (kind, values, mount, s_u) in [
+        (
+            ElementKind::Spring,
+            OCCUPANT_K,
+            31000.0,
+            [20000.0, 160000.0],
+        ),
+        (ElementKind::Damper, OCCUPANT_C, 830.0, [2000.0, 0.0]),
+    ] {
+        let letter = if kind == ElementKind::Spring {
+            "k"
+        } else {
+            "c"
+        };
+        for (prefix, seat) in seats {
+            for i in 0..5 {
+                let (upper, lower) = (
+                    format!("{prefix}{}", OCCUPANT[i].0),
+                    format!("{prefix}{}", OCCUPANT[i + 1].0),
+                );
+                b = b.element(
+                    kind,
+                    &format!("{letter}_{upper}"),
+                    &upper,
+                    &lower,
+                    values[i],
+                );
+            }
+            let cf = format!("{prefix}cf");
+            b = b.element(kind, &format!("{letter}_{cf}"), &cf, seat, mount);
+        }
+        for w in wheels {
+            let u = format!("u_{}", w.suffix);
+            b = b.element(
+                kind,
+                &format!("{letter}_s_{}", w.suffix),
+                w.point,
+                &u,
+                s_u[0],
+            );
+            b = b.element(
+                kind,
+                &format!("{letter}_u_{}", w.suffix),
+                &u,
+                w.road,
+                s_u[1],
+            );
+        }
     }
     b.roles(Some("h"), Some("st"), Some("cf"))
         .build()
@@ -285,7 +322,7 @@ pub fn half_car_driver() -> Model {
         "half-car-driver",
         "Seed paper's driver and seat on a half car (heave, pitch; wheelbase 2.7 m, seat 0.3 m behind the centre of mass)",
         (540.0, Some(984.15), None),
-        "car@-0.3",
+        &[("", "car@-0.3")],
         &[
             Wheel {
                 suffix: "f",
@@ -309,28 +346,44 @@ pub fn full_car_driver() -> Model {
         "full-car-driver",
         "Seed paper's driver and seat on a full car (heave, pitch, roll; wheelbase 2.7 m, track 1.5 m, seat at X -0.3 m, Y 0.37 m)",
         (1080.0, Some(1968.3), Some(450.0)),
-        "car@-0.3,0.37",
-        &[
-            Wheel {
-                suffix: "fl",
-                point: "car@1.35,0.75",
-                road: "road@1.35,0.75",
-            },
-            Wheel {
-                suffix: "fr",
-                point: "car@1.35,-0.75",
-                road: "road@1.35,-0.75",
-            },
-            Wheel {
-                suffix: "rl",
-                point: "car@-1.35,0.75",
-                road: "road@-1.35,0.75",
-            },
-            Wheel {
-                suffix: "rr",
-                point: "car@-1.35,-0.75",
-                road: "road@-1.35,-0.75",
-            },
-        ],
+        &[("", "car@-0.3,0.37")],
+        &FULL_CAR_WHEELS,
+    )
+}
+
+/// The four wheels of the full car: `X = ±1.35`, `Y = ±0.75` m, on two tracks.
+const FULL_CAR_WHEELS: [Wheel; 4] = [
+    Wheel {
+        suffix: "fl",
+        point: "car@1.35,0.75",
+        road: "road@1.35,0.75",
+    },
+    Wheel {
+        suffix: "fr",
+        point: "car@1.35,-0.75",
+        road: "road@1.35,-0.75",
+    },
+    Wheel {
+        suffix: "rl",
+        point: "car@-1.35,0.75",
+        road: "road@-1.35,0.75",
+    },
+    Wheel {
+        suffix: "rr",
+        point: "car@-1.35,-0.75",
+        road: "road@-1.35,-0.75",
+    },
+];
+
+/// [`full_car_driver`] with the seat and occupant of a passenger beside the driver (`p_h`, `p_ut`,
+/// `p_lt`, `p_tp`, `p_st`, `p_cf`: the paper's driver and seat again, its frame at `X = −0.3`,
+/// `Y = −0.37` m): 19 DOFs, 4 road inputs. The roles stay the driver's.
+pub fn full_car_two_occupants() -> Model {
+    vehicle(
+        "full-car-two-occupants",
+        "Seed paper's driver and seat, and a passenger on a second one, on a full car (heave, pitch, roll; wheelbase 2.7 m, track 1.5 m, seats at X -0.3 m, Y +/-0.37 m)",
+        (1080.0, Some(1968.3), Some(450.0)),
+        &[("", "car@-0.3,0.37"), ("p_", "car@-0.3,-0.37")],
+        &FULL_CAR_WHEELS,
     )
 }

@@ -9,7 +9,7 @@ fn data(name: &str) -> String {
 
 #[test]
 fn every_preset_equals_its_file_in_data() {
-    assert_eq!(presets::NAMES.len(), 6);
+    assert_eq!(presets::NAMES.len(), 7);
     for name in presets::NAMES {
         let file = from_toml_str(&data(&format!("{name}.toml")))
             .unwrap_or_else(|e| panic!("data/{name}.toml: {e}"));
