@@ -12,6 +12,7 @@ use ride_analysis::frf::{FrfMethod, FrfPlan};
 use ride_analysis::gradient::GradientConfig;
 use ride_analysis::spectral::SpectralRequest;
 use ride_analysis::state_space::{acceleration_state_space, RoadInput};
+use ride_analysis::tracks::TrackCoherence;
 use ride_analysis::{AnalysisError, ModelSource, ModelSpec};
 use ride_freq::SpectralPlan;
 use ride_model::Matrix;
@@ -371,8 +372,14 @@ impl PyModel {
     /// ``docs/model-file.md``): the result's ``responses`` maps each label to its ``spec``,
     /// ``unit``, ``rms`` and error estimate (the weighting applies to acceleration responses only).
     ///
+    /// A model with several road contacts (``half-car-driver``, ``full-car-driver``,
+    /// ``full-car-two-occupants``, a file with ``road@X[,Y]`` ends) is evaluated with the
+    /// wheelbase delays and ``track_coherence``: ``"identical"`` (default), ``"independent"`` or the
+    /// path of a CSV ``n_cycles_per_m,coherence`` (as ``ride spectral --track-coherence``); the
+    /// band must be finite (no closed form with delays).
+    ///
     /// The first call plans the model (an eigen-decomposition, ≈ 0.3 ms); later calls reuse it.
-    #[pyo3(signature = (road_class = None, *, gd0 = None, phi0 = None, waviness = 2.0, speed_kmh = 80.0, band = None, weighting = None, tol = 1e-8, responses = None))]
+    #[pyo3(signature = (road_class = None, *, gd0 = None, phi0 = None, waviness = 2.0, speed_kmh = 80.0, band = None, weighting = None, tol = 1e-8, responses = None, track_coherence = "identical"))]
     #[allow(clippy::too_many_arguments)]
     fn spectral<'py>(
         &self,
@@ -386,8 +393,9 @@ impl PyModel {
         weighting: Option<&str>,
         tol: f64,
         responses: Option<Vec<String>>,
+        track_coherence: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let config = args::spectral_config(
+        let mut config = args::spectral_config(
             road_class,
             gd0,
             phi0,
@@ -398,7 +406,15 @@ impl PyModel {
             tol,
             responses.unwrap_or_default(),
         )?;
+        config.track_coherence = TrackCoherence::parse(track_coherence);
         let request: SpectralRequest = config.request().py()?;
+        if self.model.contacts().len() > 1 {
+            // Several road contacts (a vehicle): the multi-input quadrature, as `ride spectral`.
+            let report = py
+                .detach(|| ride_analysis::spectral::run(&self.model, &config))
+                .py()?;
+            return crate::topy::to_py(py, &report);
+        }
         let report = py
             .detach(|| {
                 let mut plan = self.take_plan()?;
@@ -418,8 +434,11 @@ impl PyModel {
     /// Road, speed, band and weighting as in :meth:`spectral`. ``band="full"`` is exact (chain
     /// polynomials, reverse mode; needs waviness 2 and a chain model); a finite band uses the
     /// adjoint of the dynamic stiffness on the converged quadrature partition. ``responses`` as in
-    /// :meth:`spectral`: adds ``d_rms_<label>`` and ``elasticity_rms_<label>`` per parameter.
-    #[pyo3(signature = (road_class = None, *, gd0 = None, phi0 = None, waviness = 2.0, speed_kmh = 80.0, band = None, weighting = None, responses = None))]
+    /// :meth:`spectral`: adds ``d_rms_<label>`` and ``elasticity_rms_<label>`` per parameter. A
+    /// model with several road contacts: the adjoint per track over the multi-input cross-PSD with
+    /// ``track_coherence`` as in :meth:`spectral` (every parameter, the body's mass and inertias
+    /// too); ``band="full"`` is refused.
+    #[pyo3(signature = (road_class = None, *, gd0 = None, phi0 = None, waviness = 2.0, speed_kmh = 80.0, band = None, weighting = None, responses = None, track_coherence = "identical"))]
     #[allow(clippy::too_many_arguments)]
     fn gradient<'py>(
         &self,
@@ -432,6 +451,7 @@ impl PyModel {
         band: Option<&Bound<'py, PyAny>>,
         weighting: Option<&str>,
         responses: Option<Vec<String>>,
+        track_coherence: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let config = GradientConfig {
             road: args::road(road_class, gd0, phi0, waviness)?,
@@ -442,7 +462,7 @@ impl PyModel {
             },
             weighting: args::weighting(weighting)?,
             responses: responses.unwrap_or_default(),
-            ..GradientConfig::default()
+            track_coherence: TrackCoherence::parse(track_coherence),
         };
         let report = py
             .detach(|| ride_analysis::gradient::run(&self.model, &config))

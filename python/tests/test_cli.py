@@ -142,3 +142,23 @@ def test_weighting_equals_the_cli_csv():
     w = rc.weighting("wk", table[:, 0])
     np.testing.assert_allclose(np.abs(w), table[:, 1], rtol=1e-15, atol=0)
     np.testing.assert_allclose(np.angle(w, deg=True), table[:, 2], rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("preset", ["half-car-driver", "full-car-driver", "full-car-two-occupants"])
+def test_vehicle_spectral_and_gradient_equal_the_cli(preset, tmp_path):
+    # Several road inputs (issue 18): the package's dict is the CLI's JSON, bit for bit, with the
+    # track coherence given by name or as a CSV file.
+    table = tmp_path / "coherence.csv"
+    table.write_text("n_cycles_per_m,coherence\n0.05,0.9\n0.5,0.4\n5,0.05\n")
+    m = rc.Model.preset(preset)
+    for coherence in ["identical", "independent", str(table)]:
+        flags = ["--preset", preset, "--track-coherence", coherence, "--speed-kmh", "60"]
+        same(
+            m.spectral(speed_kmh=60.0, track_coherence=coherence, weighting="wk"),
+            ride_json("spectral", *flags, "--weighting", "wk"),
+        )
+    same(
+        m.gradient(speed_kmh=60.0, track_coherence=str(table), responses=["rel:st:cf"]),
+        ride_json("gradient", "--preset", preset, "--track-coherence", str(table),
+                  "--speed-kmh", "60", "--response", "rel:st:cf"),
+    )

@@ -91,6 +91,7 @@ def test_model_description(paper):
         "driver-rigid-seat",
         "half-car-driver",
         "full-car-driver",
+        "full-car-two-occupants",
     ]
     assert isinstance(rc.__version__, str)
 
@@ -115,7 +116,7 @@ def test_spectral_report_types(paper):
     assert paper.spectral(road_class="E") == paper.spectral()
 
 
-VEHICLES = ["half-car-driver", "full-car-driver"]
+VEHICLES = ["half-car-driver", "full-car-driver", "full-car-two-occupants"]
 
 
 @pytest.mark.parametrize("name", [p for p in rc.presets() if p not in VEHICLES])
@@ -125,11 +126,18 @@ def test_every_preset_has_the_static_transmissibility_one(name):
 
 
 @pytest.mark.parametrize("name", VEHICLES)
-def test_vehicle_presets_are_refused_where_the_package_has_no_multi_input_route(name):
-    # Several road contacts (issue 18): the CLI's spectral and frf --speed-kmh take them; the
-    # package's single-input routes refuse them naming why, never treating them as one input.
+def test_vehicle_presets_take_the_multi_input_route_where_the_package_has_one(name):
+    # Several road contacts (issue 18): spectral and gradient take them with the wheelbase delays
+    # and the track coherence (held equal to the CLI in test_cli.py); the package's single-input
+    # frf still refuses them naming why, never treating them as one input.
     m = rc.Model.preset(name)
     with pytest.raises(rc.InputError, match="road contacts"):
         m.frf([1.0])
-    with pytest.raises(rc.InputError, match="several road contacts"):
-        m.spectral()
+    r = m.spectral(track_coherence="independent")
+    assert "several road inputs" in r["integration"] and r["converged"]
+    with pytest.raises(rc.InputError, match="no closed form"):
+        m.gradient(band="full")
+    with pytest.raises(rc.InputError, match="track_coherence"):
+        m.spectral(track_coherence="no-such-file.csv")
+
+
