@@ -203,3 +203,43 @@ fn frf_at_speed_is_the_delayed_sum_of_the_per_input_columns() {
         }
     }
 }
+
+/// `rel:A:road@X[,Y]` names a road contact of a vehicle (issue 18): the tire deflection of the
+/// front wheel is its tire force over the tire stiffness (the tire damper is 0), in one spectral
+/// run within 1e-12; an unknown contact and a bare `road` are refused naming the contacts.
+#[test]
+fn relative_displacement_to_a_named_road_contact() {
+    let j = json(&[
+        "spectral",
+        "--preset",
+        "half-car-driver",
+        "--response",
+        "rel:u_f:road@1.35",
+        "--response",
+        "force:k_u_f",
+        "--format",
+        "json",
+    ]);
+    let r = &j["responses"];
+    let rel = r["rel_u_f_road_1.35"]["rms"].as_f64().unwrap();
+    let force = r["force_k_u_f"]["rms"].as_f64().unwrap();
+    assert!(
+        (rel - force / 160000.0).abs() <= 1e-12 * rel,
+        "{rel} vs {force}"
+    );
+    for spec in ["rel:u_f:road@1.3", "rel:u_f:road"] {
+        let run = ride(&[
+            "spectral",
+            "--preset",
+            "half-car-driver",
+            "--response",
+            spec,
+        ]);
+        assert_eq!(run.code, 2, "{spec}");
+        assert!(
+            run.stderr.contains("road@1.35,0, road@-1.35,0"),
+            "{spec}: {}",
+            run.stderr
+        );
+    }
+}

@@ -284,12 +284,12 @@ impl fmt::Display for ResponseError {
 
 impl std::error::Error for ResponseError {}
 
-/// The default label of a spec: `:` and `+` replaced by `_`.
+/// The default label of a spec: `:`, `+`, `@` and `,` replaced by `_`.
 pub fn default_label(spec: &str) -> String {
-    spec.replace([':', '+'], "_")
+    spec.replace([':', '+', '@', ','], "_")
 }
 
-const KINDS: &str = "acc:DOF, vel:DOF, disp:DOF, rel:A:B (B may be road) or force:E[+E...]";
+const KINDS: &str = "acc:DOF, vel:DOF, disp:DOF, rel:A:B (B may be road, or road@X[,Y] with several contacts) or force:E[+E...]";
 
 impl Response {
     /// The label (a CSV column prefix and JSON key).
@@ -398,15 +398,41 @@ impl Response {
                 })
         };
         let node = |name: &str| -> Result<Node, ResponseError> {
+            let contacts = model.contacts();
+            let listed = || {
+                contacts
+                    .iter()
+                    .map(|c| format!("road@{},{}", c.x_m, c.y_m))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
             if name == crate::ROAD {
-                if model.contacts().len() > 1 {
+                if contacts.len() > 1 {
                     return Err(malformed(format!(
                         "the model has {} road contacts; \"road\" in rel:A:B names one road, \
-                         which this model does not have (ask for the force of a tire element)",
-                        model.contacts().len()
+                         which this model does not have: name a contact ({})",
+                        contacts.len(),
+                        listed()
                     )));
                 }
                 Ok(Node::Road(0))
+            } else if name.starts_with("road@") {
+                // A road contact by its place, as element ends name it.
+                let at = match crate::geometry::parse_end(request, name) {
+                    Ok(crate::geometry::EndSpec::Road(x, y)) => (x, y),
+                    Ok(_) => unreachable!("a road@ end parses as a road contact"),
+                    Err(e) => return Err(malformed(e.to_string())),
+                };
+                contacts
+                    .iter()
+                    .position(|c| (c.x_m, c.y_m) == at)
+                    .map(Node::Road)
+                    .ok_or_else(|| {
+                        malformed(format!(
+                            "{name} is no road contact of this model; its contacts: {}",
+                            listed()
+                        ))
+                    })
             } else {
                 dof(name).map(Node::Dof)
             }
