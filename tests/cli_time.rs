@@ -1132,3 +1132,72 @@ fn comfort_labels_carry_their_validity() {
         "{spectral}"
     );
 }
+
+/// Issue 16 point 3: the cross-check's time-side comfort carries the validity ratios of the
+/// weighted record, as `ride simulate`'s does. Measured from rest (`--settle 0`) the cross-check's
+/// period is `simulate`'s record of the same road, so both labels agree bit for bit.
+#[test]
+fn crosscheck_time_comfort_is_simulates_comfort_of_the_same_record() {
+    let road = ["--road-class", "D", "--speed-kmh", "60", "--duration", "30"];
+    let tail = ["--weighting", "wk", "--format", "json"];
+    let mut a = vec!["crosscheck", "--settle", "0"];
+    a.extend(road.iter().chain(&tail));
+    let mut b = vec!["simulate", "--excitation", "road"];
+    b.extend(road.iter().chain(&tail));
+    let (xc, sim) = (json(&a), json(&b));
+    let (t, s) = (&xc["comfort"]["time"], &sim["comfort"]);
+    for key in ["value_m_s2", "crest_factor", "mtvv_ratio", "vdv_ratio"] {
+        assert!(t[key].is_f64(), "{key}: {t}");
+        assert_eq!(t[key], s[key], "{key}");
+    }
+    // The start from rest rings the seat: MTVV/a_w 1.65 > 1.5, and both say so.
+    assert_eq!(t["basic_method_sufficient"], false);
+    assert_eq!(t["insufficiency"], s["insufficiency"]);
+    // The spectral side is a stationary Gaussian road: no ratios.
+    assert!(xc["comfort"]["spectral"].get("crest_factor").is_none());
+    // The table flags the label as simulate's does.
+    a.truncate(a.len() - 2);
+    let table = common::check(&a);
+    assert!(
+        table.contains("comfort, time (ISO 2631-1 Annex C, wk-weighted RMS at st")
+            && table.contains("[basic method not sufficient: use VDV/MTVV: MTVV/a_w 1.655 > 1.5]"),
+        "{table}"
+    );
+}
+
+/// The ratios of a sine: a road band holding one harmonic (2 Hz, 10 s) makes the weighted
+/// steady state a pure sine, whose crest factor is √2 (the samples at 200 Hz reach the peak to
+/// within `1 − cos(π·2/200)` = 4.9e-4), MTVV/a_w 1 (the 1 s window holds whole periods) and
+/// VDV/(a_w·T^¼) = (3/8)^¼·√2 (the samples' mean of sin⁴ over whole periods is exactly 3/8).
+#[test]
+fn crosscheck_comfort_ratios_of_a_single_harmonic_are_a_sines() {
+    let v = json(&[
+        "crosscheck",
+        "--road-class",
+        "E",
+        "--speed-kmh",
+        "80",
+        "--duration",
+        "10",
+        "--band",
+        "1.97,2.03",
+        "--weighting",
+        "wk",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["harmonics"], 1);
+    let t = &v["comfort"]["time"];
+    let crest = f(&t["crest_factor"]);
+    let sampled = (std::f64::consts::PI * 2.0 / 200.0).cos();
+    assert!(
+        crest <= SQRT_2 * (1.0 + 1e-9) && crest >= SQRT_2 * sampled,
+        "{crest}"
+    );
+    // The transient from rest is below 1e-9 of its size after the warm-up.
+    assert!((f(&t["mtvv_ratio"]) - 1.0).abs() < 1e-8, "{t}");
+    let vdv = (3.0f64 / 8.0).powf(0.25) * SQRT_2;
+    assert!((f(&t["vdv_ratio"]) / vdv - 1.0).abs() < 1e-8, "{t}");
+    assert_eq!(t["basic_method_sufficient"], true);
+    assert!(t.get("insufficiency").is_none());
+}

@@ -38,6 +38,7 @@ pub use report::{
 use crate::error::{AnalysisError, Result};
 use crate::input::require_stable;
 use crate::message::{Phrase, Warning};
+use crate::metrics::RecordShape;
 use crate::resolution::{remedy, Resolution, SAMPLING_TOLERANCE};
 use crate::road::{band_serde, positive, speed_m_s, weighting_serde, RoadConfig};
 use crate::sampling::{
@@ -424,7 +425,17 @@ impl<'m> Crosscheck<'m> {
             .summary(fs, roles)
             .ok_or_else(|| AnalysisError::failed("ride crosscheck: empty measurement window"))?;
         let weighted = weighted.as_ref().and_then(|m| m.summary(roles));
+        let seat_shape = weighted
+            .as_ref()
+            .zip(roles.seat_surface)
+            .map(|(w, st)| RecordShape {
+                crest_factor: w.crest_factor[st],
+                mtvv_m_s2: w.mtvv_m_s2.as_ref().map(|m| m[st]),
+                vdv_m_s1_75: w.vdv_m_s175[st],
+                duration_s: w.samples as f64 / fs,
+            });
         Ok(TimeSide {
+            seat_shape,
             rms_m_s2: weighted.map_or(summary.rms_m_s2, |w| w.rms_m_s2),
             road_rms_m: summary.road_rms_m,
             welch: welch.map(|w| w.iter().map(Welch::finish).collect()),
@@ -441,6 +452,9 @@ impl<'m> Crosscheck<'m> {
 struct TimeSide {
     /// RMS per DOF (weighted with a weighting), m/s².
     rms_m_s2: Vec<f64>,
+    /// With a weighting, the weighted record at the seat surface (crest factor, MTVV, VDV) that
+    /// the time side's comfort label is judged by.
+    seat_shape: Option<RecordShape>,
     /// RMS of the road over the period, m.
     road_rms_m: f64,
     /// Welch PSDs, road first.

@@ -264,7 +264,9 @@ impl CrosscheckReport {
             seat_percent: seat_pct,
             comfort: xc.choice.curve.map(|c| SpectralTime {
                 spectral: Comfort::at_seat(model, spectral_rms, c),
-                time: Comfort::at_seat(model, time_rms, c),
+                time: Comfort::at_seat(model, time_rms, c)
+                    .zip(time.seat_shape)
+                    .map(|(comfort, shape)| comfort.judged(shape)),
             }),
             resolution: resolution(xc, time_rms, &names),
             responses: None,
@@ -307,6 +309,19 @@ impl CrosscheckReport {
                 s,
                 "SEAT% ({curve_name}-weighted) spectral {a:.3} %  time {b:.3} %"
             );
+        }
+        if let Some(c) = &self.comfort {
+            for (side, comfort) in [("spectral", &c.spectral), ("time", &c.time)] {
+                if let Some(c) = comfort {
+                    let _ = writeln!(
+                        s,
+                        "comfort, {side} (ISO 2631-1 Annex C, {curve_name}-weighted RMS at {} = {:.4} m/s2): {}",
+                        c.dof,
+                        c.value_m_s2,
+                        c.verdict()
+                    );
+                }
+            }
         }
         let _ = writeln!(
             s,
