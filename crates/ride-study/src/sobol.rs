@@ -319,13 +319,29 @@ impl SobolDesign {
         f: impl Fn(&[f64]) -> Result<Vec<f64>, E> + Sync,
         tick: impl Fn() + Sync,
     ) -> Result<Partial, E> {
+        self.run_with(rows, metrics, signature, || (), |_, x| f(x), tick)
+    }
+
+    /// As [`SobolDesign::run`], with a state made by `init` once per rayon job (and reused by
+    /// every row that job evaluates) handed to `f`: scratch buffers of a model evaluation. `f`
+    /// must not let the state change its results (rows are shared between threads in no fixed
+    /// way), so that they do not depend on the thread count.
+    pub fn run_with<S, E: Send>(
+        &self,
+        rows: Range<usize>,
+        metrics: Vec<String>,
+        signature: String,
+        init: impl Fn() -> S + Sync + Send,
+        f: impl Fn(&mut S, &[f64]) -> Result<Vec<f64>, E> + Sync + Send,
+        tick: impl Fn() + Sync,
+    ) -> Result<Partial, E> {
         let outputs: Result<Vec<Vec<f64>>, E> = rows
             .clone()
             .into_par_iter()
-            .map(|row| {
+            .map_init(init, |state, row| {
                 let mut all = Vec::new();
                 for x in self.row_points(row) {
-                    all.extend(f(&x)?);
+                    all.extend(f(state, &x)?);
                 }
                 tick();
                 Ok(all)

@@ -271,8 +271,58 @@ impl Excitation {
         }
     }
 
-    /// The first `n` samples at `fs_hz`, lazily.
-    pub fn samples(&self, fs_hz: f64, n: usize) -> impl Iterator<Item = f64> + '_ {
-        (0..n).map(move |k| self.sample(k, fs_hz))
+    /// The first `n` samples at `fs_hz`, lazily (a random road's straight from its samples,
+    /// repeated periodically: no division per sample).
+    pub fn samples(&self, fs_hz: f64, n: usize) -> Samples<'_> {
+        match self {
+            Excitation::Random(r) if !r.samples().is_empty() => {
+                Samples::Periodic(r.samples().iter().copied().cycle().take(n))
+            }
+            _ => Samples::Evaluated {
+                excitation: self,
+                fs_hz,
+                next: 0,
+                end: n,
+            },
+        }
+    }
+}
+
+/// The iterator of [`Excitation::samples`]: the values of [`Excitation::sample`] for
+/// `k = 0, 1, …, n − 1`.
+#[derive(Debug, Clone)]
+pub enum Samples<'a> {
+    /// A random road's samples, periodically extended.
+    Periodic(std::iter::Take<std::iter::Cycle<std::iter::Copied<std::slice::Iter<'a, f64>>>>),
+    /// Any other excitation, evaluated at `k/fs`.
+    Evaluated {
+        /// The excitation.
+        excitation: &'a Excitation,
+        /// Sampling rate, Hz.
+        fs_hz: f64,
+        /// The next `k`.
+        next: usize,
+        /// One past the last `k`.
+        end: usize,
+    },
+}
+
+impl Iterator for Samples<'_> {
+    type Item = f64;
+
+    #[inline]
+    fn next(&mut self) -> Option<f64> {
+        match self {
+            Samples::Periodic(it) => it.next(),
+            Samples::Evaluated {
+                excitation,
+                fs_hz,
+                next,
+                end,
+            } => (*next < *end).then(|| {
+                *next += 1;
+                excitation.sample(*next - 1, *fs_hz)
+            }),
+        }
     }
 }

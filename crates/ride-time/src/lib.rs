@@ -137,7 +137,7 @@ pub use evaluate::{
     Evaluation, EvaluationConfig, Evaluator, Exposure, ExposureBasis, Purpose, SeatEvaluation,
     SeatPair, WeightingMethod,
 };
-pub use excitation::{Excitation, ExcitationError, HalfSine, Passage, Sine, Trapezoid};
+pub use excitation::{Excitation, ExcitationError, HalfSine, Passage, Samples, Sine, Trapezoid};
 pub use expm::expm;
 pub use metrics::{Metrics, Summary};
 pub use outputs::{ResponseMetrics, ResponseOutputs, ResponseSummary};

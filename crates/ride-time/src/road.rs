@@ -259,42 +259,59 @@ impl RandomRoad {
                 samples: n,
                 bytes: (in_band as usize + 1) * std::mem::size_of::<Harmonic>(),
             })?;
-        // The half spectrum of a real inverse FFT of length n: bins 0..=n/2.
-        let mut planner = RealFftPlanner::<f64>::new();
-        let c2r = (n > 0).then(|| planner.plan_fft_inverse(n));
-        let half = c2r.as_ref().map_or(0, |f| f.complex_len());
-        let mut spectrum = try_filled(half, Complex64::new(0.0, 0.0), n)?;
-        let table = phasor_table();
-        // All phases are drawn in ascending k (also outside the band), then the Rayleigh draws.
-        for i in 0..count {
-            let bits = rng.next_u64() >> 11;
-            let phase = 2.0 * std::f64::consts::PI * to_unit(bits);
-            let k = i + 1;
-            let centre = k as f64 * dn;
-            let (a, b) = ((centre - 0.5 * dn).max(n1), (centre + 0.5 * dn).min(n2));
-            if a >= b {
-                continue;
+        // The half spectrum of a real inverse FFT of length n: bins 0..=n/2. Planning it (its
+        // twiddles: ≈ n sin_cos) takes as long as drawing the phases, so it runs on a second
+        // thread meanwhile (inline when no thread can be started).
+        let plan = move || (n > 0).then(|| RealFftPlanner::<f64>::new().plan_fft_inverse(n));
+        let half = if n > 0 { n / 2 + 1 } else { 0 };
+        let draw = move || -> Result<(Vec<Complex64>, Vec<Harmonic>), RoadError> {
+            let mut spectrum = try_filled(half, Complex64::new(0.0, 0.0), n)?;
+            let table = phasor_table();
+            let deterministic = spec.amplitudes == Amplitudes::Deterministic;
+            // All phases are drawn in ascending k (also outside the band), then the Rayleigh
+            // draws.
+            for i in 0..count {
+                let bits = rng.next_u64() >> 11;
+                let phase = 2.0 * std::f64::consts::PI * to_unit(bits);
+                let k = i + 1;
+                let centre = k as f64 * dn;
+                let (a, b) = ((centre - 0.5 * dn).max(n1), (centre + 0.5 * dn).min(n2));
+                if a >= b {
+                    continue;
+                }
+                let amplitude = (2.0 * power_law_integral(g, w, a, b)).sqrt();
+                // X_k = (A_k/2) e^{iφ_k}: the real inverse FFT adds the conjugate bin, so that
+                // y_j = Σ A_k cos(2π jk/N + φ_k). Deterministic amplitudes are final here.
+                spectrum[k] = unit_phasor(bits, table);
+                if deterministic {
+                    spectrum[k] *= 0.5 * amplitude;
+                }
+                harmonics.push(Harmonic {
+                    frequency_hz: k as f64 / duration,
+                    amplitude_m: amplitude,
+                    phase_rad: phase,
+                });
             }
-            let amplitude = (2.0 * power_law_integral(g, w, a, b)).sqrt();
-            spectrum[k] = unit_phasor(bits, table);
-            harmonics.push(Harmonic {
-                frequency_hz: k as f64 / duration,
-                amplitude_m: amplitude,
-                phase_rad: phase,
-            });
-        }
-        if spec.amplitudes == Amplitudes::Rayleigh {
-            let mut rng2 = rng;
-            for h in &mut harmonics {
-                h.amplitude_m *= (-(1.0 - uniform(&mut rng2)).ln()).sqrt();
+            if !deterministic {
+                let mut rng2 = rng;
+                for h in &mut harmonics {
+                    h.amplitude_m *= (-(1.0 - uniform(&mut rng2)).ln()).sqrt();
+                    let k = (h.frequency_hz * duration).round() as usize;
+                    spectrum[k] *= 0.5 * h.amplitude_m;
+                }
             }
-        }
-        // X_k = (A_k/2) e^{iφ_k}: the real inverse FFT adds the conjugate bin, so that
-        // y_j = Σ A_k cos(2π jk/N + φ_k).
-        for h in &harmonics {
-            let k = (h.frequency_hz * duration).round() as usize;
-            spectrum[k] *= 0.5 * h.amplitude_m;
-        }
+            Ok((spectrum, harmonics))
+        };
+        let (c2r, drawn) = std::thread::scope(|scope| {
+            let planning = std::thread::Builder::new().spawn_scoped(scope, plan);
+            let drawn = draw();
+            let c2r = match planning.map(|p| p.join()) {
+                Ok(Ok(c2r)) => c2r,
+                _ => plan(),
+            };
+            (c2r, drawn)
+        });
+        let (mut spectrum, harmonics) = drawn?;
         let mut samples = try_filled(n, 0.0, n)?;
         if let Some(c2r) = c2r {
             let mut scratch = try_filled(c2r.get_scratch_len(), Complex64::new(0.0, 0.0), n)?;

@@ -226,6 +226,9 @@ struct FastScratch {
     rms: Vec<f64>,
 }
 
+/// The reusable buffers of [`Evaluator::eval_in`] (empty when the analysis has no fast path).
+pub struct EvalScratch(Option<FastScratch>);
+
 /// Evaluates a study's analysis for parameter vectors (values of its parameters, in order).
 pub struct Evaluator<'a> {
     study: &'a Study,
@@ -245,6 +248,20 @@ impl Evaluator<'_> {
     pub fn eval(&self, x: &[f64]) -> Result<Vec<f64>> {
         match self.fast_scratch() {
             Some(mut s) => self.eval_with(x, &mut s),
+            None => self.general(x),
+        }
+    }
+
+    /// Buffers for [`Evaluator::eval_in`], made once per thread: what the fast path allocates
+    /// (one evaluation costs a few µs, the allocation of its buffers ≈ a fifth of that).
+    pub fn scratch(&self) -> EvalScratch {
+        EvalScratch(self.fast_scratch())
+    }
+
+    /// [`Evaluator::eval`] with buffers from [`Evaluator::scratch`]: the same numbers.
+    pub fn eval_in(&self, s: &mut EvalScratch, x: &[f64]) -> Result<Vec<f64>> {
+        match &mut s.0 {
+            Some(s) => self.eval_with(x, s),
             None => self.general(x),
         }
     }

@@ -129,7 +129,14 @@ pub fn run(study: &Study, config: &SobolConfig, tick: &(dyn Fn() + Sync)) -> Res
     let (design, rows) = design(study, config)?;
     let ev = study.evaluator(&design.parameters, "params")?;
     design
-        .run(rows, ev.names(), study.signature()?, |x| ev.eval(x), tick)
+        .run_with(
+            rows,
+            ev.names(),
+            study.signature()?,
+            || ev.scratch(),
+            |s, x| ev.eval_in(s, x),
+            tick,
+        )
         .map_err(|e| AnalysisError::failed(format!("sobol evaluation: {e}")))
 }
 
