@@ -3,6 +3,7 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use ride_analysis::frf::{self, Frf, FrfConfig, FrfMethod, Grid, GridSpec, PlotKind, PlotOptions};
+use ride_analysis::number::PipeError;
 use ride_analysis::{road, AnalysisError};
 use ride_iso::WeightingCurve;
 
@@ -190,23 +191,25 @@ pub fn run(args: &FrfArgs) -> CliResult {
         db: args.plot_db,
     };
     let mut plot = plot_out.as_ref().map(|_| frf.plot_collector_with(options));
-    // Rows are formatted a block at a time on every core (most of the command's time).
+    // Rows are formatted a block at a time on every core (most of the command's time), by a
+    // second thread while the next block is computed.
     let width = frf.header().len();
-    let mut block: Vec<f64> = Vec::with_capacity(BLOCK_ROWS * width);
-    frf.for_each_row(|row: &[f64]| -> CliResult {
-        block.extend_from_slice(row);
-        if block.len() == BLOCK_ROWS * width {
-            csv.number_rows(&block, width)
-                .map_err(|e| csv.get_ref().error(e))?;
-            block.clear();
-        }
-        if let Some(p) = plot.as_mut() {
-            p.push(row);
-        }
-        Ok(())
-    })?;
-    csv.number_rows(&block, width)
-        .map_err(|e| csv.get_ref().error(e))?;
+    let piped = csv.pipe_rows(width, BLOCK_ROWS, |pipe| {
+        frf.for_each_row(|row: &[f64]| -> CliResult<()> {
+            // A stopped writer's error is the pipe's.
+            pipe.push(row)
+                .map_err(|_| CliError::failure("--out: writer stopped"))?;
+            if let Some(p) = plot.as_mut() {
+                p.push(row);
+            }
+            Ok(())
+        })
+    });
+    match piped {
+        Ok(()) => {}
+        Err(PipeError::Produce(e)) => return Err(e),
+        Err(PipeError::Write(e)) => return Err(csv.get_ref().error(e)),
+    }
     if let (Some(path), Some(plot)) = (&plot_out, plot) {
         path.write(plot.svg().as_bytes())?;
     }

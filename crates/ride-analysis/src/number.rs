@@ -173,6 +173,26 @@ pub struct CsvWriter<W: io::Write> {
 /// Rows per task of [`CsvWriter::number_rows`].
 const ROWS_PER_TASK: usize = 512;
 
+/// Rows of numbers as the csv crate writes them, straight into bytes: a number (digits, a sign,
+/// `.`, `e`, `inf`, `NaN`) never needs quoting, so the record is its fields joined by `,` and
+/// ended by `\n` in every quoting style; skipping the csv writer's per-field state machine and
+/// its buffer's extra copy halves the cost of a long table. `csv_rows_of_numbers_match_the_csv_crate`
+/// holds the bytes to the csv crate's.
+fn number_block(block: &[f64], width: usize) -> Vec<u8> {
+    let mut out = Vec::with_capacity(block.len() * 24);
+    let mut num = NumBuf::new();
+    for row in block.chunks(width) {
+        for (i, &v) in row.iter().enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            out.extend_from_slice(num.format(v).as_bytes());
+        }
+        out.push(b'\n');
+    }
+    out
+}
+
 fn builder(numeric: bool) -> csv::WriterBuilder {
     let mut b = csv::WriterBuilder::new();
     b.has_headers(false).flexible(true).buffer_capacity(1 << 16);
@@ -237,25 +257,16 @@ impl<W: io::Write> CsvWriter<W> {
     }
 
     /// Whole rows of numbers, `width` a row (`rows.len()` a multiple of it), formatted in
-    /// parallel (rayon, blocks of rows each through a writer of its own) and written in order:
-    /// the bytes are those of [`CsvWriter::number_row`] row by row.
+    /// parallel (rayon, blocks of rows each into bytes of its own, as the csv crate would write
+    /// them: numbers need no quoting) and written in order: the bytes are those of
+    /// [`CsvWriter::number_row`] row by row.
     pub fn number_rows(&mut self, rows: &[f64], width: usize) -> io::Result<()> {
         use rayon::prelude::*;
         assert!(width > 0 && rows.len() % width == 0, "whole rows");
         let numeric = self.numeric;
         let blocks: Vec<Vec<u8>> = rows
             .par_chunks(ROWS_PER_TASK * width)
-            .map(|block| {
-                let mut w = CsvWriter {
-                    inner: Some(builder(numeric).from_writer(Vec::with_capacity(block.len() * 20))),
-                    num: NumBuf::new(),
-                    numeric,
-                };
-                for row in block.chunks(width) {
-                    w.number_row(row).expect("writing CSV into memory");
-                }
-                w.into_inner().expect("writing CSV into memory")
-            })
+            .map(|block| number_block(block, width))
             .collect();
         if blocks.is_empty() {
             return Ok(());
@@ -336,6 +347,100 @@ impl<W: io::Write> CsvWriter<W> {
 
     fn csv(&mut self) -> &mut csv::Writer<W> {
         self.inner.as_mut().expect("a CsvWriter holds its writer")
+    }
+}
+
+/// Why [`CsvWriter::pipe_rows`] stopped.
+#[derive(Debug)]
+pub enum PipeError<E> {
+    /// The producer's own error.
+    Produce(E),
+    /// Writing failed (the rows after the failure were not written).
+    Write(io::Error),
+}
+
+/// What [`RowPipe::push`] returns once the writer has failed: stop producing (the writer's error
+/// is [`CsvWriter::pipe_rows`]'s).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WriterStopped;
+
+/// The producer's end of [`CsvWriter::pipe_rows`]: rows go into a block, full blocks to the
+/// writer thread, which hands the emptied ones back.
+pub struct RowPipe {
+    block: Vec<f64>,
+    capacity: usize,
+    full: std::sync::mpsc::SyncSender<Vec<f64>>,
+    empty: std::sync::mpsc::Receiver<Vec<f64>>,
+}
+
+impl RowPipe {
+    /// One row (of the pipe's width).
+    pub fn push(&mut self, row: &[f64]) -> std::result::Result<(), WriterStopped> {
+        self.block.extend_from_slice(row);
+        if self.block.len() < self.capacity {
+            return Ok(());
+        }
+        let next = self
+            .empty
+            .try_recv()
+            .unwrap_or_else(|_| Vec::with_capacity(self.capacity));
+        let full = std::mem::replace(&mut self.block, next);
+        self.full.send(full).map_err(|_| WriterStopped)
+    }
+}
+
+impl<W: io::Write + Send> CsvWriter<W> {
+    /// Rows of numbers, `width` a row, from `produce` (which pushes them into the [`RowPipe`]),
+    /// formatted and written by a second thread ([`CsvWriter::number_rows`], blocks of
+    /// `rows_per_block` rows) while `produce` computes the next ones: the bytes of
+    /// [`CsvWriter::number_rows`] on all the rows, in constant memory (three blocks). A system
+    /// that cannot start the thread is a [`PipeError::Write`].
+    pub fn pipe_rows<R, E>(
+        &mut self,
+        width: usize,
+        rows_per_block: usize,
+        produce: impl FnOnce(&mut RowPipe) -> std::result::Result<R, E>,
+    ) -> std::result::Result<R, PipeError<E>> {
+        use std::sync::mpsc;
+        let capacity = width.max(1) * rows_per_block.max(1);
+        let (full_tx, full_rx) = mpsc::sync_channel::<Vec<f64>>(1);
+        let (empty_tx, empty_rx) = mpsc::channel::<Vec<f64>>();
+        let mut pipe = RowPipe {
+            block: Vec::with_capacity(capacity),
+            capacity,
+            full: full_tx,
+            empty: empty_rx,
+        };
+        std::thread::scope(|scope| {
+            let writer = move || -> io::Result<()> {
+                for mut block in full_rx {
+                    self.number_rows(&block, width)?;
+                    block.clear();
+                    let _ = empty_tx.send(block);
+                }
+                Ok(())
+            };
+            let handle = std::thread::Builder::new().spawn_scoped(scope, writer);
+            let Ok(handle) = handle else {
+                return Err(PipeError::Write(io::Error::other(
+                    "cannot start the CSV writer's thread",
+                )));
+            };
+            let produced = produce(&mut pipe);
+            let RowPipe { block, full, .. } = pipe;
+            let last = full.send(block);
+            drop(full);
+            let written = handle
+                .join()
+                .unwrap_or_else(|_| Err(io::Error::other("the CSV writer's thread failed")));
+            match (written, last, produced) {
+                (Err(e), _, _) => Err(PipeError::Write(e)),
+                (Ok(()), Err(_), _) => Err(PipeError::Write(io::Error::other(
+                    "the CSV writer's thread stopped",
+                ))),
+                (Ok(()), Ok(()), r) => r.map_err(PipeError::Produce),
+            }
+        })
     }
 }
 
@@ -450,6 +555,55 @@ mod tests {
         check(1658206780088562.25);
         assert!(may_tie(2f64.powi(-25)));
         assert!(!may_tie(0.5) && !may_tie(100.0) && !may_tie(0.1));
+    }
+
+    #[test]
+    fn csv_rows_of_numbers_match_the_csv_crate() {
+        // Values of every layout (fixed, exponent, integers, ties, signs, zero, subnormal,
+        // non-finite), in rows of several widths, both quoting styles.
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -2.5,
+            1e-5,
+            9.99e-6,
+            1e16,
+            1.5e300,
+            5e-324,
+            2f64.powi(-25),
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            std::f64::consts::PI,
+        ];
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..2000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            values.push(f64::from_bits(x));
+        }
+        for width in [1, 3, 7] {
+            let n = values.len() / width * width;
+            for numeric in [false, true] {
+                let make = |w: Vec<u8>| match numeric {
+                    true => CsvWriter::numeric(w),
+                    false => CsvWriter::new(w),
+                };
+                let mut by_row = make(Vec::new());
+                for row in values[..n].chunks(width) {
+                    by_row.number_row(row).unwrap();
+                }
+                let mut by_block = make(Vec::new());
+                by_block.number_rows(&values[..n], width).unwrap();
+                assert_eq!(
+                    by_block.into_inner().unwrap(),
+                    by_row.into_inner().unwrap(),
+                    "width {width}, numeric {numeric}"
+                );
+            }
+        }
     }
 
     #[test]
