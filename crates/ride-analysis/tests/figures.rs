@@ -263,3 +263,26 @@ fn every_figure_of_the_report_and_of_frf_passes_the_structural_check() {
         bad.join("\n")
     );
 }
+
+/// Issue 16 (b): every DOF of the report's cross-check lies inside the ±2σ band the figure draws
+/// (at 200 Hz the FOH bias put u at −1.25 %, outside its ±0.75 %; the report now simulates at
+/// 4 × 200 Hz, where that bias is −0.08 %).
+#[test]
+fn the_reports_crosscheck_lies_inside_its_band() {
+    let model = presets::paper_8dof();
+    let config = PaperConfig {
+        sobol_samples: 16,
+        ..PaperConfig::default()
+    };
+    let r = paper::run(&model, &config, &|_| {}).expect("paper");
+    let c = &r.crosscheck;
+    for (d, name) in r.dofs.iter().enumerate() {
+        let rel = c.time_rms[d] / c.spectral_rms[d] - 1.0;
+        let band = 2.0 * c.relative_sigma[d];
+        assert!(band > 0.0 && band < 0.03, "{name}: band {band}");
+        assert!(rel.abs() < band, "{name}: {rel} outside ±{band}");
+    }
+    let u = r.dofs.iter().position(|d| d == "u").unwrap();
+    let rel_u = c.time_rms[u] / c.spectral_rms[u] - 1.0;
+    assert!(rel_u.abs() < 2e-3, "u: {rel_u}");
+}

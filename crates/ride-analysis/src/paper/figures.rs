@@ -246,7 +246,7 @@ pub fn crosscheck(r: &PaperResults) -> String {
     )
     .band(
         &format!(
-            "±2σ: scatter of the RMS of a {} s record",
+            "±2σ: scatter of the RMS of a {} s random-amplitude record",
             r.config.crosscheck_duration_s
         ),
         &bx,
@@ -257,8 +257,9 @@ pub fn crosscheck(r: &PaperResults) -> String {
     .hmark("no difference", 0.0);
     Figure::stacked(
         &format!(
-            "Class E at 80 km/h, 0.5-80 Hz: time-domain RMS ({} s) against the spectral RMS",
-            r.config.crosscheck_duration_s
+            "Class E at 80 km/h, 0.5-80 Hz: time-domain RMS ({} s at {} Hz) against the spectral RMS",
+            r.config.crosscheck_duration_s,
+            200 * super::CROSSCHECK_OVERSAMPLE
         ),
         vec![panel],
         440.0,

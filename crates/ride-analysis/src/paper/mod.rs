@@ -508,8 +508,16 @@ fn time_series(
     Ok(out)
 }
 
+/// The oversampling of the report's time-domain cross-check ([`time_check`]).
+pub const CROSSCHECK_OVERSAMPLE: usize = 4;
+
 /// The class E road simulated for `config.crosscheck_duration_s` (seed 1, after a 20 s settle)
 /// against the spectral RMS over 0.5–80 Hz, and the head's Welch PSD against the analytic one.
+///
+/// The simulation runs at [`CROSSCHECK_OVERSAMPLE`] × 200 Hz: at 200 Hz the FOH hold alone
+/// lowers the RMS of u by 1.25 % (of s by 1.0 %), a bias ∝ 1/fs² that `ride crosscheck` predicts
+/// from the poles (measured −1.249 %, −0.317 %, −0.080 %, −0.020 % at 200, 400, 800, 1600 Hz,
+/// the same for every seed and record length), outside the ±2σ band of the record's scatter.
 fn time_check(
     model: &Model,
     config: &PaperConfig,
@@ -521,6 +529,7 @@ fn time_check(
         speed_kmh: Some(data::ROAD_SPEED_KMH),
         duration_s: Some(config.crosscheck_duration_s),
         settle_s: 20.0,
+        oversample: crate::sampling::Oversample::Factor(CROSSCHECK_OVERSAMPLE),
         ..SimulateConfig::new(ExcitationConfig::Road {
             road: excitations::grade_e(config).road,
             band: Band::DEFAULT,
