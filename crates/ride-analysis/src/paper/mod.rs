@@ -508,7 +508,8 @@ fn time_series(
     Ok(out)
 }
 
-/// The oversampling of the report's time-domain cross-check ([`time_check`]).
+/// The oversampling of the report's time-domain cross-check (its class E record is simulated at
+/// this many times 200 Hz and measured every this-many-th sample).
 pub const CROSSCHECK_OVERSAMPLE: usize = 4;
 
 /// The class E road simulated for `config.crosscheck_duration_s` (seed 1, after a 20 s settle)
