@@ -138,7 +138,7 @@ pub use evaluate::{
     Evaluation, EvaluationConfig, Evaluator, Exposure, ExposureBasis, Purpose, SeatEvaluation,
     SeatPair, WeightingMethod,
 };
-pub use excitation::{Excitation, ExcitationError, HalfSine, Passage, Sine, Trapezoid};
+pub use excitation::{Excitation, ExcitationError, HalfSine, Passage, Samples, Sine, Trapezoid};
 pub use expm::expm;
 pub use inputs::{InputsDiscretised, InputsSimulation};
 pub use metrics::{Metrics, Summary};
