@@ -222,8 +222,8 @@ fn simulate_takes_vehicles_and_refuses_what_needs_one_input() {
             "must be in [0, 1]",
         ),
         (
-            vec!["--excitation", "bump", "--response", "rel:car.z:u_fl"],
-            "--response",
+            vec!["--excitation", "bump", "--response", "rel:u_fl:road"],
+            "road contacts",
         ),
         (vec!["--excitation", "bump", "--peaks", "exact"], "--peaks"),
     ] {
@@ -231,28 +231,6 @@ fn simulate_takes_vehicles_and_refuses_what_needs_one_input() {
         let args: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
         refused(&args, flag);
     }
-    // A study's simulate analysis steps one road input: it refuses a vehicle (it once ran the
-    // common input, every contact in phase).
-    refused(
-        &[
-            "sweep",
-            "--param",
-            "k_s_f",
-            "--from",
-            "20000",
-            "--to",
-            "30000",
-            "--steps",
-            "2",
-            "--quiet",
-            "simulate",
-            "--preset",
-            "half-car-driver",
-            "--excitation",
-            "bump",
-        ],
-        "one road input",
-    );
     // A profile on two tracks, one column each.
     let j = json(&[
         "simulate",
@@ -300,4 +278,59 @@ fn crosscheck_takes_vehicles_with_the_track_coherence() {
         assert!(worst < 0.02, "{p}: {worst}");
         assert_eq!(j["track_coherence"], c);
     }
+}
+
+/// Issue 18 point 5: a study's simulate analysis of a vehicle is `ride simulate --set` of the
+/// same model (the contacts' delays, the responses, the weighting), row for row to 1e-12.
+#[test]
+fn a_vehicle_sweep_row_is_ride_simulate_with_the_set() {
+    let flags = [
+        "--preset",
+        "half-car-driver",
+        "--excitation",
+        "bump",
+        "--weighting",
+        "wk",
+        "--response",
+        "force:k_u_r",
+        "--response",
+        "rel:car.z:u_f",
+    ];
+    let mut args = vec![
+        "sweep", "--param", "k_s_f", "--from", "20000", "--to", "30000", "--steps", "2", "--quiet",
+        "simulate",
+    ];
+    args.extend(flags);
+    let csv = check(&args);
+    let header: Vec<String> = csv
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .map(String::from)
+        .collect();
+    let r = rows(&csv);
+    let mut direct = vec!["simulate", "--format", "json", "--set", "k_s_f=30000"];
+    direct.extend(flags);
+    let v = json(&direct);
+    let col = |name: &str| header.iter().position(|c| c == name).unwrap();
+    let close = |a: f64, b: f64, what: &str| {
+        assert!(
+            (a - b).abs() <= 1e-12 * b.abs(),
+            "{what}: sweep {a}, simulate {b}"
+        );
+    };
+    for d in ["h", "st", "car.z", "car.pitch", "u_r"] {
+        let want = v["rms_acceleration_m_s2"][d].as_f64().unwrap();
+        close(r[1][col(&format!("rms_{d}"))], want, d);
+        let want = v["weighted"]["weighted_rms_m_s2"][d].as_f64().unwrap();
+        close(r[1][col(&format!("weighted_rms_{d}"))], want, d);
+    }
+    close(r[1][col("seat")], v["seat"].as_f64().unwrap(), "seat");
+    for label in ["force_k_u_r", "rel_car.z_u_f"] {
+        let want = v["responses"][label]["rms"].as_f64().unwrap();
+        close(r[1][col(&format!("rms_{label}"))], want, label);
+    }
+    // The other row differs: the sweep varies the front suspension.
+    assert_ne!(r[0][col("rms_h")], r[1][col("rms_h")]);
 }

@@ -211,6 +211,8 @@ def test_a_crosscheck_without_a_road_level_names_the_same_three_fields_as_the_cl
 
 VEHICLE_TIME = [
     ("half-car-driver", {"excitation": "bump"}, ["--excitation", "bump"]),
+    # Issue 18 point 5: responses of a vehicle, each tire on its own contact's road.
+    ("half-car-driver", {"excitation": "bump", "responses": ["force:k_u_r", "rel:car.z:u_f"]}, ["--excitation", "bump", "--response", "force:k_u_r", "--response", "rel:car.z:u_f"]),
     ("full-car-driver", {"excitation": "road", "road_class": "D", "duration": 20.0, "track_coherence": "independent"}, ["--excitation", "road", "--road-class", "D", "--duration", "20", "--track-coherence", "independent"]),
 ]
 

@@ -42,4 +42,6 @@ pub use model::{
 pub use model::{
     MAX_DAMPING_N_S_M, MAX_DOFS, MAX_MASS_KG, MAX_NAME_LEN, MAX_STIFFNESS_N_M, MIN_MASS_KG, ROAD,
 };
-pub use response::{Coefficients, NamedResponse, Output, Quantity, Response, ResponseError, Term};
+pub use response::{
+    Coefficients, InputsOutput, NamedResponse, Output, Quantity, Response, ResponseError, Term,
+};

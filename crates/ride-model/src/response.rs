@@ -31,7 +31,7 @@
 use std::fmt;
 
 use crate::model::check_name;
-use crate::{ElementKind, Model, Node, ParameterKind, StateSpace};
+use crate::{ElementKind, InputsStateSpace, Model, Node, ParameterKind, StateSpace};
 
 /// What a response measures; decides its unit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -148,6 +148,30 @@ impl Output {
     /// `c·x + d·y + e·ẏ`.
     pub fn evaluate(&self, x: &[f64], y: f64, y_dot: f64) -> f64 {
         self.d * y + self.e * y_dot + self.c.iter().zip(x).map(|(c, x)| c * x).sum::<f64>()
+    }
+}
+
+/// An output row `r = c·x + Σ_c d_c·y_c + Σ_c e_c·ẏ_c` over the state
+/// `x = [q; q̇ − M⁻¹ B_c y]` of a model with several road contacts
+/// ([`Model::inputs_state_space`]; `y` the vector of the contacts' displacements).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputsOutput {
+    /// `c` (`2n`).
+    pub c: Vec<f64>,
+    /// Feed-through of each contact's displacement.
+    pub d: Vec<f64>,
+    /// Feed-through of each contact's velocity.
+    pub e: Vec<f64>,
+}
+
+impl InputsOutput {
+    /// `c·x + d·y + e·ẏ`.
+    pub fn evaluate(&self, x: &[f64], y: &[f64], y_dot: &[f64]) -> f64 {
+        let mut v: f64 = self.c.iter().zip(x).map(|(c, x)| c * x).sum();
+        for ((d, e), (y, yd)) in self.d.iter().zip(&self.e).zip(y.iter().zip(y_dot)) {
+            v += d * y + e * yd;
+        }
+        v
     }
 }
 
@@ -622,6 +646,69 @@ impl Response {
             }
         }
         out
+    }
+}
+
+impl Response {
+    /// The output row over the state of `ss` (the realisation of `model` with one input per road
+    /// contact, [`Model::inputs_state_space`]): as [`Response::output`], with the road terms and
+    /// the feed-throughs per contact (an element to contact `k` feeds `y_k`, `ẏ_k`).
+    ///
+    /// # Panics
+    /// If `ss` does not belong to the model the response was resolved on.
+    pub fn inputs_output(&self, model: &Model, ss: &InputsStateSpace) -> InputsOutput {
+        let (n, m) = (ss.acc_c.rows(), ss.acc_d.cols());
+        let mut out = InputsOutput {
+            c: vec![0.0; 2 * n],
+            d: vec![0.0; m],
+            e: vec![0.0; m],
+        };
+        for t in &self.terms {
+            let g = Response::gain(model, t);
+            for (node, sign) in [(Some(t.plus), 1.0), (t.minus, -1.0)] {
+                let Some(node) = node else { continue };
+                let e = model.end_terms(node);
+                for &(d, x) in e.dofs() {
+                    if x != 0.0 {
+                        out.add_dof(ss, t.order, d, sign * g * x);
+                    }
+                }
+                if let Some(k) = e.contact {
+                    match t.order {
+                        0 => out.d[k] += sign * g,
+                        1 => out.e[k] += sign * g,
+                        _ => unreachable!("no response has a road acceleration"),
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+impl InputsOutput {
+    /// Adds `gs` times DOF `d`'s displacement, velocity (`x_{n+d} + Σ_c E_dc y_c`) or
+    /// acceleration (the state space's row) by `order`.
+    fn add_dof(&mut self, ss: &InputsStateSpace, order: u8, d: usize, gs: f64) {
+        let n = ss.acc_c.rows();
+        match order {
+            0 => self.c[d] += gs,
+            1 => {
+                self.c[n + d] += gs;
+                for (k, dk) in self.d.iter_mut().enumerate() {
+                    *dk += gs * ss.acc_e[(d, k)];
+                }
+            }
+            _ => {
+                for j in 0..2 * n {
+                    self.c[j] += gs * ss.acc_c[(d, j)];
+                }
+                for k in 0..self.d.len() {
+                    self.d[k] += gs * ss.acc_d[(d, k)];
+                    self.e[k] += gs * ss.acc_e[(d, k)];
+                }
+            }
+        }
     }
 }
 

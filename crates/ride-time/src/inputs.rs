@@ -135,10 +135,21 @@ impl InputsDiscretised {
 
     /// Simulates `samples` steps from rest; `road(k, y)` writes the contacts' displacements at
     /// `t_k = k/fs` into `y` (one per input). Every sample goes to `sink`; returns the count.
-    pub fn simulate<R, F>(&self, samples: usize, mut road: R, mut sink: F) -> usize
+    pub fn simulate<R, F>(&self, samples: usize, road: R, mut sink: F) -> usize
     where
         R: FnMut(usize, &mut [f64]),
         F: FnMut(Sample<'_>),
+    {
+        self.simulate_contacts(samples, road, |s, _| sink(s))
+    }
+
+    /// [`InputsDiscretised::simulate`], handing every sample with the contacts' displacements
+    /// and velocities (what a response's output row over several inputs needs,
+    /// [`crate::InputsResponseOutputs`]).
+    pub fn simulate_contacts<R, F>(&self, samples: usize, mut road: R, mut sink: F) -> usize
+    where
+        R: FnMut(usize, &mut [f64]),
+        F: FnMut(Sample<'_>, ContactSample<'_>),
     {
         let (n, p, m) = (self.phi.rows(), self.dofs(), self.inputs());
         let slope_gain = match self.hold {
@@ -176,13 +187,19 @@ impl InputsDiscretised {
                 }
                 *a = v;
             }
-            sink(Sample {
-                index: k,
-                road_m: y[0],
-                road_velocity_m_s: slope[0],
-                acceleration_m_s2: &acc,
-                state: &x,
-            });
+            sink(
+                Sample {
+                    index: k,
+                    road_m: y[0],
+                    road_velocity_m_s: slope[0],
+                    acceleration_m_s2: &acc,
+                    state: &x,
+                },
+                ContactSample {
+                    road_m: &y,
+                    road_velocity_m_s: &slope,
+                },
+            );
             if !has_next {
                 break;
             }
@@ -199,6 +216,17 @@ impl InputsDiscretised {
         }
         samples
     }
+}
+
+/// Every contact's road at one sample: what [`Sample`]'s `road_m` and `road_velocity_m_s` are for
+/// the first contact.
+#[derive(Debug, Clone, Copy)]
+pub struct ContactSample<'a> {
+    /// Each contact's road displacement `y_c`, m.
+    pub road_m: &'a [f64],
+    /// Each contact's road velocity `ẏ_c` as the hold takes it (the FOH centred slope, 0 for
+    /// ZOH), m/s.
+    pub road_velocity_m_s: &'a [f64],
 }
 
 /// A model with several inputs discretised at `K·fs` with one weighting filter per DOF, handing
@@ -270,12 +298,21 @@ impl InputsSimulation {
         R: FnMut(usize, &mut [f64]),
         F: FnMut(Sample<'_>, Option<&[f64]>),
     {
+        self.simulate_contacts(samples, road, |s, w, _| sink(s, w))
+    }
+
+    /// [`InputsSimulation::simulate`], handing every output sample with the contacts' roads.
+    pub fn simulate_contacts<R, F>(&self, samples: usize, road: R, mut sink: F) -> usize
+    where
+        R: FnMut(usize, &mut [f64]),
+        F: FnMut(Sample<'_>, Option<&[f64]>, ContactSample<'_>),
+    {
         let k = self.oversample;
         let dofs = self.plan.dofs();
         let mut bank = self.filter.as_ref().map(|f| f.bank(dofs));
         let mut weighted = vec![0.0; dofs];
         let mut count = 0;
-        self.plan.simulate(samples, road, |s| {
+        self.plan.simulate_contacts(samples, road, |s, c| {
             if let Some(b) = bank.as_mut() {
                 b.process(s.acceleration_m_s2, &mut weighted);
             }
@@ -287,6 +324,7 @@ impl InputsSimulation {
                         ..s
                     },
                     bank.as_ref().map(|_| &weighted[..]),
+                    c,
                 );
             }
         });

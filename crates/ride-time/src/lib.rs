@@ -140,9 +140,9 @@ pub use evaluate::{
 };
 pub use excitation::{Excitation, ExcitationError, HalfSine, Passage, Sine, Trapezoid};
 pub use expm::expm;
-pub use inputs::{InputsDiscretised, InputsSimulation};
+pub use inputs::{ContactSample, InputsDiscretised, InputsSimulation};
 pub use metrics::{Metrics, Summary};
-pub use outputs::{ResponseMetrics, ResponseOutputs, ResponseSummary};
+pub use outputs::{InputsResponseOutputs, ResponseMetrics, ResponseOutputs, ResponseSummary};
 pub use peaks::{exact_peaks, Peaks};
 pub use profile::{Profile, ProfileError, ProfileErrorKind, ProfileOptions};
 pub use recording::{

@@ -7,9 +7,9 @@
 //! accelerations use (the FOH slope, 0 for ZOH): so a response is held exactly as the
 //! accelerations are, and an acceleration response is the acceleration output itself.
 //! [`ResponseMetrics`] accumulates max, min and RMS over the metrics window.
-use ride_model::{Model, Output, Response};
+use ride_model::{InputsOutput, Model, Output, Response};
 
-use crate::Sample;
+use crate::{ContactSample, Sample};
 
 /// The output rows of some responses of one model.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,6 +45,35 @@ impl ResponseOutputs {
         for (o, row) in out.iter_mut().zip(&self.rows) {
             assert_eq!(s.state.len(), row.c.len(), "a sample with its state");
             *o = row.evaluate(s.state, s.road_m, s.road_velocity_m_s);
+        }
+    }
+}
+
+/// The output rows of some responses of a model with several road contacts, over the state of
+/// [`crate::InputsDiscretised`] ([`Response::inputs_output`]): each contact's road enters its own
+/// feed-through, held as the accelerations are.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputsResponseOutputs {
+    rows: Vec<InputsOutput>,
+}
+
+impl InputsResponseOutputs {
+    /// The rows of `responses` (resolved on `model`) at `model`'s parameter values.
+    pub fn new(model: &Model, responses: &[Response]) -> Self {
+        let ss = model.inputs_state_space();
+        InputsResponseOutputs {
+            rows: responses
+                .iter()
+                .map(|r| r.inputs_output(model, &ss))
+                .collect(),
+        }
+    }
+
+    /// Every response at the sample `s` with the contacts' roads `c`, into `out`.
+    #[inline]
+    pub fn evaluate(&self, s: &Sample<'_>, c: &ContactSample<'_>, out: &mut [f64]) {
+        for (o, row) in out.iter_mut().zip(&self.rows) {
+            *o = row.evaluate(s.state, c.road_m, c.road_velocity_m_s);
         }
     }
 }

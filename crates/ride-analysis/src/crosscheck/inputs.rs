@@ -12,8 +12,10 @@
 use num_complex::Complex64 as C64;
 use ride_freq::{Coherence, InputsPlan};
 use ride_iso::Weighting;
-use ride_model::Model;
-use ride_time::{ContactPlacement, Hold, InputsSimulation, RandomRoad, WeightingFilter};
+use ride_model::{Model, Response};
+use ride_time::{
+    ContactPlacement, Hold, InputsResponseOutputs, InputsSimulation, RandomRoad, WeightingFilter,
+};
 
 use super::predict::{hold_kernel, SampledRms};
 use crate::error::{AnalysisError, Result};
@@ -27,6 +29,8 @@ pub(super) struct CrossInputs {
     pub plan: InputsPlan,
     pub coherence: Coherence,
     pub reports: Vec<contacts::ContactReport>,
+    /// The responses' output rows over the several-input state.
+    pub outputs: InputsResponseOutputs,
     /// Per harmonic and DOF, the continuous mean square `|−ω² Σ_i H_di a_i|²/2` (harmonic-major).
     contributions: Vec<f64>,
 }
@@ -37,6 +41,7 @@ impl CrossInputs {
         road: &RandomRoad,
         sim: InputsSimulation,
         coherence: Coherence,
+        responses: &[Response],
     ) -> Result<Self> {
         let v = road.spec().speed_m_s;
         let tracks = contacts::tracks(model);
@@ -57,7 +62,8 @@ impl CrossInputs {
             &|n| coherence.at(n),
         )
         .map_err(|e| AnalysisError::failed(format!("the roads of the contacts: {e}")))?;
-        let plan = InputsPlan::new(model, &[]).map_err(|e| AnalysisError::freq(model.name(), e))?;
+        let plan =
+            InputsPlan::new(model, responses).map_err(|e| AnalysisError::freq(model.name(), e))?;
         let contributions = contributions(&plan, &roads);
         Ok(CrossInputs {
             sim,
@@ -65,6 +71,7 @@ impl CrossInputs {
             plan,
             coherence,
             reports: contacts::contact_reports(model, v),
+            outputs: InputsResponseOutputs::new(model, responses),
             contributions,
         })
     }

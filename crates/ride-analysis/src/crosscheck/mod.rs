@@ -25,9 +25,9 @@ use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
 use ride_model::Model;
 use ride_model::{Node, Response};
 use ride_time::{
-    weight_fft, Amplitudes, Extension, Hold, InputsSimulation, Metrics, Psd, RandomRoad,
-    ResponseOutputs, RoadSpec, Sample, SimulationOptions, WeightedMetrics, WeightedSimulation,
-    Welch,
+    weight_fft, Amplitudes, ContactSample, Extension, Hold, InputsSimulation, Metrics, Psd,
+    RandomRoad, ResponseOutputs, RoadSpec, Sample, SimulationOptions, WeightedMetrics,
+    WeightedSimulation, Welch,
 };
 use serde::{Deserialize, Serialize};
 
@@ -249,7 +249,7 @@ impl<'m> Crosscheck<'m> {
             .collect();
         let warmup = warmup(config.settle_s, &sim, duration, n, k)?;
         let inputs = match several {
-            true => Some(cross_inputs(model, config, &road, choice, k)?),
+            true => Some(cross_inputs(model, config, &road, choice, k, &responses)?),
             false => None,
         };
         let resolution = match &inputs {
@@ -346,11 +346,28 @@ impl<'m> Crosscheck<'m> {
             .evaluate(&self.temporal, &i.coherence, &options)
             .map_err(|e| AnalysisError::freq(model.name(), e))?;
         let predicted = self.resolution.sampled.time.clone();
-        let mut report = CrosscheckReport::new(&self, time, &spectral.into(), &predicted)?;
+        let mut report = CrosscheckReport::new(&self, time, &spectral.clone().into(), &predicted)?;
+        if !self.responses.is_empty() {
+            report.responses = Some(report::response_comparison(
+                &self.responses,
+                self.choice.curve,
+                &spectral.response_rms,
+                &time.response_rms,
+            )?);
+        }
         report.contacts = Some(i.reports.clone());
         report.track_coherence = Some(self.config.track_coherence.name());
-        // The Welch estimates are refused for several inputs (refuse_single_input_options).
-        let psd = None;
+        let psd = match time.welch.clone() {
+            Some(welch) => Some(PsdComparison::inputs(
+                model,
+                self.temporal,
+                self.band,
+                self.choice.curve.map(Weighting::new),
+                welch,
+                i.coherence.clone(),
+            )?),
+            None => None,
+        };
         Ok(CrosscheckResult { report, psd })
     }
 
@@ -454,14 +471,18 @@ impl<'m> Crosscheck<'m> {
                 }
             }
             None => {
-                let on_sample = |s: Sample<'_>, w: Option<&[f64]>| {
+                let inputs_outputs = self.inputs.as_ref().map(|i| &i.outputs);
+                let mut on_sample = |s: Sample<'_>, w: Option<&[f64]>, c: Option<ContactSample>| {
                     if s.index < end {
                         metrics.observe(&s);
                     }
                     let acc = w.unwrap_or(s.acceleration_m_s2);
                     measure(s.index, s.road_m, acc);
                     if nr > 0 && s.index >= warmup && s.index < end {
-                        outputs.evaluate(&s, &mut values);
+                        match (inputs_outputs, c) {
+                            (Some(o), Some(c)) => o.evaluate(&s, &c, &mut values),
+                            _ => outputs.evaluate(&s, &mut values),
+                        }
                         response_count += 1;
                         for r in 0..nr {
                             let v = weighted_dof[r].map_or(values[r], |d| acc[d]);
@@ -472,10 +493,14 @@ impl<'m> Crosscheck<'m> {
                 match &self.inputs {
                     Some(i) => {
                         let steps = i.sim.simulation_samples(end + 1);
-                        i.sim.simulate(steps, |k, y| i.fill(k, y), on_sample);
+                        i.sim.simulate_contacts(
+                            steps,
+                            |k, y| i.fill(k, y),
+                            |s, w, c| on_sample(s, w, Some(c)),
+                        );
                     }
                     None => {
-                        self.sim.simulate(fine_road, on_sample);
+                        self.sim.simulate(fine_road, |s, w| on_sample(s, w, None));
                     }
                 }
             }
@@ -652,29 +677,15 @@ fn resolve(
     }
 }
 
-/// Refuses what the cross-check of a vehicle does not offer: responses and the FFT weighting
-/// (they take one road input).
+/// Refuses what the cross-check of a vehicle does not offer: the FFT weighting (it takes one
+/// road input).
 fn refuse_single_input_options(config: &CrosscheckConfig) -> Result<()> {
     let what = "; this model has several road contacts (a vehicle)";
-    if let Some(r) = config.responses.first() {
-        return Err(AnalysisError::invalid(
-            "responses",
-            r.clone(),
-            format!("the cross-check's responses take one road input{what}"),
-        ));
-    }
     if config.weighting_method == Some(WeightingMethod::Fft) {
         return Err(AnalysisError::invalid(
             "weighting_method",
             "fft",
             format!("the cross-check's FFT weighting takes one road input{what}; use filter"),
-        ));
-    }
-    if let Some(segment) = config.welch_segment {
-        return Err(AnalysisError::invalid(
-            "welch_segment",
-            segment.to_string(),
-            format!("the cross-check's PSD estimates take one road input{what}"),
         ));
     }
     Ok(())
@@ -687,6 +698,7 @@ fn cross_inputs(
     road: &RandomRoad,
     choice: WeightingChoice,
     k: usize,
+    responses: &[Response],
 ) -> Result<CrossInputs> {
     let sim = InputsSimulation::new(
         model,
@@ -703,7 +715,13 @@ fn cross_inputs(
             crate::sanitize(model.name())
         ))
     })?;
-    CrossInputs::new(model, road, sim, config.track_coherence.coherence()?)
+    CrossInputs::new(
+        model,
+        road,
+        sim,
+        config.track_coherence.coherence()?,
+        responses,
+    )
 }
 
 /// [`resolve`] of a vehicle: the criterion, and the prediction from the contacts' harmonics.

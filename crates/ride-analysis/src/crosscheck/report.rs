@@ -2,7 +2,8 @@
 //! Welch PSDs beside the analytic ones ([`PsdComparison`], `--psd-out`).
 use std::fmt::Write as _;
 
-use ride_freq::SpectralPlan;
+use ride_freq::inputs::InputsScratch;
+use ride_freq::{Coherence, InputsPlan, SpectralPlan};
 use ride_iso::{TemporalRoadPsd, Weighting};
 use ride_model::Model;
 use ride_time::{Hold, Psd};
@@ -390,13 +391,20 @@ fn band_matching(xc: &Crosscheck<'_>) -> String {
 /// The Welch PSD of the road and of every DOF beside the analytic PSDs, bin by bin (`--psd-out`):
 /// the analytic side is 0 outside the generated band and weighted by `|W|²` with a weighting.
 pub struct PsdComparison {
-    plan: SpectralPlan,
+    plan: PsdPlan,
     road: TemporalRoadPsd,
     band: (f64, f64),
     weighting: Option<Weighting>,
     welch: Vec<Psd>,
     psd: Vec<f64>,
     row: Vec<f64>,
+}
+
+/// The analytic side of a [`PsdComparison`]: one road input, or a vehicle's contacts with the
+/// tracks' coherence (the road column is then the first contact's road).
+enum PsdPlan {
+    Single(SpectralPlan),
+    Inputs(Box<(InputsPlan, Coherence, InputsScratch)>),
 }
 
 impl std::fmt::Debug for PsdComparison {
@@ -416,15 +424,47 @@ impl PsdComparison {
         weighting: Option<Weighting>,
         welch: Vec<Psd>,
     ) -> Result<Self> {
-        Ok(PsdComparison {
-            plan: SpectralPlan::new(model).map_err(AnalysisError::Freq)?,
+        let plan = PsdPlan::Single(SpectralPlan::new(model).map_err(AnalysisError::Freq)?);
+        Ok(PsdComparison::with_plan(
+            model, plan, road, band, weighting, welch,
+        ))
+    }
+
+    /// [`PsdComparison::new`] of a vehicle: the multi-input PSD with the tracks' `coherence`
+    /// beside the Welch estimates (the road's of the first contact).
+    pub(super) fn inputs(
+        model: &Model,
+        road: TemporalRoadPsd,
+        band: (f64, f64),
+        weighting: Option<Weighting>,
+        welch: Vec<Psd>,
+        coherence: Coherence,
+    ) -> Result<Self> {
+        let p = InputsPlan::new(model, &[]).map_err(AnalysisError::Freq)?;
+        let scratch = p.scratch();
+        let plan = PsdPlan::Inputs(Box::new((p, coherence, scratch)));
+        Ok(PsdComparison::with_plan(
+            model, plan, road, band, weighting, welch,
+        ))
+    }
+
+    fn with_plan(
+        model: &Model,
+        plan: PsdPlan,
+        road: TemporalRoadPsd,
+        band: (f64, f64),
+        weighting: Option<Weighting>,
+        welch: Vec<Psd>,
+    ) -> Self {
+        PsdComparison {
+            plan,
             road,
             band,
             weighting,
             welch,
             psd: vec![0.0; model.len()],
             row: Vec::with_capacity(2 + 2 * model.len()),
-        })
+        }
     }
 
     /// The CSV header: `frequency_hz,in_band,welch_road_m2_hz,analytic_road_m2_hz`, then
@@ -462,12 +502,7 @@ impl PsdComparison {
         let f = self.welch[0].frequency_hz[bin];
         let in_band = f >= self.band.0 && f <= self.band.1;
         let gy = if in_band {
-            self.plan.acceleration_psd(&self.road, f, &mut self.psd);
-            let w2 = self
-                .weighting
-                .as_ref()
-                .map_or(1.0, |w| w.magnitude_squared(f));
-            self.psd.iter_mut().for_each(|p| *p *= w2);
+            self.analytic(f);
             self.road.displacement_m2_hz(f)
         } else {
             self.psd.iter_mut().for_each(|p| *p = 0.0);
@@ -481,5 +516,24 @@ impl PsdComparison {
             self.row.push(*p);
         }
         (f, in_band, &self.row)
+    }
+
+    /// The analytic PSD of every DOF at `f`, weighted as the time side is, into `self.psd` (0
+    /// at a singular frequency of a vehicle).
+    fn analytic(&mut self, f: f64) {
+        let weighting = self.weighting.as_ref();
+        match &mut self.plan {
+            PsdPlan::Single(plan) => {
+                plan.acceleration_psd(&self.road, f, &mut self.psd);
+                let w2 = weighting.map_or(1.0, |w| w.magnitude_squared(f));
+                self.psd.iter_mut().for_each(|p| *p *= w2);
+            }
+            PsdPlan::Inputs(b) => {
+                let (plan, coherence, scratch) = &mut **b;
+                if !plan.psd(f, &self.road, coherence, weighting, &mut self.psd, scratch) {
+                    self.psd.iter_mut().for_each(|p| *p = 0.0);
+                }
+            }
+        }
     }
 }

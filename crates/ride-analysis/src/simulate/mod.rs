@@ -267,6 +267,7 @@ struct Inputs {
     sim: InputsSimulation,
     roads: contacts::ContactRoads,
     reports: Vec<contacts::ContactReport>,
+    outputs: ride_time::InputsResponseOutputs,
 }
 
 impl<'m> Simulation<'m> {
@@ -308,7 +309,13 @@ impl<'m> Simulation<'m> {
             band_limited,
         ));
         let inputs = match several {
-            true => Some(Inputs::new(model, config, &setup, second.as_ref())?),
+            true => Some(Inputs::new(
+                model,
+                config,
+                &setup,
+                second.as_ref(),
+                &responses,
+            )?),
             false => None,
         };
         Ok(Simulation {
@@ -362,6 +369,15 @@ impl<'m> Simulation<'m> {
 
     /// Simulates the record, hands every output sample to `sink` and returns the report.
     pub fn run<S: SeriesSink + ?Sized>(self, sink: &mut S) -> Result<SimulateReport> {
+        if self.exact_peaks && self.inputs.is_some() {
+            return Err(AnalysisError::invalid(
+                "peaks",
+                "exact",
+                "the exact peaks between samples take one road input; this model has several \
+                 road contacts (use the sampled peaks)",
+            ));
+        }
+        let (summary, weighted, response_summary) = self.record(sink)?;
         let Simulation {
             model,
             setup,
@@ -372,60 +388,11 @@ impl<'m> Simulation<'m> {
             inputs,
             ..
         } = self;
-        if exact_peaks && inputs.is_some() {
-            return Err(AnalysisError::invalid(
-                "peaks",
-                "exact",
-                "the exact peaks between samples take one road input; this model has several \
-                 road contacts (use the sampled peaks)",
-            ));
-        }
-        let fs = setup.options.fs_hz;
         let n = setup.samples;
-        let mut rec = Recorder::new(
-            fs,
-            model.len(),
-            setup.start,
-            setup.choice.curve.is_some(),
-            sink,
-        )
-        .with_responses(
-            (!responses.is_empty()).then(|| record::Responses::new(model, &responses, setup.start)),
-        );
-        let road = setup
-            .excitation
-            .samples(sim.simulation_fs_hz(), sim.simulation_samples(n));
-        match setup.choice.fft_curve() {
-            _ if inputs.is_some() => {
-                let i = inputs.as_ref().expect("several inputs");
-                let fine_fs = i.sim.simulation_fs_hz();
-                let mut metrics =
-                    std::mem::replace(&mut rec.metrics, ride_time::Metrics::new(0, 0));
-                i.sim.simulate(
-                    i.sim.simulation_samples(n),
-                    |k, y| i.roads.fill(k, fine_fs, y),
-                    |s, w| {
-                        metrics.observe(&s);
-                        rec.record_observed(&s, w)
-                    },
-                );
-                rec.metrics = metrics;
-            }
-            Some(curve) => replay_fft(&sim, road, n, curve, &mut rec)?,
-            None => {
-                // The unweighted metrics are accumulated inside the stepping kernel.
-                let mut metrics =
-                    std::mem::replace(&mut rec.metrics, ride_time::Metrics::new(0, 0));
-                sim.simulate_metrics(road, &mut metrics, |s, w| rec.record_observed(&s, w));
-                rec.metrics = metrics;
-            }
-        }
-        let (summary, weighted) = rec.summaries(model, "ride simulate")?;
         report::check_summary(&summary)?;
         if let Some(w) = &weighted {
             report::check_weighted(w)?;
         }
-        let response_summary = rec.response_summary();
         let mut report = SimulateReport::new(
             model,
             &setup,
@@ -460,23 +427,70 @@ impl<'m> Simulation<'m> {
         }
         Ok(report)
     }
+
+    /// Simulates the record into `sink` and returns the summaries of the metrics window: the
+    /// unweighted, the weighted (with a weighting) and the responses' (with responses). A study's
+    /// evaluation of a vehicle is this ([`SimulateRequest`]).
+    pub(crate) fn record<S: SeriesSink + ?Sized>(&self, sink: &mut S) -> Result<Recorded> {
+        let (model, setup, sim) = (self.model, &self.setup, &self.sim);
+        let n = setup.samples;
+        let mut rec = Recorder::new(
+            setup.options.fs_hz,
+            model.len(),
+            setup.start,
+            setup.choice.curve.is_some(),
+            sink,
+        )
+        .with_responses(
+            (!self.responses.is_empty())
+                .then(|| record::Responses::new(model, &self.responses, setup.start)),
+        );
+        let road = setup
+            .excitation
+            .samples(sim.simulation_fs_hz(), sim.simulation_samples(n));
+        match (&self.inputs, setup.choice.fft_curve()) {
+            (Some(i), _) => {
+                let fine_fs = i.sim.simulation_fs_hz();
+                i.sim.simulate_contacts(
+                    i.sim.simulation_samples(n),
+                    |k, y| i.roads.fill(k, fine_fs, y),
+                    |s, w, c| {
+                        if let Some(r) = rec.responses.as_mut() {
+                            i.outputs.evaluate(&s, &c, &mut r.values);
+                        }
+                        rec.record_values(&s, w)
+                    },
+                );
+            }
+            (None, Some(curve)) => replay_fft(sim, road, n, curve, &mut rec)?,
+            (None, None) => {
+                // The unweighted metrics are accumulated inside the stepping kernel.
+                let mut metrics =
+                    std::mem::replace(&mut rec.metrics, ride_time::Metrics::new(0, 0));
+                sim.simulate_metrics(road, &mut metrics, |s, w| rec.record_observed(&s, w));
+                rec.metrics = metrics;
+            }
+        }
+        let (summary, weighted) = rec.summaries(model, "ride simulate")?;
+        Ok((summary, weighted, rec.response_summary()))
+    }
 }
 
-/// A config for a model with several road contacts: responses and the FFT weighting refused
-/// (they take one road input), a measured profile on two tracks split into its two height
-/// columns (`LEFT,RIGHT`; the second returned apart).
+/// What [`Simulation::record`] returns: the unweighted, weighted and responses' summaries.
+pub(crate) type Recorded = (
+    ride_time::Summary,
+    Option<ride_time::WeightedSummary>,
+    Option<ride_time::ResponseSummary>,
+);
+
+/// A config for a model with several road contacts: the FFT weighting refused (it takes one
+/// road input), a measured profile on two tracks split into its two height columns
+/// (`LEFT,RIGHT`; the second returned apart).
 fn several_inputs(
     model: &Model,
     config: &SimulateConfig,
 ) -> Result<(SimulateConfig, Option<ride_time::Profile>)> {
     let what = "; this model has several road contacts (a vehicle)";
-    if let Some(r) = config.responses.first() {
-        return Err(AnalysisError::invalid(
-            "responses",
-            r.clone(),
-            format!("the time-domain responses take one road input{what}"),
-        ));
-    }
     if config.weighting_method == Some(WeightingMethod::Fft) {
         return Err(AnalysisError::invalid(
             "weighting_method",
@@ -539,6 +553,7 @@ impl Inputs {
         config: &SimulateConfig,
         setup: &Setup,
         second: Option<&ride_time::Profile>,
+        responses: &[ride_model::Response],
     ) -> Result<Self> {
         let sim = InputsSimulation::new(model, &setup.filter_options()).map_err(|e| {
             AnalysisError::failed(format!(
@@ -556,6 +571,7 @@ impl Inputs {
             sim,
             roads,
             reports: contacts::contact_reports(model, v),
+            outputs: ride_time::InputsResponseOutputs::new(model, responses),
         })
     }
 }

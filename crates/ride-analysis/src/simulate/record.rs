@@ -121,7 +121,7 @@ impl<S: SeriesSink + ?Sized> Recorder<'_, S> {
     }
 
     /// Records a sample with the responses' values already in `self.responses`.
-    fn record_values(&mut self, sample: &Sample<'_>, weighted: Option<&[f64]>) {
+    pub fn record_values(&mut self, sample: &Sample<'_>, weighted: Option<&[f64]>) {
         self.metrics.observe(sample);
         self.record_series(sample, weighted);
     }

@@ -18,11 +18,13 @@ pub struct SimulateRequest {
     samples: usize,
     start: usize,
     responses: Vec<String>,
+    /// The config itself: a vehicle (several road contacts) is evaluated as `ride simulate` runs
+    /// it ([`super::Simulation`]), its contacts' roads placed on the model at hand.
+    config: SimulateConfig,
 }
 
-/// What a study's simulation names when it refuses a vehicle: its stepping takes one road input
-/// (`ride simulate` takes several, `super::Simulation`).
-const STUDY_SIMULATION: &str = "a study's time-domain simulation";
+/// What the recorded series (one road input) names when it refuses a vehicle.
+const STUDY_SIMULATION: &str = "the recorded series of a study's time-domain simulation";
 
 impl SimulateRequest {
     /// Validates `config` exactly as [`super::Simulation::new`] does; the FFT weighting is refused
@@ -35,6 +37,7 @@ impl SimulateRequest {
             samples: setup.samples,
             start: setup.start,
             responses: config.responses.clone(),
+            config: config.clone(),
         })
     }
 
@@ -112,7 +115,9 @@ impl SimulateRequest {
         &self,
         model: &Model,
     ) -> Result<(Summary, Option<WeightedSummary>, Option<ResponseSummary>)> {
-        crate::input::single_input(model, STUDY_SIMULATION)?;
+        if model.contacts().len() > 1 {
+            return super::Simulation::new(model, &self.config)?.record(&mut ());
+        }
         let rs = crate::responses::resolve(model, &self.responses)?;
         let outputs = ResponseOutputs::new(model, &rs);
         let mut values = vec![0.0; rs.len()];
