@@ -323,7 +323,7 @@ fn a_vehicle_sweep_row_is_ride_simulate_with_the_set() {
     for d in ["h", "st", "car.z", "car.pitch", "u_r"] {
         let want = v["rms_acceleration_m_s2"][d].as_f64().unwrap();
         close(r[1][col(&format!("rms_{d}"))], want, d);
-        let want = v["weighted"]["weighted_rms_m_s2"][d].as_f64().unwrap();
+        let want = v["weighted_rms_m_s2"][d].as_f64().unwrap();
         close(r[1][col(&format!("weighted_rms_{d}"))], want, d);
     }
     close(r[1][col("seat")], v["seat"].as_f64().unwrap(), "seat");
