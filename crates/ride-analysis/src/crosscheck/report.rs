@@ -403,7 +403,7 @@ pub struct PsdComparison {
 /// The analytic side of a [`PsdComparison`]: one road input, or a vehicle's contacts with the
 /// tracks' coherence (the road column is then the first contact's road).
 enum PsdPlan {
-    Single(SpectralPlan),
+    Single(Box<SpectralPlan>),
     Inputs(Box<(InputsPlan, Coherence, InputsScratch)>),
 }
 
@@ -424,7 +424,9 @@ impl PsdComparison {
         weighting: Option<Weighting>,
         welch: Vec<Psd>,
     ) -> Result<Self> {
-        let plan = PsdPlan::Single(SpectralPlan::new(model).map_err(AnalysisError::Freq)?);
+        let plan = PsdPlan::Single(Box::new(
+            SpectralPlan::new(model).map_err(AnalysisError::Freq)?,
+        ));
         Ok(PsdComparison::with_plan(
             model, plan, road, band, weighting, welch,
         ))
