@@ -176,6 +176,13 @@ def test_sweep_equals_the_cli(paper):
     same(rc.sweep(paper, "c_st", (100.0, 400.0, 4), analysis="simulate", excitation="pothole"), cli)
 
 
+def test_vehicle_sweep_equals_the_cli():
+    # Issue 18 point 5: a study's simulate analysis of a vehicle, each contact on its own road.
+    m = rc.Model.preset("half-car-driver")
+    cli = study_json("sweep", "--param", "k_s_f", "--from", "20000", "--to", "30000", "--steps", "2", "simulate", "--preset", "half-car-driver", "--excitation", "bump", "--response", "force:k_u_r")
+    same(rc.sweep(m, "k_s_f", (20000.0, 30000.0, 2), analysis="simulate", excitation="bump", responses=["force:k_u_r"]), cli)
+
+
 def test_evaluate_equals_the_model_at_each_set(paper):
     rng = np.random.default_rng(3)
     sets = np.column_stack([rng.uniform(8e4, 1e5, 50), rng.uniform(150, 250, 50)])
