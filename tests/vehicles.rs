@@ -427,3 +427,100 @@ fn a_vehicle_sweep_row_is_ride_simulate_with_the_set() {
     // The other row differs: the sweep varies the front suspension.
     assert_ne!(r[0][col("rms_h")], r[1][col("rms_h")]);
 }
+
+/// `ride fit` of the seated body's driving-point functions on a vehicle: the apparent mass is the
+/// body's alone (driven at the seat surface), so the fit on `half-car-driver` is the fit on
+/// `paper-8dof`'s same driver, bit for bit; the road-driven quantities stay refused with several
+/// contacts, naming the road input.
+#[test]
+fn a_vehicles_seated_body_is_fitted_like_the_quarter_cars() {
+    let root = common::root();
+    let target = root.join("tests/data/fit/apparent_mass_noisy.csv");
+    let fit = |preset: &str, quantity: &str| {
+        ride(&[
+            "fit",
+            "--params",
+            "k_tp,c_tp,m_ut",
+            "--target",
+            target.to_str().unwrap(),
+            "--quantity",
+            quantity,
+            "--preset",
+            preset,
+            "--format",
+            "json",
+        ])
+    };
+    for q in ["apparent-mass", "stht"] {
+        let (a, b) = (fit("paper-8dof", q), fit("half-car-driver", q));
+        assert_eq!(a.code, 0, "{}", a.stderr);
+        assert_eq!(b.code, 0, "{}", b.stderr);
+        assert_eq!(a.stdout, b.stdout, "{q}");
+    }
+    let seat = fit("half-car-driver", "seat");
+    assert_eq!(seat.code, 2);
+    assert!(seat.stderr.contains("2 road contacts"), "{}", seat.stderr);
+}
+
+/// `ride optimise` on a vehicle (the multi-input band gradient): at its reported optimum the
+/// free parameter's elasticity of the objective, by central differences of `ride spectral`, is
+/// zero, and the parameter on its lower bound raises the objective when raised (KKT by an
+/// independent route).
+#[test]
+fn a_vehicles_optimum_meets_kkt_by_central_differences_of_spectral() {
+    let v = json(&[
+        "optimise",
+        "--preset",
+        "half-car-driver",
+        "--params",
+        "k_cf,c_cf",
+        "--objective",
+        "rms_st",
+        "--weighting",
+        "wk",
+        "--road-class",
+        "E",
+        "--speed-kmh",
+        "80",
+        "--starts",
+        "1",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["converged"], true, "{v}");
+    let k = v["parameters"]["k_cf"]["value"].as_f64().unwrap();
+    let c = v["parameters"]["c_cf"]["value"].as_f64().unwrap();
+    assert_eq!(v["parameters"]["k_cf"]["at_bound"], true, "{v}");
+    let rms = |k: f64, c: f64| {
+        json(&[
+            "spectral",
+            "--preset",
+            "half-car-driver",
+            "--weighting",
+            "wk",
+            "--road-class",
+            "E",
+            "--speed-kmh",
+            "80",
+            "--tol",
+            "1e-12",
+            "--set",
+            &format!("k_cf={k:e}"),
+            "--set",
+            &format!("c_cf={c:e}"),
+            "--format",
+            "json",
+        ])["rms_acceleration_m_s2"]["st"]
+            .as_f64()
+            .unwrap()
+    };
+    let h = 1e-3;
+    let f0 = rms(k, c);
+    assert!((f0 - v["objective"]["value"].as_f64().unwrap()).abs() <= 1e-9 * f0);
+    let e_c = (rms(k, c * (1.0 + h)) - rms(k, c * (1.0 - h))) / (2.0 * h * f0);
+    assert!(
+        e_c.abs() <= 1e-4,
+        "elasticity to c_cf at the optimum: {e_c}"
+    );
+    assert!(rms(k * (1.0 + h), c) > f0, "k_cf on its lower bound");
+}

@@ -48,6 +48,15 @@ pub enum Quantity {
 pub const QUANTITIES: &str = "apparent-mass, impedance, stht, seat, frf:DOF, response:SPEC";
 
 impl Quantity {
+    /// Whether the quantity is a driving-point function of the seated body alone (apparent mass,
+    /// impedance, STHT), which no road input enters.
+    pub fn is_of_the_body(&self) -> bool {
+        matches!(
+            self,
+            Quantity::ApparentMass | Quantity::Impedance | Quantity::Stht
+        )
+    }
+
     /// Parses `apparent-mass`, `impedance`, `stht`, `seat`, `frf:DOF` or `response:SPEC`.
     pub fn parse(text: &str) -> Result<Quantity> {
         let t = text.trim();
@@ -126,13 +135,23 @@ impl QuantityModel {
     /// Plans `quantity` on `model` for the parameters `names` (refused: an unknown name, one
     /// named twice, one that does not act on a body quantity).
     pub fn new(model: &Model, quantity: &Quantity, names: &[String]) -> Result<Self> {
-        crate::input::single_input(model, "the fit's quantities")?;
-        if !model.bodies().is_empty() {
-            return Err(AnalysisError::invalid(
-                "model_spec",
-                crate::sanitize(model.name()),
-                "has rigid bodies; the fit's stamps are of point masses (a network of DOFs)",
-            ));
+        // The driving-point functions of the seated body (apparent mass, impedance, STHT) are
+        // the body's alone, driven at the seat surface: the road, its contacts and the vehicle's
+        // rigid bodies below the seat do not enter them. The road-driven quantities need the
+        // model's one road input and its network of point masses.
+        if !quantity.is_of_the_body() {
+            crate::input::single_input(
+                model,
+                "the fit's road-driven quantities (seat, frf, response)",
+            )?;
+            if !model.bodies().is_empty() {
+                return Err(AnalysisError::invalid(
+                    "model_spec",
+                    crate::sanitize(model.name()),
+                    "has rigid bodies; the fit's stamps are of point masses (a network of DOFs); \
+                     the seated body's apparent-mass, impedance and stht can be fitted on it",
+                ));
+            }
         }
         let body_error = |e: crate::biodynamics::BiodynamicsError| {
             AnalysisError::invalid("quantity", quantity.name(), e.to_string())
