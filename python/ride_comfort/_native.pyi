@@ -153,10 +153,14 @@ class Model:
         frequencies_hz: Frequencies,
         method: Literal["direct", "modal"] = "direct",
         weighting: Optional[WeightingName] = None,
+        *,
+        speed_kmh: Optional[float] = None,
     ) -> FrequencyResponse:
         """The transmissibility H = X/Y of every DOF (complex128 (n_freq, n_dof)) and the STHT
         and SEAT curves, at 1-D frequencies in Hz (0 to 1e6). Releases the GIL; a grid of 16384
-        frequencies or more is shared between threads (direct method), with the same numbers."""
+        frequencies or more is shared between threads (direct method), with the same numbers.
+        speed_kmh: required by a model with several road contacts (the single-track
+        transmissibility with the wheelbase delays, as ``ride frf --speed-kmh``)."""
     def spectral(
         self,
         road_class: Optional[RoadClass] = None,

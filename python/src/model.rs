@@ -292,13 +292,18 @@ impl PyModel {
     /// Returns a :class:`FrequencyResponse`: ``h`` complex128 (n_freq, n_dof), ``stht``
     /// ``|H_head/H_seat|`` and ``seat`` ``|H_seat/H_base|`` float64 (n_freq,) (None without the
     /// roles). The GIL is released while it computes.
-    #[pyo3(signature = (frequencies_hz, method = "direct", weighting = None))]
+    ///
+    /// ``speed_kmh``: required by a model with several road contacts (a vehicle): ``H`` is then
+    /// the single-track transmissibility with the wheelbase delays, ``Σ_i H_i e^{jω x_i/v}``, as
+    /// ``ride frf --speed-kmh``; refused for a model with one contact.
+    #[pyo3(signature = (frequencies_hz, method = "direct", weighting = None, *, speed_kmh = None))]
     fn frf<'py>(
         &self,
         py: Python<'py>,
         frequencies_hz: &Bound<'py, PyAny>,
         method: &str,
         weighting: Option<&str>,
+        speed_kmh: Option<f64>,
     ) -> PyResult<FrequencyResponse> {
         let f = args::checked_frequencies(frequencies_hz)?;
         let method = match method {
@@ -315,7 +320,7 @@ impl PyModel {
         };
         let curve = args::weighting(weighting)?;
         let mut plan = py
-            .detach(|| FrfPlan::new(&self.model, curve, method))
+            .detach(|| FrfPlan::at_speed(&self.model, curve, method, speed_kmh))
             .py()?;
         let n = f.as_slice().len();
         let values = n as f64 * plan.dofs() as f64;

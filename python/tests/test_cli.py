@@ -162,3 +162,17 @@ def test_vehicle_spectral_and_gradient_equal_the_cli(preset, tmp_path):
         ride_json("gradient", "--preset", preset, "--track-coherence", str(table),
                   "--speed-kmh", "60", "--response", "rel:st:cf"),
     )
+
+
+@pytest.mark.parametrize("preset", ["half-car-driver", "full-car-two-occupants"])
+def test_vehicle_frf_at_speed_equals_the_cli_csv(preset):
+    # Several road inputs (issue 18): the single-track transmissibility with the wheelbase delays,
+    # as ride frf --speed-kmh writes it (its magnitudes Rust's hypot of the same H).
+    flags = ["--preset", preset, "--speed-kmh", "60", "--fmin", "0.5", "--fmax", "40", "--points", "200"]
+    header, table = read_csv(run_ride("frf", *flags).stdout)
+    m = rc.Model.preset(preset)
+    r = m.frf(table[:, 0], speed_kmh=60.0)
+    n = len(m.dofs)
+    assert header[1 : 1 + 2 * n : 2] == [f"{d}_mag" for d in m.dofs]
+    np.testing.assert_allclose(np.abs(r.h), table[:, 1 : 1 + 2 * n : 2], rtol=4.5e-16, atol=0)
+    np.testing.assert_allclose(np.angle(r.h, deg=True), table[:, 2 : 2 + 2 * n : 2], rtol=0, atol=1e-12)

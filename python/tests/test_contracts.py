@@ -128,11 +128,14 @@ def test_every_preset_has_the_static_transmissibility_one(name):
 @pytest.mark.parametrize("name", VEHICLES)
 def test_vehicle_presets_take_the_multi_input_route_where_the_package_has_one(name):
     # Several road contacts (issue 18): spectral and gradient take them with the wheelbase delays
-    # and the track coherence (held equal to the CLI in test_cli.py); the package's single-input
-    # frf still refuses them naming why, never treating them as one input.
+    # and the track coherence (held equal to the CLI in test_cli.py); frf needs the speed (the
+    # wheelbase delays) and refuses them without it naming why, never treating them as one input.
     m = rc.Model.preset(name)
-    with pytest.raises(rc.InputError, match="road contacts"):
+    with pytest.raises(rc.InputError, match="road contacts.*speed_kmh|speed_kmh.*road contacts"):
         m.frf([1.0])
+    assert m.frf([0.0], speed_kmh=60.0).h.shape == (1, len(m.dofs))
+    with pytest.raises(rc.InputError, match="speed_kmh"):
+        rc.Model.preset("paper-8dof").frf([1.0], speed_kmh=60.0)
     r = m.spectral(track_coherence="independent")
     assert "several road inputs" in r["integration"] and r["converged"]
     with pytest.raises(rc.InputError, match="no closed form"):
