@@ -885,18 +885,18 @@ impl Panel {
             r#"<clipPath id="{id}"><rect x="{px0:.1}" y="{py0:.1}" width="{pw:.1}" height="{ph:.1}"/></clipPath>"#
         );
         area.grid(s);
-        // Bands, marks, curves (clipped).
+        // Bands, marks, curves (clipped). The boxes of the labels placed so far (the marks',
+        // then the points'), so that none overlaps another.
+        let mut placed: Vec<LabelBox> = Vec::new();
         for b in &self.bands {
             area.band(s, b);
         }
         for m in &self.vmarks {
-            area.vmark(s, m);
+            area.vmark(s, m, &mut placed);
         }
         for m in &self.hmarks {
-            area.hmark(s, m);
+            area.hmark(s, m, &mut placed);
         }
-        // Boxes of the point labels placed so far, so that none overlaps another.
-        let mut placed: Vec<LabelBox> = Vec::new();
         for (i, ser) in self.series.iter().enumerate() {
             let c = colour(ser.colour.unwrap_or(i));
             if !ser.points {
@@ -1023,8 +1023,10 @@ impl Area<'_> {
         );
     }
 
-    /// A vertical mark (a default value) with its name at the top, on the side with room.
-    fn vmark(&self, s: &mut String, m: &Mark) {
+    /// A vertical mark (a default value) with its name at the top, on the side with room, one
+    /// line lower for each label it would overlap; left out (the legend names the mark) when four
+    /// lines do not free it.
+    fn vmark(&self, s: &mut String, m: &Mark, placed: &mut Vec<LabelBox>) {
         let Area {
             px0,
             py0,
@@ -1049,18 +1051,30 @@ impl Area<'_> {
             } else {
                 (x - 4.0, "end")
             };
-            let _ = writeln!(
-                s,
-                r##"<text class="mark-label" x="{tx:.1}" y="{:.1}" text-anchor="{anchor}" font-size="11" fill="#444">{}</text>"##,
-                py0 + 13.0,
-                escape(&m.label)
-            );
+            let x0 = if anchor == "start" { tx } else { tx - w };
+            let free = |b: &LabelBox| {
+                placed
+                    .iter()
+                    .all(|p| b.2 <= p.0 || b.0 >= p.2 || b.3 <= p.1 || b.1 >= p.3)
+            };
+            let line = (0..4)
+                .map(|k| py0 + 13.0 + 13.0 * k as f64)
+                .map(|y| (y, (x0, y - 11.0, x0 + w, y + 2.0)))
+                .find(|(_, b)| free(b));
+            if let Some((ty, b)) = line {
+                placed.push(b);
+                let _ = writeln!(
+                    s,
+                    r##"<text class="mark-label" x="{tx:.1}" y="{ty:.1}" text-anchor="{anchor}" font-size="11" fill="#444">{}</text>"##,
+                    escape(&m.label)
+                );
+            }
         }
     }
 
     /// A horizontal mark (a reference level) with its name above it at the right end (below it
-    /// near the top).
-    fn hmark(&self, s: &mut String, m: &Mark) {
+    /// near the top); its label's box joins `placed`.
+    fn hmark(&self, s: &mut String, m: &Mark, placed: &mut Vec<LabelBox>) {
         let Area {
             px0,
             py0,
@@ -1084,6 +1098,13 @@ impl Area<'_> {
             } else {
                 y + 13.0
             };
+            let right = px0 + pw - 4.0;
+            placed.push((
+                right - text_width(&m.label, 11.0),
+                ty - 11.0,
+                right,
+                ty + 2.0,
+            ));
             let _ = writeln!(
                 s,
                 r##"<text class="mark-label" x="{:.1}" y="{ty:.1}" text-anchor="end" font-size="11" fill="#444">{}</text>"##,

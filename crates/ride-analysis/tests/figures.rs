@@ -167,14 +167,16 @@ fn check(name: &str, svg: &str) -> Vec<String> {
             bad.push(format!("{name}: legend {b:?} outside the viewBox"));
         }
     }
+    // Point labels and mark labels (a default value, a reference level, a wheelbase null): none
+    // over another.
     let labels: Vec<Rect> = root
         .descendants()
-        .filter(|n| has_class(n, "point-label"))
+        .filter(|n| has_class(n, "point-label") || has_class(n, "mark-label"))
         .map(text_box)
         .collect();
     for (i, a) in labels.iter().enumerate() {
         if labels[..i].iter().any(|b| overlap(*a, *b)) {
-            bad.push(format!("{name}: point labels overlap at {a:?}"));
+            bad.push(format!("{name}: labels overlap at {a:?}"));
         }
     }
     bad
@@ -188,7 +190,8 @@ fn the_checker_fails_on_bad_figures() {
 <g class="axis" data-axis="y" data-scale="log" data-min="1e-9" data-max="10" data-max-decades="4">
 <text class="tick" x="5" y="20">−0.0</text><text class="axis-label" x="5" y="50">magnitude</text></g>
 <g class="legend" data-x="50" data-y="20" data-w="30" data-h="10"></g>
-<text x="95" y="50">far too long a text</text></g></svg>"#;
+<text x="95" y="50">far too long a text</text>
+<text class="mark-label" x="20" y="30" font-size="11">mark one</text><text class="point-label" x="25" y="31" font-size="11">point</text></g></svg>"#;
     let bad = check("bad", svg);
     for what in [
         "without a unit",
@@ -197,6 +200,7 @@ fn the_checker_fails_on_bad_figures() {
         "minus zero",
         "outside the viewBox",
         "overlaps a plot area",
+        "labels overlap",
     ] {
         assert!(bad.iter().any(|b| b.contains(what)), "{what}: {bad:#?}");
     }

@@ -270,7 +270,7 @@ fn psd_svg(s: &VehicleSection) -> String {
     Figure::stacked(
         &format!(
             "The wheelbase filter at {PSD_SPEED_KMH} km/h, class E (L = {} m): heave nulls at (2k+1)v/2L, pitch nulls at kv/L",
-            fmt(s.wheelbase_m)
+            crate::number::significant(s.wheelbase_m, 6)
         ),
         vec![seat, heave, pitch],
         300.0,
