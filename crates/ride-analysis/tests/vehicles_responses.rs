@@ -129,13 +129,19 @@ fn vehicle_responses_are_the_accelerations_and_differences_of_displacements() {
     assert_eq!(rs.0.len(), 4);
 }
 
-/// A road end with several contacts stays refused, naming why (which road?).
+/// A bare road end with several contacts stays refused, naming why (which road?) and the
+/// contacts to choose from; a named contact, `road@X`, is the tire deflection over that road.
 #[test]
 fn rel_to_the_road_of_a_vehicle_is_refused_naming_why() {
     let (model, config) = bump("half-car-driver", &["rel:u_f:road"]);
     let e = simulate::Simulation::new(&model, &config).unwrap_err();
     let m = e.to_string();
-    assert!(m.contains("road contacts") && m.contains("force"), "{m}");
+    assert!(
+        m.contains("road contacts") && m.contains("road@1.35,0, road@-1.35,0"),
+        "{m}"
+    );
+    let (model, config) = bump("half-car-driver", &["rel:u_f:road@1.35"]);
+    assert!(simulate::Simulation::new(&model, &config).is_ok());
 }
 
 /// Point 2: a study's evaluation of a vehicle is `ride simulate` of the same model (identical
