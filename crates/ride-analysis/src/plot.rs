@@ -922,6 +922,13 @@ impl Panel {
 /// A text label's box on the page: (x0, y0, x1, y1), px.
 type LabelBox = (f64, f64, f64, f64);
 
+/// Whether `b` overlaps none of the labels `placed` so far.
+fn clear_of(b: &LabelBox, placed: &[LabelBox]) -> bool {
+    placed
+        .iter()
+        .all(|p| b.2 <= p.0 || b.0 >= p.2 || b.3 <= p.1 || b.1 >= p.3)
+}
+
 /// A panel's plot area on the page (`px0`, `py0` its top-left corner, `pw` × `ph` its size, px),
 /// the scales that map values onto it and the id of its clip path: what every layer of
 /// [`Panel::draw`] needs.
@@ -1052,11 +1059,7 @@ impl Area<'_> {
                 (x - 4.0, "end")
             };
             let x0 = if anchor == "start" { tx } else { tx - w };
-            let free = |b: &LabelBox| {
-                placed
-                    .iter()
-                    .all(|p| b.2 <= p.0 || b.0 >= p.2 || b.3 <= p.1 || b.1 >= p.3)
-            };
+            let free = |b: &LabelBox| clear_of(b, placed);
             let line = (0..4)
                 .map(|k| py0 + 13.0 + 13.0 * k as f64)
                 .map(|y| (y, (x0, y - 11.0, x0 + w, y + 2.0)))
@@ -1201,11 +1204,7 @@ impl Area<'_> {
             px0, py0, pw, ph, ..
         } = *self;
         let fits = |b: &LabelBox| b.0 >= px0 && b.2 <= px0 + pw && b.1 >= py0 && b.3 <= py0 + ph;
-        let free = |b: &LabelBox| {
-            placed
-                .iter()
-                .all(|p| b.2 <= p.0 || b.0 >= p.2 || b.3 <= p.1 || b.1 >= p.3)
-        };
+        let free = |b: &LabelBox| clear_of(b, placed);
         for lift in [0.0, 12.0, 24.0] {
             for (right, up) in [(true, true), (true, false), (false, true), (false, false)] {
                 let baseline = if up {
