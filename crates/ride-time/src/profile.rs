@@ -336,252 +336,52 @@ impl Profile {
         source: &str,
         options: &ProfileOptions,
     ) -> Result<Self, ProfileError> {
-        let err = |line, column, role, kind| ProfileError {
-            source: source.to_string(),
-            line,
-            column,
-            role,
-            kind,
-        };
+        let at = Place { source };
         if text.len() > MAX_PROFILE_BYTES {
-            return Err(err(
-                0,
-                0,
-                "",
-                ProfileErrorKind::TooLarge { bytes: text.len() },
-            ));
+            let kind = ProfileErrorKind::TooLarge { bytes: text.len() };
+            return Err(at.error(0, 0, "", kind));
         }
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let delimiter = match options.delimiter {
-            Some(c) if c.is_ascii() && !matches!(c, '"' | '#' | '\r' | '\n') => c as u8,
-            Some(delimiter) => {
-                return Err(err(0, 0, "", ProfileErrorKind::Delimiter { delimiter }));
-            }
-            None => {
-                let header = text
-                    .lines()
-                    .map(str::trim)
-                    .find(|l| !l.is_empty() && !l.starts_with('#'))
-                    .unwrap_or("");
-                DELIMITERS
-                    .into_iter()
-                    .find(|&d| header.as_bytes().contains(&d))
-                    .unwrap_or(b',')
-            }
-        };
-        // Records end at `\n` only: a `\r` of CRLF stays in the last field and is trimmed, and
-        // every record ends by consuming its `\n` (so its line is the line count after it − 1).
-        let mut csv = csv::ReaderBuilder::new()
-            .has_headers(false)
-            .flexible(true)
-            .delimiter(delimiter)
-            .comment(Some(b'#'))
-            .terminator(csv::Terminator::Any(b'\n'))
-            .from_reader(EndWithNewline::new(text.as_bytes()));
-        let mut record = csv::ByteRecord::new();
-        let mut line = 0;
-        // Reads the next record that is not blank or an indented comment.
-        let mut next =
-            |record: &mut csv::ByteRecord, line: &mut usize| -> Result<bool, ProfileError> {
-                loop {
-                    let found = csv.read_byte_record(record).map_err(|e| {
-                        err(
-                            *line + 1,
-                            0,
-                            "",
-                            ProfileErrorKind::NotANumber {
-                                text: e.to_string(),
-                            },
-                        )
-                    })?;
-                    if !found {
-                        return Ok(false);
-                    }
-                    *line = (csv.position().line() as usize).saturating_sub(1);
-                    let first = record.get(0).map(<[u8]>::trim_ascii).unwrap_or(b"");
-                    let blank = record.len() == 1 && first.is_empty();
-                    if !(blank || first.starts_with(b"#")) {
-                        return Ok(true);
-                    }
-                }
-            };
-        if !next(&mut record, &mut line)? {
-            return Err(err(0, 0, "", ProfileErrorKind::Empty));
+        let delimiter = delimiter(text, options).map_err(|kind| at.error(0, 0, "", kind))?;
+        let mut rows = Rows::new(text, delimiter, at);
+        if !rows.advance()? {
+            return Err(at.error(0, 0, "", ProfileErrorKind::Empty));
         }
-        // The header: names trimmed, quotes after spaces stripped (not CSV quoting).
-        let names: Vec<String> = record
-            .iter()
-            .map(|b| {
-                let t = b.trim_ascii();
-                let t = t
-                    .strip_prefix(b"\"")
-                    .and_then(|u| u.strip_suffix(b"\""))
-                    .unwrap_or(t);
-                String::from_utf8_lossy(t.trim_ascii()).into_owned()
-            })
-            .collect();
-        let header_line = line;
-        let header_text = || {
-            let raw = text.lines().nth(header_line - 1).unwrap_or("").trim();
-            raw.chars().take(80).collect::<String>()
+        let header = Header::read(&rows.record, rows.line, at);
+        let distance = header.column("distance", &options.distance_column)?;
+        let height = header.column("height", &options.height_column)?;
+        let (Some(distance), Some(height)) = (distance, height) else {
+            return Err(header.unrecognised(text, delimiter));
         };
-        let unit = |name: &str| {
-            if name.ends_with("_mm") {
-                Some(1e-3)
-            } else if name.ends_with("_m") {
-                Some(1.0)
-            } else {
-                None
-            }
-        };
-        // The field and scale of a role's column.
-        let column = |role: &'static str,
-                      asked: &Option<String>|
-         -> Result<Option<(usize, f64)>, ProfileError> {
-            match asked {
-                Some(name) => {
-                    let Some(i) = names.iter().position(|n| n == name) else {
-                        return Err(err(
-                            header_line,
-                            0,
-                            "",
-                            ProfileErrorKind::MissingColumn {
-                                name: name.clone(),
-                                found: names.clone(),
-                            },
-                        ));
+        let mut distance_m = Vec::new();
+        let mut height_m = Vec::new();
+        let mut last_line = header.line;
+        while rows.advance()? {
+            last_line = rows.line;
+            rows.check_width(header.names.len())?;
+            let d = rows.value(&distance)?;
+            let h = rows.value(&height)?;
+            if let Some(&previous_m) = distance_m.last() {
+                if d <= previous_m {
+                    let kind = ProfileErrorKind::NotIncreasing {
+                        distance_m: d,
+                        previous_m,
                     };
-                    let scale = unit(name).ok_or_else(|| {
-                        err(
-                            header_line,
-                            i + 1,
-                            role,
-                            ProfileErrorKind::ColumnUnit { name: name.clone() },
-                        )
-                    })?;
-                    Ok(Some((i, scale)))
-                }
-                None => {
-                    let (m, mm) = (format!("{role}_m"), format!("{role}_mm"));
-                    let found: Vec<usize> = (0..names.len())
-                        .filter(|&i| names[i] == m || names[i] == mm)
-                        .collect();
-                    match found[..] {
-                        [] => Ok(None),
-                        [i] => Ok(Some((i, if names[i] == mm { 1e-3 } else { 1.0 }))),
-                        [i, j, ..] => Err(err(
-                            header_line,
-                            j + 1,
-                            role,
-                            ProfileErrorKind::AmbiguousColumn {
-                                names: [names[i].clone(), names[j].clone()],
-                            },
-                        )),
-                    }
+                    return Err(at.error(rows.line, distance.field + 1, distance.role, kind));
                 }
             }
-        };
-        let distance = column("distance", &options.distance_column)?;
-        let height = column("height", &options.height_column)?;
-        let (Some((dc, ds)), Some((hc, hs))) = (distance, height) else {
-            let numeric = !names.is_empty() && names.iter().all(|f| f.parse::<f64>().is_ok());
-            let found = header_text();
-            return Err(err(
-                header_line,
-                0,
-                "",
-                if numeric {
-                    ProfileErrorKind::MissingHeader { found }
-                } else {
-                    ProfileErrorKind::Header { found, delimiter }
-                },
-            ));
-        };
-        let width = names.len();
-        let mut distance = Vec::new();
-        let mut height = Vec::new();
-        let mut last_line = header_line;
-        while next(&mut record, &mut line)? {
-            last_line = line;
-            if record.len() != width {
-                return Err(err(
-                    line,
-                    0,
-                    "",
-                    ProfileErrorKind::FieldCount {
-                        found: record.len(),
-                        expected: width,
-                    },
-                ));
-            }
-            let mut values = [0.0; 2];
-            for (k, (field, scale, role, max_m)) in [
-                (dc, ds, "distance", MAX_PROFILE_DISTANCE_M),
-                (hc, hs, "height", MAX_PROFILE_HEIGHT_M),
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                let cell = record[field].trim_ascii();
-                let parsed = parse_simple_decimal(cell).or_else(|| {
-                    std::str::from_utf8(cell)
-                        .ok()
-                        .and_then(|t| t.parse::<f64>().ok())
-                });
-                values[k] = parsed
-                    .map(|v| v * scale)
-                    .filter(|v| v.is_finite())
-                    .ok_or_else(|| {
-                        err(
-                            line,
-                            field + 1,
-                            role,
-                            ProfileErrorKind::NotANumber {
-                                text: String::from_utf8_lossy(cell).chars().take(40).collect(),
-                            },
-                        )
-                    })?;
-                if values[k].abs() > max_m {
-                    return Err(err(
-                        line,
-                        field + 1,
-                        role,
-                        ProfileErrorKind::OutOfRange {
-                            value_m: values[k],
-                            max_m,
-                        },
-                    ));
-                }
-            }
-            if let Some(&previous) = distance.last() {
-                if values[0] <= previous {
-                    return Err(err(
-                        line,
-                        dc + 1,
-                        "distance",
-                        ProfileErrorKind::NotIncreasing {
-                            distance_m: values[0],
-                            previous_m: previous,
-                        },
-                    ));
-                }
-            }
-            distance.push(values[0]);
-            height.push(values[1]);
+            distance_m.push(d);
+            height_m.push(h);
         }
-        if distance.len() < 2 {
-            return Err(err(
-                last_line,
-                0,
-                "",
-                ProfileErrorKind::TooFewPoints {
-                    found: distance.len(),
-                },
-            ));
+        if distance_m.len() < 2 {
+            let kind = ProfileErrorKind::TooFewPoints {
+                found: distance_m.len(),
+            };
+            return Err(at.error(last_line, 0, "", kind));
         }
         Ok(Profile {
-            distance_m: distance,
-            height_m: height,
+            distance_m,
+            height_m,
         })
     }
 
@@ -614,5 +414,236 @@ impl Profile {
         let (d0, d1) = (self.distance_m[j - 1], self.distance_m[j]);
         let (h0, h1) = (self.height_m[j - 1], self.height_m[j]);
         h0 + (h1 - h0) * (d - d0) / (d1 - d0)
+    }
+}
+
+/// Where a profile comes from, to place its errors.
+#[derive(Clone, Copy)]
+struct Place<'a> {
+    source: &'a str,
+}
+
+impl Place<'_> {
+    fn error(
+        self,
+        line: usize,
+        column: usize,
+        role: &'static str,
+        kind: ProfileErrorKind,
+    ) -> ProfileError {
+        ProfileError {
+            source: self.source.to_string(),
+            line,
+            column,
+            role,
+            kind,
+        }
+    }
+}
+
+/// The delimiter `options` give, or the first of [`DELIMITERS`] in the header (`,` if none).
+fn delimiter(text: &str, options: &ProfileOptions) -> Result<u8, ProfileErrorKind> {
+    match options.delimiter {
+        Some(c) if c.is_ascii() && !matches!(c, '"' | '#' | '\r' | '\n') => Ok(c as u8),
+        Some(delimiter) => Err(ProfileErrorKind::Delimiter { delimiter }),
+        None => {
+            let header = text
+                .lines()
+                .map(str::trim)
+                .find(|l| !l.is_empty() && !l.starts_with('#'))
+                .unwrap_or("");
+            Ok(DELIMITERS
+                .into_iter()
+                .find(|&d| header.as_bytes().contains(&d))
+                .unwrap_or(b','))
+        }
+    }
+}
+
+/// The text's records that are neither blank nor comments, with their 1-based lines.
+struct Rows<'a> {
+    csv: csv::Reader<EndWithNewline<&'a [u8]>>,
+    record: csv::ByteRecord,
+    /// The line of the record last read.
+    line: usize,
+    at: Place<'a>,
+}
+
+impl<'a> Rows<'a> {
+    fn new(text: &'a str, delimiter: u8, at: Place<'a>) -> Self {
+        // Records end at `\n` only: a `\r` of CRLF stays in the last field and is trimmed, and
+        // every record ends by consuming its `\n` (so its line is the line count after it − 1).
+        let csv = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .delimiter(delimiter)
+            .comment(Some(b'#'))
+            .terminator(csv::Terminator::Any(b'\n'))
+            .from_reader(EndWithNewline::new(text.as_bytes()));
+        Rows {
+            csv,
+            record: csv::ByteRecord::new(),
+            line: 0,
+            at,
+        }
+    }
+
+    /// Reads the next record that is not blank or an indented comment; `false` at the end.
+    fn advance(&mut self) -> Result<bool, ProfileError> {
+        loop {
+            let found = self.csv.read_byte_record(&mut self.record).map_err(|e| {
+                let kind = ProfileErrorKind::NotANumber {
+                    text: e.to_string(),
+                };
+                self.at.error(self.line + 1, 0, "", kind)
+            })?;
+            if !found {
+                return Ok(false);
+            }
+            self.line = (self.csv.position().line() as usize).saturating_sub(1);
+            let first = self.record.get(0).map(<[u8]>::trim_ascii).unwrap_or(b"");
+            let blank = self.record.len() == 1 && first.is_empty();
+            if !(blank || first.starts_with(b"#")) {
+                return Ok(true);
+            }
+        }
+    }
+
+    /// Refuses a record with another number of fields than the header's `width`.
+    fn check_width(&self, width: usize) -> Result<(), ProfileError> {
+        if self.record.len() == width {
+            return Ok(());
+        }
+        let kind = ProfileErrorKind::FieldCount {
+            found: self.record.len(),
+            expected: width,
+        };
+        Err(self.at.error(self.line, 0, "", kind))
+    }
+
+    /// The record's value in `column`, m: a finite number within the column's range.
+    fn value(&self, column: &Column) -> Result<f64, ProfileError> {
+        let cell = self.record[column.field].trim_ascii();
+        let parsed = parse_simple_decimal(cell).or_else(|| {
+            std::str::from_utf8(cell)
+                .ok()
+                .and_then(|t| t.parse::<f64>().ok())
+        });
+        let place = |kind| {
+            self.at
+                .error(self.line, column.field + 1, column.role, kind)
+        };
+        let value_m = parsed
+            .map(|v| v * column.scale)
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| {
+                place(ProfileErrorKind::NotANumber {
+                    text: String::from_utf8_lossy(cell).chars().take(40).collect(),
+                })
+            })?;
+        if value_m.abs() > column.max_m {
+            let max_m = column.max_m;
+            return Err(place(ProfileErrorKind::OutOfRange { value_m, max_m }));
+        }
+        Ok(value_m)
+    }
+}
+
+/// A column the profile reads: its 0-based field, the scale to metres, its role and range.
+struct Column {
+    field: usize,
+    scale: f64,
+    role: &'static str,
+    max_m: f64,
+}
+
+/// The header's names (trimmed, quotes after spaces stripped: not CSV quoting) and its line.
+struct Header<'a> {
+    names: Vec<String>,
+    line: usize,
+    at: Place<'a>,
+}
+
+impl<'a> Header<'a> {
+    fn read(record: &csv::ByteRecord, line: usize, at: Place<'a>) -> Self {
+        let names = record
+            .iter()
+            .map(|b| {
+                let t = b.trim_ascii();
+                let t = t
+                    .strip_prefix(b"\"")
+                    .and_then(|u| u.strip_suffix(b"\""))
+                    .unwrap_or(t);
+                String::from_utf8_lossy(t.trim_ascii()).into_owned()
+            })
+            .collect();
+        Header { names, line, at }
+    }
+
+    /// The column of `role` (`distance` or `height`): the one `asked` for by name, else the one
+    /// named `{role}_m` or `{role}_mm`; `None` when the header has neither.
+    fn column(
+        &self,
+        role: &'static str,
+        asked: &Option<String>,
+    ) -> Result<Option<Column>, ProfileError> {
+        let max_m = match role {
+            "distance" => MAX_PROFILE_DISTANCE_M,
+            _ => MAX_PROFILE_HEIGHT_M,
+        };
+        let column = |field, scale| {
+            Some(Column {
+                field,
+                scale,
+                role,
+                max_m,
+            })
+        };
+        let names = &self.names;
+        let Some(name) = asked else {
+            let (m, mm) = (format!("{role}_m"), format!("{role}_mm"));
+            let found: Vec<usize> = (0..names.len())
+                .filter(|&i| names[i] == m || names[i] == mm)
+                .collect();
+            return match found[..] {
+                [] => Ok(None),
+                [i] => Ok(column(i, if names[i] == mm { 1e-3 } else { 1.0 })),
+                [i, j, ..] => {
+                    let kind = ProfileErrorKind::AmbiguousColumn {
+                        names: [names[i].clone(), names[j].clone()],
+                    };
+                    Err(self.at.error(self.line, j + 1, role, kind))
+                }
+            };
+        };
+        let Some(i) = names.iter().position(|n| n == name) else {
+            let kind = ProfileErrorKind::MissingColumn {
+                name: name.clone(),
+                found: names.clone(),
+            };
+            return Err(self.at.error(self.line, 0, "", kind));
+        };
+        let scale = if name.ends_with("_mm") {
+            1e-3
+        } else if name.ends_with("_m") {
+            1.0
+        } else {
+            let kind = ProfileErrorKind::ColumnUnit { name: name.clone() };
+            return Err(self.at.error(self.line, i + 1, role, kind));
+        };
+        Ok(column(i, scale))
+    }
+
+    /// The error for a header without a distance or a height column: a header of numbers is data.
+    fn unrecognised(&self, text: &str, delimiter: u8) -> ProfileError {
+        let numeric = !self.names.is_empty() && self.names.iter().all(|f| f.parse::<f64>().is_ok());
+        let raw = text.lines().nth(self.line - 1).unwrap_or("").trim();
+        let found = raw.chars().take(80).collect::<String>();
+        let kind = if numeric {
+            ProfileErrorKind::MissingHeader { found }
+        } else {
+            ProfileErrorKind::Header { found, delimiter }
+        };
+        self.at.error(self.line, 0, "", kind)
     }
 }
