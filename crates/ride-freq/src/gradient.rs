@@ -87,212 +87,395 @@ pub fn band_gradient_with_responses(
     }
     let mut plan = SpectralPlan::with_responses(model, responses)?;
     let result = plan.evaluate(road, options)?;
-    let n = model.len();
     let channels = crate::Channel::all(model, responses);
-    let nr = channels.len();
-    // Rows n.. of the adjoint matrix: λ_R of every response; its explicit gain terms.
-    let rows = n + nr;
-    let gains: Vec<GainTerms<'_>> = responses
-        .iter()
-        .map(|r| {
-            r.terms()
-                .iter()
-                .filter_map(|t| t.gain.map(|g| (g, t)))
-                .collect()
-        })
-        .collect();
-    let np = model.parameters().len();
-    let mut stamps = vec![Stamp::Mass(0); np];
-    for (i, d) in model.dofs().iter().enumerate() {
-        stamps[d.mass] = Stamp::Mass(i);
-    }
-    for e in model.elements() {
-        // No bodies (refused above): every element has a DOF end.
-        let (a, other) = e
-            .dof_and_other()
-            .expect("an element of a plain network has a DOF end");
-        stamps[e.parameter] = Stamp::Element(e.kind, a, other);
-    }
-    let mats = model.assemble();
     let weighting = options.weighting.map(Weighting::new);
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let coef = road.displacement_coefficient();
-    let w = road.road().waviness();
-    let mut d_ms = vec![vec![0.0; rows]; np];
-    let mut z = vec![C64::new(0.0, 0.0); n * n];
-    let mut inv = vec![C64::new(0.0, 0.0); rows * n];
-    let mut col = vec![C64::new(0.0, 0.0); n];
-    let mut h = vec![C64::new(0.0, 0.0); n];
+    let integrand = Integrand::new(model, &channels, responses, road, weighting.as_ref());
     let pieces = plan.last_partition();
     let windowed = pieces
         .iter()
         .any(|p| matches!(p.coordinate, Coordinate::Window { .. }));
-    // Windowed models: per-piece Kronrod and Gauss sums, and the absolute sum, of every derivative.
-    let mut piece_k = vec![vec![0.0; rows]; np];
-    let mut piece_g = vec![vec![0.0; rows]; np];
-    let mut err = vec![vec![0.0; rows]; np];
-    let mut abs_sum = vec![vec![0.0; rows]; np];
-    // Signed sums of K − G over each resonance window: its mirrored pieces carry the odd part of
-    // the integrand (a resonance shifting with a mass or a stiffness), whose quadrature errors
-    // cancel between them as its values do.
-    let resonance_count = plan.resonances().len();
-    let mut window_err = vec![vec![vec![0.0; rows]; np]; resonance_count];
-    let mut rv = vec![C64::new(0.0, 0.0); nr];
-    let mut g_mat = vec![C64::new(0.0, 0.0); 2 * n];
-    let mut hx = vec![C64::new(0.0, 0.0); n];
+    let mut sums = Sums::new(
+        integrand.stamps.len(),
+        integrand.rows(),
+        plan.resonances().len(),
+    );
+    let mut work = Work::new(integrand.n, channels.len());
     for piece in &pieces {
         if windowed {
-            piece_k.iter_mut().for_each(|v| v.fill(0.0));
-            piece_g.iter_mut().for_each(|v| v.fill(0.0));
+            sums.start_piece();
         }
         match piece.coordinate {
+            Coordinate::LogFrequency if windowed => {
+                integrand.log_piece_with_errors((piece.lo, piece.hi), &mut work, &mut sums)?;
+            }
             Coordinate::LogFrequency => {
-                let (ua, ub) = (piece.lo, piece.hi);
-                if windowed {
-                    log_piece_with_errors(
-                        &mats,
-                        &stamps,
-                        (&channels, &gains),
-                        road,
-                        weighting.as_ref(),
-                        (ua, ub),
-                        &mut piece_k,
-                        &mut piece_g,
-                        &mut abs_sum,
-                    )?;
-                } else {
-                    let half = 0.5 * (ub - ua);
-                    let mid = 0.5 * (ua + ub);
-                    for j in 0..15 {
-                        let (idx, sign) = if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
-                        let f = (mid + sign * half * XGK[idx]).exp();
-                        let omega = two_pi * f;
-                        let mut scale = WGK[idx] * half * two_pi.powi(4) * coef * f.powf(5.0 - w);
-                        if let Some(wt) = &weighting {
-                            scale *= wt.magnitude_squared(f);
-                        }
-                        inverse_and_response(&mats, omega, &mut z, &mut inv, &mut col, &mut h)
-                            .map_err(|()| FreqError::Singular { frequency_hz: f })?;
-                        for (p, stamp) in stamps.iter().enumerate() {
-                            for d in 0..n {
-                                let dh = derivative(*stamp, omega, &h, &inv, d, n);
-                                d_ms[p][d] += scale * 2.0 * (h[d].conj() * dh).re;
-                            }
-                        }
-                        if nr > 0 {
-                            let base = WGK[idx] * half * coef * f.powf(1.0 - w);
-                            let wsq = weighting.as_ref().map_or(1.0, |wt| wt.magnitude_squared(f));
-                            response_rows(&channels, omega, &h, &mut inv, &mut rv, n);
-                            for (r, ch) in channels.iter().enumerate() {
-                                let sc = if ch.is_weighted() { base * wsq } else { base };
-                                for (p, stamp) in stamps.iter().enumerate() {
-                                    let dr = derivative(*stamp, omega, &h, &inv, n + r, n)
-                                        + explicit(&gains[r], p, omega, &h, C64::new(1.0, 0.0));
-                                    d_ms[p][n + r] += sc * 2.0 * (rv[r].conj() * dr).re;
-                                }
-                            }
-                        }
-                    }
-                }
+                integrand.log_piece((piece.lo, piece.hi), &mut work, &mut sums.d_ms)?;
             }
-            Coordinate::Window { .. } => {
-                for node in plan.nodes(piece) {
-                    let (pole, x) = node.resonant.expect("a window node");
-                    let omega = node.omega;
-                    let f = omega / two_pi;
-                    let modal = plan.modal();
-                    modal.evaluate_times_pole(omega, pole, x, &mut hx, &mut g_mat);
-                    modal.inverse_times_pole(omega, pole, x, &mut inv, &mut g_mat);
-                    let mut sc = omega.powi(4) * (coef * f.powf(-w)) / two_pi;
-                    if let Some(wt) = &weighting {
-                        sc *= wt.magnitude_squared(f);
-                    }
-                    for (p, stamp) in stamps.iter().enumerate() {
-                        for d in 0..n {
-                            // ∂H_d/∂p·x² from H·x and Z⁻¹·x; the integrand 2 Re(H̄_d ∂H_d)·S·|x|².
-                            let dhx2 = derivative_scaled(*stamp, omega, x, &hx, &inv, d, n);
-                            let v = sc * 2.0 * (hx[d].conj() * (dhx2 / x)).re;
-                            piece_k[p][d] += node.kronrod * v;
-                            piece_g[p][d] += node.gauss * v;
-                            abs_sum[p][d] += (node.kronrod * v).abs();
-                        }
-                    }
-                    if nr > 0 {
-                        // R·x from H·x (the road's H·x is x), λ_R·x from Z⁻¹·x.
-                        let base = coef * f.powf(-w) / two_pi;
-                        let wsq = weighting.as_ref().map_or(1.0, |wt| wt.magnitude_squared(f));
-                        for (r, ch) in channels.iter().enumerate() {
-                            rv[r] = ch.evaluate_times(omega, &hx, x);
-                        }
-                        adjoint_rows(&channels, omega, &mut inv, n);
-                        for (r, ch) in channels.iter().enumerate() {
-                            let rsc = if ch.is_weighted() { base * wsq } else { base };
-                            for (p, stamp) in stamps.iter().enumerate() {
-                                let drx2 = derivative_scaled(*stamp, omega, x, &hx, &inv, n + r, n)
-                                    + explicit(&gains[r], p, omega, &hx, x) * x;
-                                let v = rsc * 2.0 * (rv[r].conj() * (drx2 / x)).re;
-                                piece_k[p][n + r] += node.kronrod * v;
-                                piece_g[p][n + r] += node.gauss * v;
-                                abs_sum[p][n + r] += (node.kronrod * v).abs();
-                            }
-                        }
-                    }
-                }
-            }
+            Coordinate::Window { .. } => integrand.window_piece(&plan, piece, &mut work, &mut sums),
         }
         if windowed {
-            for p in 0..np {
-                for d in 0..rows {
-                    d_ms[p][d] += piece_k[p][d];
-                    let diff = piece_k[p][d] - piece_g[p][d];
-                    match piece.coordinate {
-                        Coordinate::LogFrequency => err[p][d] += diff.abs(),
-                        Coordinate::Window { resonance, .. } => window_err[resonance][p][d] += diff,
-                    }
-                }
-            }
+            sums.end_piece(piece.coordinate);
         }
     }
     if windowed {
-        for w in &window_err {
-            for p in 0..np {
-                for d in 0..rows {
-                    err[p][d] += w[p][d].abs();
-                }
-            }
-        }
-        check_derivatives(model, &plan, &result, &d_ms, &err, &abs_sum)?;
+        let err = sums.errors();
+        check_derivatives(model, &plan, &result, &sums.d_ms, &err, &sums.abs_sum)?;
     }
+    Ok(rms_gradient(model, result, &sums.d_ms))
+}
+
+/// The gradients of the RMS values (and of SEAT and STHT) from those of the mean squares,
+/// `∂RMS/∂p = (∂J/∂p)/(2 RMS)`.
+fn rms_gradient(model: &Model, result: SpectralResult, d_ms: &[Vec<f64>]) -> BandGradient {
+    let n = model.len();
+    let per_rms = |g: &[f64], rms: &[f64]| -> Vec<f64> {
+        g.iter().zip(rms).map(|(dm, r)| dm / (2.0 * r)).collect()
+    };
     let rms = &result.rms_m_s2;
-    let d_rms: Vec<Vec<f64>> = d_ms
-        .iter()
-        .map(|g| {
-            g[..n]
-                .iter()
-                .zip(rms)
-                .map(|(dm, r)| dm / (2.0 * r))
-                .collect()
-        })
-        .collect();
+    let d_rms: Vec<Vec<f64>> = d_ms.iter().map(|g| per_rms(&g[..n], rms)).collect();
     let d_response_rms: Vec<Vec<f64>> = d_ms
         .iter()
-        .map(|g| {
-            g[n..]
-                .iter()
-                .zip(&result.response_rms)
-                .map(|(dm, r)| dm / (2.0 * r))
-                .collect()
-        })
+        .map(|g| per_rms(&g[n..], &result.response_rms))
         .collect();
     let roles = model.roles();
-
-    Ok(BandGradient {
+    BandGradient {
         d_response_rms,
         d_seat: crate::closed::ratio_gradient(rms, &d_rms, roles.seat_surface, roles.seat_base),
         d_stht: crate::closed::ratio_gradient(rms, &d_rms, roles.head, roles.seat_surface),
         d_rms,
         result,
-    })
+    }
+}
+
+/// The sums of the derivatives' integrands, `[parameter][row]` with rows the DOFs then the
+/// responses: the derivatives of the mean squares and, for windowed models, per piece the Kronrod
+/// and Gauss sums, the absolute sums, and the error estimates.
+struct Sums {
+    d_ms: Vec<Vec<f64>>,
+    piece_k: Vec<Vec<f64>>,
+    piece_g: Vec<Vec<f64>>,
+    /// `|K − G|` summed over the log-frequency pieces.
+    err: Vec<Vec<f64>>,
+    abs_sum: Vec<Vec<f64>>,
+    /// Signed sums of K − G over each resonance window: its mirrored pieces carry the odd part
+    /// of the integrand (a resonance shifting with a mass or a stiffness), whose quadrature
+    /// errors cancel between them as its values do.
+    window_err: Vec<Vec<Vec<f64>>>,
+}
+
+impl Sums {
+    fn new(np: usize, rows: usize, resonances: usize) -> Self {
+        let zero = || vec![vec![0.0; rows]; np];
+        Sums {
+            d_ms: zero(),
+            piece_k: zero(),
+            piece_g: zero(),
+            err: zero(),
+            abs_sum: zero(),
+            window_err: (0..resonances).map(|_| zero()).collect(),
+        }
+    }
+
+    fn start_piece(&mut self) {
+        self.piece_k.iter_mut().for_each(|v| v.fill(0.0));
+        self.piece_g.iter_mut().for_each(|v| v.fill(0.0));
+    }
+
+    /// Adds the piece's Kronrod sums to the derivatives and `K − G` to its error estimate.
+    fn end_piece(&mut self, coordinate: Coordinate) {
+        for p in 0..self.d_ms.len() {
+            for d in 0..self.d_ms[p].len() {
+                self.d_ms[p][d] += self.piece_k[p][d];
+                let diff = self.piece_k[p][d] - self.piece_g[p][d];
+                match coordinate {
+                    Coordinate::LogFrequency => self.err[p][d] += diff.abs(),
+                    Coordinate::Window { resonance, .. } => {
+                        self.window_err[resonance][p][d] += diff
+                    }
+                }
+            }
+        }
+    }
+
+    /// The error estimate of every derivative: the log pieces' plus each window's `|Σ (K − G)|`.
+    fn errors(&self) -> Vec<Vec<f64>> {
+        let mut err = self.err.clone();
+        for w in &self.window_err {
+            for (e, w) in err.iter_mut().zip(w) {
+                for (e, w) in e.iter_mut().zip(w) {
+                    *e += w.abs();
+                }
+            }
+        }
+        err
+    }
+}
+
+/// The buffers of one frequency's evaluation: `Z`, `Z⁻¹` (with the responses' adjoint rows),
+/// `H`, the responses, and inside windows `H·x` and the modal scratch.
+struct Work {
+    z: Vec<C64>,
+    inv: Vec<C64>,
+    col: Vec<C64>,
+    h: Vec<C64>,
+    rv: Vec<C64>,
+    g_mat: Vec<C64>,
+    hx: Vec<C64>,
+}
+
+impl Work {
+    fn new(n: usize, nr: usize) -> Self {
+        let zero = |len| vec![C64::new(0.0, 0.0); len];
+        Work {
+            z: zero(n * n),
+            inv: zero((n + nr) * n),
+            col: zero(n),
+            h: zero(n),
+            rv: zero(nr),
+            g_mat: zero(2 * n),
+            hx: zero(n),
+        }
+    }
+}
+
+/// What the derivatives' integrands are made of: the model's matrices, each parameter's stamp,
+/// the responses and their gain terms, the road and the weighting.
+struct Integrand<'a> {
+    mats: ride_model::Matrices,
+    stamps: Vec<Stamp>,
+    channels: &'a [crate::Channel],
+    gains: Vec<GainTerms<'a>>,
+    road: &'a TemporalRoadPsd,
+    weighting: Option<&'a Weighting>,
+    n: usize,
+}
+
+impl<'a> Integrand<'a> {
+    fn new(
+        model: &Model,
+        channels: &'a [crate::Channel],
+        responses: &'a [ride_model::Response],
+        road: &'a TemporalRoadPsd,
+        weighting: Option<&'a Weighting>,
+    ) -> Self {
+        let gains = responses
+            .iter()
+            .map(|r| {
+                r.terms()
+                    .iter()
+                    .filter_map(|t| t.gain.map(|g| (g, t)))
+                    .collect()
+            })
+            .collect();
+        let mut stamps = vec![Stamp::Mass(0); model.parameters().len()];
+        for (i, d) in model.dofs().iter().enumerate() {
+            stamps[d.mass] = Stamp::Mass(i);
+        }
+        for e in model.elements() {
+            // No bodies (refused by the caller): every element has a DOF end.
+            let (a, other) = e
+                .dof_and_other()
+                .expect("an element of a plain network has a DOF end");
+            stamps[e.parameter] = Stamp::Element(e.kind, a, other);
+        }
+        Integrand {
+            mats: model.assemble(),
+            stamps,
+            channels,
+            gains,
+            road,
+            weighting,
+            n: model.len(),
+        }
+    }
+
+    /// Rows of the sums: the DOFs, then the responses.
+    fn rows(&self) -> usize {
+        self.n + self.channels.len()
+    }
+
+    /// Adds one log-frequency piece's Gauss–Kronrod sums of the derivatives to `d_ms`.
+    fn log_piece(
+        &self,
+        (ua, ub): (f64, f64),
+        work: &mut Work,
+        d_ms: &mut [Vec<f64>],
+    ) -> Result<(), FreqError> {
+        let (n, nr) = (self.n, self.channels.len());
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let coef = self.road.displacement_coefficient();
+        let w = self.road.road().waviness();
+        let half = 0.5 * (ub - ua);
+        let mid = 0.5 * (ua + ub);
+        let Work {
+            z, inv, col, h, rv, ..
+        } = work;
+        for j in 0..15 {
+            let (idx, sign) = if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
+            let f = (mid + sign * half * XGK[idx]).exp();
+            let omega = two_pi * f;
+            let mut scale = WGK[idx] * half * two_pi.powi(4) * coef * f.powf(5.0 - w);
+            if let Some(wt) = self.weighting {
+                scale *= wt.magnitude_squared(f);
+            }
+            inverse_and_response(&self.mats, omega, z, inv, col, h)
+                .map_err(|()| FreqError::Singular { frequency_hz: f })?;
+            for (p, stamp) in self.stamps.iter().enumerate() {
+                for d in 0..n {
+                    let dh = derivative(*stamp, omega, h, inv, d, n);
+                    d_ms[p][d] += scale * 2.0 * (h[d].conj() * dh).re;
+                }
+            }
+            if nr > 0 {
+                let base = WGK[idx] * half * coef * f.powf(1.0 - w);
+                let wsq = self.weighting.map_or(1.0, |wt| wt.magnitude_squared(f));
+                response_rows(self.channels, omega, h, inv, rv, n);
+                for (r, ch) in self.channels.iter().enumerate() {
+                    let sc = if ch.is_weighted() { base * wsq } else { base };
+                    for (p, stamp) in self.stamps.iter().enumerate() {
+                        let dr = derivative(*stamp, omega, h, inv, n + r, n)
+                            + explicit(&self.gains[r], p, omega, h, C64::new(1.0, 0.0));
+                        d_ms[p][n + r] += sc * 2.0 * (rv[r].conj() * dr).re;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// One log-frequency piece by Gauss–Kronrod into the piece's Kronrod and Gauss sums and the
+    /// absolute sums (windowed models: every piece gets an error estimate).
+    fn log_piece_with_errors(
+        &self,
+        (ua, ub): (f64, f64),
+        work: &mut Work,
+        sums: &mut Sums,
+    ) -> Result<(), FreqError> {
+        let (n, nr) = (self.n, self.channels.len());
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let coef = self.road.displacement_coefficient();
+        let w = self.road.road().waviness();
+        let half = 0.5 * (ub - ua);
+        let mid = 0.5 * (ua + ub);
+        let Work {
+            z, inv, col, h, rv, ..
+        } = work;
+        let Sums {
+            piece_k,
+            piece_g,
+            abs_sum,
+            ..
+        } = sums;
+        for j in 0..15 {
+            let (idx, sign) = if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
+            let wg = if idx % 2 == 1 {
+                crate::spectral::WG[idx / 2]
+            } else {
+                0.0
+            };
+            let f = (mid + sign * half * XGK[idx]).exp();
+            let omega = two_pi * f;
+            let mut scale = half * two_pi.powi(4) * coef * f.powf(5.0 - w);
+            if let Some(wt) = self.weighting {
+                scale *= wt.magnitude_squared(f);
+            }
+            inverse_and_response(&self.mats, omega, z, inv, col, h)
+                .map_err(|()| FreqError::Singular { frequency_hz: f })?;
+            for (p, stamp) in self.stamps.iter().enumerate() {
+                for d in 0..n {
+                    let dh = derivative(*stamp, omega, h, inv, d, n);
+                    let v = scale * 2.0 * (h[d].conj() * dh).re;
+                    piece_k[p][d] += WGK[idx] * v;
+                    piece_g[p][d] += wg * v;
+                    abs_sum[p][d] += (WGK[idx] * v).abs();
+                }
+            }
+            if nr > 0 {
+                let base = half * coef * f.powf(1.0 - w);
+                let wsq = self.weighting.map_or(1.0, |wt| wt.magnitude_squared(f));
+                response_rows(self.channels, omega, h, inv, rv, n);
+                for (r, ch) in self.channels.iter().enumerate() {
+                    let sc = if ch.is_weighted() { base * wsq } else { base };
+                    for (p, stamp) in self.stamps.iter().enumerate() {
+                        let dr = derivative(*stamp, omega, h, inv, n + r, n)
+                            + explicit(&self.gains[r], p, omega, h, C64::new(1.0, 0.0));
+                        let v = sc * 2.0 * (rv[r].conj() * dr).re;
+                        piece_k[p][n + r] += WGK[idx] * v;
+                        piece_g[p][n + r] += wg * v;
+                        abs_sum[p][n + r] += (WGK[idx] * v).abs();
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// One resonance window's nodes from the modal form with `x = jω − λ` exact, into the piece's
+    /// Kronrod and Gauss sums and the absolute sums.
+    fn window_piece(
+        &self,
+        plan: &SpectralPlan,
+        piece: &crate::spectral::Piece,
+        work: &mut Work,
+        sums: &mut Sums,
+    ) {
+        let n = self.n;
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let coef = self.road.displacement_coefficient();
+        let w = self.road.road().waviness();
+        let Work {
+            inv, rv, g_mat, hx, ..
+        } = work;
+        let Sums {
+            piece_k,
+            piece_g,
+            abs_sum,
+            ..
+        } = sums;
+        for node in plan.nodes(piece) {
+            let (pole, x) = node.resonant.expect("a window node");
+            let omega = node.omega;
+            let f = omega / two_pi;
+            let modal = plan.modal();
+            modal.evaluate_times_pole(omega, pole, x, hx, g_mat);
+            modal.inverse_times_pole(omega, pole, x, inv, g_mat);
+            let mut sc = omega.powi(4) * (coef * f.powf(-w)) / two_pi;
+            if let Some(wt) = self.weighting {
+                sc *= wt.magnitude_squared(f);
+            }
+            for (p, stamp) in self.stamps.iter().enumerate() {
+                for d in 0..n {
+                    // ∂H_d/∂p·x² from H·x and Z⁻¹·x; the integrand 2 Re(H̄_d ∂H_d)·S·|x|².
+                    let dhx2 = derivative_scaled(*stamp, omega, x, hx, inv, d, n);
+                    let v = sc * 2.0 * (hx[d].conj() * (dhx2 / x)).re;
+                    piece_k[p][d] += node.kronrod * v;
+                    piece_g[p][d] += node.gauss * v;
+                    abs_sum[p][d] += (node.kronrod * v).abs();
+                }
+            }
+            if self.channels.is_empty() {
+                continue;
+            }
+            // R·x from H·x (the road's H·x is x), λ_R·x from Z⁻¹·x.
+            let base = coef * f.powf(-w) / two_pi;
+            let wsq = self.weighting.map_or(1.0, |wt| wt.magnitude_squared(f));
+            for (r, ch) in self.channels.iter().enumerate() {
+                rv[r] = ch.evaluate_times(omega, hx, x);
+            }
+            adjoint_rows(self.channels, omega, inv, n);
+            for (r, ch) in self.channels.iter().enumerate() {
+                let rsc = if ch.is_weighted() { base * wsq } else { base };
+                for (p, stamp) in self.stamps.iter().enumerate() {
+                    let drx2 = derivative_scaled(*stamp, omega, x, hx, inv, n + r, n)
+                        + explicit(&self.gains[r], p, omega, hx, x) * x;
+                    let v = rsc * 2.0 * (rv[r].conj() * (drx2 / x)).re;
+                    piece_k[p][n + r] += node.kronrod * v;
+                    piece_g[p][n + r] += node.gauss * v;
+                    abs_sum[p][n + r] += (node.kronrod * v).abs();
+                }
+            }
+        }
+    }
 }
 
 fn fill_z(m: &ride_model::Matrices, omega: f64, z: &mut [C64]) {
@@ -306,76 +489,6 @@ fn fill_z(m: &ride_model::Matrices, omega: f64, z: &mut [C64]) {
             );
         }
     }
-}
-
-/// The derivative integrands of one log-frequency piece by Gauss–Kronrod, with the Gauss sums
-/// and the absolute sums (windowed models: every piece gets an error estimate).
-#[allow(clippy::too_many_arguments)]
-fn log_piece_with_errors(
-    mats: &ride_model::Matrices,
-    stamps: &[Stamp],
-    (channels, gains): (&[crate::Channel], &[GainTerms<'_>]),
-    road: &TemporalRoadPsd,
-    weighting: Option<&Weighting>,
-    (ua, ub): (f64, f64),
-    piece_k: &mut [Vec<f64>],
-    piece_g: &mut [Vec<f64>],
-    abs_sum: &mut [Vec<f64>],
-) -> Result<(), FreqError> {
-    let n = mats.len();
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let coef = road.displacement_coefficient();
-    let w = road.road().waviness();
-    let half = 0.5 * (ub - ua);
-    let mid = 0.5 * (ua + ub);
-    let nr = channels.len();
-    let mut z = vec![C64::new(0.0, 0.0); n * n];
-    let mut inv = vec![C64::new(0.0, 0.0); (n + nr) * n];
-    let mut col = vec![C64::new(0.0, 0.0); n];
-    let mut h = vec![C64::new(0.0, 0.0); n];
-    let mut rv = vec![C64::new(0.0, 0.0); nr];
-    for j in 0..15 {
-        let (idx, sign) = if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
-        let wg = if idx % 2 == 1 {
-            crate::spectral::WG[idx / 2]
-        } else {
-            0.0
-        };
-        let f = (mid + sign * half * XGK[idx]).exp();
-        let omega = two_pi * f;
-        let mut scale = half * two_pi.powi(4) * coef * f.powf(5.0 - w);
-        if let Some(wt) = weighting {
-            scale *= wt.magnitude_squared(f);
-        }
-        inverse_and_response(mats, omega, &mut z, &mut inv, &mut col, &mut h)
-            .map_err(|()| FreqError::Singular { frequency_hz: f })?;
-        for (p, stamp) in stamps.iter().enumerate() {
-            for d in 0..n {
-                let dh = derivative(*stamp, omega, &h, &inv, d, n);
-                let v = scale * 2.0 * (h[d].conj() * dh).re;
-                piece_k[p][d] += WGK[idx] * v;
-                piece_g[p][d] += wg * v;
-                abs_sum[p][d] += (WGK[idx] * v).abs();
-            }
-        }
-        if nr > 0 {
-            let base = half * coef * f.powf(1.0 - w);
-            let wsq = weighting.map_or(1.0, |wt| wt.magnitude_squared(f));
-            response_rows(channels, omega, &h, &mut inv, &mut rv, n);
-            for (r, ch) in channels.iter().enumerate() {
-                let sc = if ch.is_weighted() { base * wsq } else { base };
-                for (p, stamp) in stamps.iter().enumerate() {
-                    let dr = derivative(*stamp, omega, &h, &inv, n + r, n)
-                        + explicit(&gains[r], p, omega, &h, C64::new(1.0, 0.0));
-                    let v = sc * 2.0 * (rv[r].conj() * dr).re;
-                    piece_k[p][n + r] += WGK[idx] * v;
-                    piece_g[p][n + r] += wg * v;
-                    abs_sum[p][n + r] += (WGK[idx] * v).abs();
-                }
-            }
-        }
-    }
-    Ok(())
 }
 
 /// The responses at `ω` into `rv` and their adjoint rows `λ_R = Σ_d p_d(jω) (Z⁻¹)_{d,·}` into rows
