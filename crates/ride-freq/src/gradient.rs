@@ -297,59 +297,49 @@ impl<'a> Integrand<'a> {
     /// Adds one log-frequency piece's Gauss–Kronrod sums of the derivatives to `d_ms`.
     fn log_piece(
         &self,
-        (ua, ub): (f64, f64),
+        piece: (f64, f64),
         work: &mut Work,
         d_ms: &mut [Vec<f64>],
     ) -> Result<(), FreqError> {
-        let (n, nr) = (self.n, self.channels.len());
-        let two_pi = 2.0 * std::f64::consts::PI;
-        let coef = self.road.displacement_coefficient();
-        let w = self.road.road().waviness();
-        let half = 0.5 * (ub - ua);
-        let mid = 0.5 * (ua + ub);
-        let Work {
-            z, inv, col, h, rv, ..
-        } = work;
-        for j in 0..15 {
-            let (idx, sign) = if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
-            let f = (mid + sign * half * XGK[idx]).exp();
-            let omega = two_pi * f;
-            let mut scale = WGK[idx] * half * two_pi.powi(4) * coef * f.powf(5.0 - w);
-            if let Some(wt) = self.weighting {
-                scale *= wt.magnitude_squared(f);
-            }
-            inverse_and_response(&self.mats, omega, z, inv, col, h)
-                .map_err(|()| FreqError::Singular { frequency_hz: f })?;
-            for (p, stamp) in self.stamps.iter().enumerate() {
-                for d in 0..n {
-                    let dh = derivative(*stamp, omega, h, inv, d, n);
-                    d_ms[p][d] += scale * 2.0 * (h[d].conj() * dh).re;
-                }
-            }
-            if nr > 0 {
-                let base = WGK[idx] * half * coef * f.powf(1.0 - w);
-                let wsq = self.weighting.map_or(1.0, |wt| wt.magnitude_squared(f));
-                response_rows(self.channels, omega, h, inv, rv, n);
-                for (r, ch) in self.channels.iter().enumerate() {
-                    let sc = if ch.is_weighted() { base * wsq } else { base };
-                    for (p, stamp) in self.stamps.iter().enumerate() {
-                        let dr = derivative(*stamp, omega, h, inv, n + r, n)
-                            + explicit(&self.gains[r], p, omega, h, C64::new(1.0, 0.0));
-                        d_ms[p][n + r] += sc * 2.0 * (rv[r].conj() * dr).re;
-                    }
-                }
-            }
-        }
-        Ok(())
+        self.log_nodes(piece, work, true, |_, p, row, v| d_ms[p][row] += v)
     }
 
     /// One log-frequency piece by Gauss–Kronrod into the piece's Kronrod and Gauss sums and the
     /// absolute sums (windowed models: every piece gets an error estimate).
     fn log_piece_with_errors(
         &self,
-        (ua, ub): (f64, f64),
+        piece: (f64, f64),
         work: &mut Work,
         sums: &mut Sums,
+    ) -> Result<(), FreqError> {
+        let Sums {
+            piece_k,
+            piece_g,
+            abs_sum,
+            ..
+        } = sums;
+        self.log_nodes(piece, work, false, |idx, p, row, v| {
+            let wg = if idx % 2 == 1 {
+                crate::spectral::WG[idx / 2]
+            } else {
+                0.0
+            };
+            piece_k[p][row] += WGK[idx] * v;
+            piece_g[p][row] += wg * v;
+            abs_sum[p][row] += (WGK[idx] * v).abs();
+        })
+    }
+
+    /// The derivative integrands at the 15 Kronrod nodes of the log-frequency piece `(ua, ub)`:
+    /// `add(idx, p, row, v)` with `v` the integrand of row `row` (a DOF, then the responses) with
+    /// respect to parameter `p` at node `idx` of [`XGK`], times the piece's half width and, if
+    /// `weighted`, the node's Kronrod weight.
+    fn log_nodes(
+        &self,
+        (ua, ub): (f64, f64),
+        work: &mut Work,
+        weighted: bool,
+        mut add: impl FnMut(usize, usize, usize, f64),
     ) -> Result<(), FreqError> {
         let (n, nr) = (self.n, self.channels.len());
         let two_pi = 2.0 * std::f64::consts::PI;
@@ -360,22 +350,13 @@ impl<'a> Integrand<'a> {
         let Work {
             z, inv, col, h, rv, ..
         } = work;
-        let Sums {
-            piece_k,
-            piece_g,
-            abs_sum,
-            ..
-        } = sums;
         for j in 0..15 {
             let (idx, sign) = if j < 8 { (j, 1.0) } else { (j - 8, -1.0) };
-            let wg = if idx % 2 == 1 {
-                crate::spectral::WG[idx / 2]
-            } else {
-                0.0
-            };
+            // The Kronrod weight first when it is in (the sums' arithmetic is fixed: golden).
+            let weight = |x: f64| if weighted { WGK[idx] * x } else { x };
             let f = (mid + sign * half * XGK[idx]).exp();
             let omega = two_pi * f;
-            let mut scale = half * two_pi.powi(4) * coef * f.powf(5.0 - w);
+            let mut scale = weight(half) * two_pi.powi(4) * coef * f.powf(5.0 - w);
             if let Some(wt) = self.weighting {
                 scale *= wt.magnitude_squared(f);
             }
@@ -384,26 +365,21 @@ impl<'a> Integrand<'a> {
             for (p, stamp) in self.stamps.iter().enumerate() {
                 for d in 0..n {
                     let dh = derivative(*stamp, omega, h, inv, d, n);
-                    let v = scale * 2.0 * (h[d].conj() * dh).re;
-                    piece_k[p][d] += WGK[idx] * v;
-                    piece_g[p][d] += wg * v;
-                    abs_sum[p][d] += (WGK[idx] * v).abs();
+                    add(idx, p, d, scale * 2.0 * (h[d].conj() * dh).re);
                 }
             }
-            if nr > 0 {
-                let base = half * coef * f.powf(1.0 - w);
-                let wsq = self.weighting.map_or(1.0, |wt| wt.magnitude_squared(f));
-                response_rows(self.channels, omega, h, inv, rv, n);
-                for (r, ch) in self.channels.iter().enumerate() {
-                    let sc = if ch.is_weighted() { base * wsq } else { base };
-                    for (p, stamp) in self.stamps.iter().enumerate() {
-                        let dr = derivative(*stamp, omega, h, inv, n + r, n)
-                            + explicit(&self.gains[r], p, omega, h, C64::new(1.0, 0.0));
-                        let v = sc * 2.0 * (rv[r].conj() * dr).re;
-                        piece_k[p][n + r] += WGK[idx] * v;
-                        piece_g[p][n + r] += wg * v;
-                        abs_sum[p][n + r] += (WGK[idx] * v).abs();
-                    }
+            if nr == 0 {
+                continue;
+            }
+            let base = weight(half) * coef * f.powf(1.0 - w);
+            let wsq = self.weighting.map_or(1.0, |wt| wt.magnitude_squared(f));
+            response_rows(self.channels, omega, h, inv, rv, n);
+            for (r, ch) in self.channels.iter().enumerate() {
+                let sc = if ch.is_weighted() { base * wsq } else { base };
+                for (p, stamp) in self.stamps.iter().enumerate() {
+                    let dr = derivative(*stamp, omega, h, inv, n + r, n)
+                        + explicit(&self.gains[r], p, omega, h, C64::new(1.0, 0.0));
+                    add(idx, p, n + r, sc * 2.0 * (rv[r].conj() * dr).re);
                 }
             }
         }
