@@ -206,6 +206,40 @@ fn issue_16_tables_name_dofs_units_and_the_two_seats() {
     }
 }
 
+/// A vehicle's spectral table: the DOF column as wide as its longest name (`car.pitch`), every row's
+/// RMS ending in one column, and a unit column saying the rotations' RMS is in rad/s².
+#[test]
+fn vehicle_spectral_table_aligns_and_gives_rotations_their_unit() {
+    let (code, table, _) = run(&["spectral", "--preset", "half-car-driver"]);
+    assert_eq!(code, 0, "{table}");
+    let lines: Vec<&str> = table.lines().collect();
+    assert!(lines[1].contains("RMS acc unit"), "{table}");
+    let rows: Vec<&str> = lines[2..]
+        .iter()
+        .copied()
+        .take_while(|l| !l.starts_with("SEAT"))
+        .collect();
+    assert_eq!(rows.len(), 10, "{table}");
+    let value_end = |l: &str| {
+        let unit = l.find(" m/s2").or_else(|| l.find(" rad/s2")).unwrap();
+        l[..unit].chars().count()
+    };
+    let first = value_end(rows[0]);
+    for row in &rows {
+        assert_eq!(value_end(row), first, "misaligned: {table}");
+        assert_eq!(row.chars().count(), rows[0].chars().count(), "{table}");
+    }
+    let pitch = rows.iter().find(|r| r.starts_with("car.pitch")).unwrap();
+    assert!(pitch.contains(" rad/s2 "), "{pitch}");
+    assert!(rows
+        .iter()
+        .all(|r| r.contains(" m/s2 ") != r.contains(" rad/s2 ")));
+    // A model without rotations keeps the header's unit and has no unit column.
+    let (_, paper, _) = run(&["spectral"]);
+    assert!(paper.lines().nth(1).unwrap().contains("RMS acc [m/s2]"));
+    assert!(!paper.contains("rad/s2"));
+}
+
 /// The most significant digits of any number in `line` (a human table shows six at most).
 fn longest_digits(line: &str) -> usize {
     line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-' || c == '+'))

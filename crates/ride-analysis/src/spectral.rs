@@ -13,7 +13,7 @@ use ride_freq::{
     SpectralResult,
 };
 use ride_iso::{TemporalRoadPsd, Weighting, WeightingCurve};
-use ride_model::{Model, Response};
+use ride_model::{Model, ParameterKind, Response};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{AnalysisError, Result};
@@ -168,6 +168,10 @@ pub struct SpectralReport {
     /// The DOFs' descriptions, in DOF order (for the table; not in the JSON).
     #[serde(skip)]
     pub dof_descriptions: Vec<String>,
+    /// Whether each DOF is a rotation (a rigid body's pitch or roll, whose RMS is in rad/s²; not in
+    /// the JSON).
+    #[serde(skip)]
+    pub dof_rotational: Vec<bool>,
     /// The road at the speed.
     pub road: RoadReport,
     /// The band.
@@ -291,6 +295,11 @@ fn report(
     Ok(SpectralReport {
         model: model.name().to_string(),
         dof_descriptions: model.dofs().iter().map(|d| d.description.clone()).collect(),
+        dof_rotational: model
+            .dofs()
+            .iter()
+            .map(|d| model.parameters()[d.mass].kind == ParameterKind::Inertia)
+            .collect(),
         road: RoadReport::new(&road),
         band_hz: BandReport(options.band),
         weighting: options.weighting.map_or("none", |w| w.name()),
@@ -334,6 +343,57 @@ fn seat_percent_raw(model: &Model, rms: &[f64]) -> Option<f64> {
 }
 
 impl SpectralReport {
+    /// The table's rows of the DOFs: name, description, RMS and its error; a unit column when a
+    /// DOF is a rotation (rad/s²), the name column as wide as the longest name.
+    fn dof_rows(&self, s: &mut String) {
+        let rotations = self.dof_rotational.iter().any(|&r| r);
+        let rms = match (self.weighting, rotations) {
+            ("none", false) => "RMS acc [m/s2]".to_string(),
+            ("none", true) => "RMS acc".to_string(),
+            (w, false) => format!("{w}-weighted RMS [m/s2]"),
+            (w, true) => format!("{w}-weighted RMS"),
+        };
+        let width = self
+            .dof_descriptions
+            .iter()
+            .map(|d| d.chars().count())
+            .max()
+            .unwrap_or(0)
+            .max(4);
+        let dof_width = self
+            .rms_acceleration_m_s2
+            .0
+            .iter()
+            .map(|(n, _)| n.chars().count())
+            .max()
+            .unwrap_or(0)
+            .max(4);
+        let unit_header = if rotations { " unit  " } else { "" };
+        let _ = writeln!(
+            s,
+            "{:>dof_width$} {:<width$} {rms:>22}{unit_header} {:>12}",
+            "dof", "name", "rel. error [-]"
+        );
+        for (i, ((n, v), (_, err))) in self
+            .rms_acceleration_m_s2
+            .0
+            .iter()
+            .zip(&self.rms_relative_error_estimate.0)
+            .enumerate()
+        {
+            let name = self.dof_descriptions.get(i).map_or("", String::as_str);
+            let unit = match (rotations, self.dof_rotational.get(i) == Some(&true)) {
+                (false, _) => String::new(),
+                (true, true) => format!(" {:<6}", "rad/s2"),
+                (true, false) => format!(" {:<6}", "m/s2"),
+            };
+            let _ = writeln!(
+                s,
+                "{n:>dof_width$} {name:<width$} {v:>22.6}{unit} {err:>14.1e}"
+            );
+        }
+    }
+
     /// The human-readable table of `ride spectral`; `config` is what was asked (the speed as given).
     pub fn table(&self, config: &SpectralConfig) -> String {
         let mut s = String::new();
@@ -354,32 +414,7 @@ impl SpectralReport {
                 Band::Full => "full (0, inf)".to_string(),
             }
         );
-        let rms = match self.weighting {
-            "none" => "RMS acc [m/s2]".to_string(),
-            w => format!("{w}-weighted RMS [m/s2]"),
-        };
-        let width = self
-            .dof_descriptions
-            .iter()
-            .map(|d| d.chars().count())
-            .max()
-            .unwrap_or(0)
-            .max(4);
-        let _ = writeln!(
-            s,
-            "{:>4} {:<width$} {rms:>22} {:>12}",
-            "dof", "name", "rel. error [-]"
-        );
-        for (i, ((n, v), (_, err))) in self
-            .rms_acceleration_m_s2
-            .0
-            .iter()
-            .zip(&self.rms_relative_error_estimate.0)
-            .enumerate()
-        {
-            let name = self.dof_descriptions.get(i).map_or("", String::as_str);
-            let _ = writeln!(s, "{n:>4} {name:<width$} {v:>22.6} {err:>14.1e}");
-        }
+        self.dof_rows(&mut s);
         if let Some(v) = self.seat {
             let _ = writeln!(
                 s,
