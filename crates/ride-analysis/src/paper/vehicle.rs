@@ -174,19 +174,22 @@ fn series(s: &VehicleSection, model: &str, f: fn(&SpeedRow) -> f64) -> Vec<f64> 
 }
 
 fn speed_svg(s: &VehicleSection) -> String {
-    let panel = |y: &str, f: fn(&SpeedRow) -> f64| {
+    // Four panels stacked on one speed axis; the first names the two models for all of them (the
+    // same colours below), so that no legend repeats.
+    let panel = |y: &str, f: fn(&SpeedRow) -> f64, named: bool| {
+        let label = |name: &'static str| if named { name } else { "" };
         Panel::new(
             "",
             Axis::new("speed [km/h]", false),
             Axis::new(y, false).span_at_least(0.1),
             vec![
                 Series::line(
-                    "quarter car (paper-8dof)",
+                    label("quarter car (paper-8dof)"),
                     &SPEEDS_KMH,
                     &series(s, "quarter-car", f),
                 ),
                 Series::line(
-                    "half car (half-car-driver)",
+                    label("half car (half-car-driver)"),
                     &SPEEDS_KMH,
                     &series(s, "half-car", f),
                 ),
@@ -196,13 +199,13 @@ fn speed_svg(s: &VehicleSection) -> String {
     Figure::grid(
         "Quarter-car vs half-car driver at the same seat, class E, 0.5–80 Hz",
         vec![
-            panel("head RMS [m/s²]", |r| r.rms_h_m_s2),
-            panel("seat Wk RMS [m/s²]", |r| r.seat_wk_rms_m_s2),
-            panel("SEAT [-]", |r| r.seat),
-            panel("STHT [-]", |r| r.stht),
+            panel("head RMS [m/s²]", |r| r.rms_h_m_s2, true),
+            panel("seat Wk RMS [m/s²]", |r| r.seat_wk_rms_m_s2, false),
+            panel("SEAT [-]", |r| r.seat, false),
+            panel("STHT [-]", |r| r.stht, false),
         ],
-        2,
-        300.0,
+        1,
+        210.0,
     )
     .to_svg()
 }
