@@ -323,11 +323,12 @@ where
     type Output = usize;
 
     #[inline(always)]
-    fn with_simd<Simd: pulp::Simd>(self, _simd: Simd) -> usize {
+    fn with_simd<Simd: pulp::Simd>(self, simd: Simd) -> usize {
         match self.metrics {
             Some(m) => {
                 let mut fixed = m.to_fixed::<P>();
-                let n = self.kernel.run::<true, _, _>(
+                let n = self.kernel.run::<true, _, _, _>(
+                    simd,
                     self.road,
                     self.slope_gain,
                     &mut fixed,
@@ -338,8 +339,13 @@ where
             }
             None => {
                 let mut unused = Metrics::new(0, 0).to_fixed::<P>();
-                self.kernel
-                    .run::<false, _, _>(self.road, self.slope_gain, &mut unused, self.sink)
+                self.kernel.run::<false, _, _, _>(
+                    simd,
+                    self.road,
+                    self.slope_gain,
+                    &mut unused,
+                    self.sink,
+                )
             }
         }
     }
@@ -429,8 +435,9 @@ impl<const S: usize, const P: usize> Fixed<S, P> {
     /// Steps the road through the kernel; with `OBSERVE` every output sample also goes into
     /// `metrics`, a local copy kept in registers by the optimiser.
     #[inline(always)]
-    fn run<const OBSERVE: bool, I, F>(
+    fn run<const OBSERVE: bool, Sm: pulp::Simd, I, F>(
         &self,
+        simd: Sm,
         mut road: I,
         slope_gain: f64,
         metrics: &mut FixedMetrics<P>,
@@ -449,7 +456,7 @@ impl<const S: usize, const P: usize> Fixed<S, P> {
             let slope = slope_gain * centred_difference(y_prev, y, y_next);
             let acc = self.outputs(&x, y, slope);
             if OBSERVE {
-                metrics.observe(k, y, &acc);
+                metrics.observe(simd, k, y, &acc);
             }
             sink(Sample {
                 index: k,

@@ -30,23 +30,47 @@ pub(crate) struct FixedMetrics<const P: usize> {
 }
 
 impl<const P: usize> FixedMetrics<P> {
-    /// Adds the sample `index` (road `y`, outputs `acc`).
+    /// Adds the sample `index` (road `y`, outputs `acc`), in `simd`'s vectors: a compare and a
+    /// select per extreme (the comparisons of [`Metrics::observe`], so a NaN never replaces an
+    /// extreme), then the squares and fourth powers added, lane by lane; the lanes past the last
+    /// full vector as scalars, the same operations.
     #[inline(always)]
-    pub(crate) fn observe(&mut self, index: usize, y: f64, acc: &[f64; P]) {
+    pub(crate) fn observe<Sm: pulp::Simd>(
+        &mut self,
+        simd: Sm,
+        index: usize,
+        y: f64,
+        acc: &[f64; P],
+    ) {
         if index < self.start {
             return;
         }
         self.count += 1;
         self.road_sum_sq += y * y;
-        // Selects, not conditional stores, so that the lanes vectorise; the same comparisons as
-        // Metrics::observe (a NaN never replaces the extremes).
-        for i in 0..P {
-            let a = acc[i];
-            self.max[i] = if a > self.max[i] { a } else { self.max[i] };
-            self.min[i] = if a < self.min[i] { a } else { self.min[i] };
+        let (a, a_tail) = Sm::as_simd_f64s(acc);
+        let (max, max_tail) = Sm::as_mut_simd_f64s(&mut self.max);
+        let (min, min_tail) = Sm::as_mut_simd_f64s(&mut self.min);
+        let (s2, s2_tail) = Sm::as_mut_simd_f64s(&mut self.sum_sq);
+        let (s4, s4_tail) = Sm::as_mut_simd_f64s(&mut self.sum_4);
+        for ((((&a, max), min), s2), s4) in a.iter().zip(max).zip(min).zip(s2).zip(s4) {
+            *max = simd.select_f64s(simd.greater_than_f64s(a, *max), a, *max);
+            *min = simd.select_f64s(simd.less_than_f64s(a, *min), a, *min);
+            let a2 = simd.mul_f64s(a, a);
+            *s2 = simd.add_f64s(*s2, a2);
+            *s4 = simd.add_f64s(*s4, simd.mul_f64s(a2, a2));
+        }
+        let tails = a_tail
+            .iter()
+            .zip(max_tail)
+            .zip(min_tail)
+            .zip(s2_tail)
+            .zip(s4_tail);
+        for ((((&a, max), min), s2), s4) in tails {
+            *max = if a > *max { a } else { *max };
+            *min = if a < *min { a } else { *min };
             let a2 = a * a;
-            self.sum_sq[i] += a2;
-            self.sum_4[i] += a2 * a2;
+            *s2 += a2;
+            *s4 += a2 * a2;
         }
     }
 }

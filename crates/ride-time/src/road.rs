@@ -155,30 +155,156 @@ pub struct ContactPlacement {
     pub track: usize,
 }
 
-/// The real inverse FFT of a half spectrum into `n` samples (bins 0 and `N/2` zero).
+/// The real inverse FFT of a half spectrum into `samples` (bins 0 and `N/2` zero), with `scratch`
+/// of the plan's length.
 fn inverse(
     c2r: Option<&dyn realfft::ComplexToReal<f64>>,
     spectrum: &mut [Complex64],
-    n: usize,
-) -> Result<Vec<f64>, RoadError> {
-    let mut samples = try_filled(n, 0.0, n)?;
+    samples: &mut [f64],
+    scratch: &mut [Complex64],
+) {
     if let Some(c2r) = c2r {
-        let mut scratch = try_filled(c2r.get_scratch_len(), Complex64::new(0.0, 0.0), n)?;
         // Bins 0 and N/2 are zero (real), as the real transform requires.
-        c2r.process_with_scratch(spectrum, &mut samples, &mut scratch)
+        c2r.process_with_scratch(spectrum, samples, scratch)
             .expect("a real half spectrum of the planned length");
     }
-    Ok(samples)
+}
+
+/// The inverse FFT of `n` points planned, with its output and scratch buffers allocated and
+/// touched: what the second thread of [`RandomRoad::synthesise`] prepares.
+type Planned = (
+    Option<std::sync::Arc<dyn realfft::ComplexToReal<f64>>>,
+    Vec<f64>,
+    Vec<Complex64>,
+);
+
+fn plan_inverse(n: usize) -> Result<Planned, RoadError> {
+    let c2r = (n > 0).then(|| RealFftPlanner::<f64>::new().plan_fft_inverse(n));
+    let samples = try_filled(n, 0.0, n)?;
+    let scratch_len = c2r.as_ref().map_or(0, |f| f.get_scratch_len());
+    let scratch = try_filled(scratch_len, Complex64::new(0.0, 0.0), n)?;
+    Ok((c2r, samples, scratch))
+}
+
+/// The harmonics of a record of `n` samples at `fs`: which bins lie in the band and their
+/// amplitudes (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Bins {
+    /// Harmonics `k = 1 … count` (one phase drawn for each).
+    count: usize,
+    /// Record length, s.
+    duration_s: f64,
+    /// Bin width `1/L`, cycles/m.
+    dn: f64,
+    /// The spatial band, cycles/m.
+    band: (f64, f64),
+    /// `Gd(n) = g·n^(−w)`.
+    g: f64,
+    w: f64,
+}
+
+impl Bins {
+    fn new(spec: &RoadSpec, fs_hz: f64, n: usize) -> Result<Self, RoadError> {
+        let v = positive("speed", spec.speed_m_s)?;
+        positive("sampling rate", fs_hz)?;
+        let (f1, f2) = spec.band_hz;
+        let nyquist = 0.5 * fs_hz;
+        if !(f1.is_finite() && f2.is_finite() && 0.0 < f1 && f1 < f2 && f2 < nyquist) {
+            return Err(RoadError::Band {
+                f1_hz: f1,
+                f2_hz: f2,
+                nyquist_hz: nyquist,
+            });
+        }
+        let duration = n as f64 / fs_hz;
+        if duration * f1 < 1.0 {
+            return Err(RoadError::RecordTooShort {
+                duration_s: duration,
+                f1_hz: f1,
+            });
+        }
+        let w = spec.psd.waviness();
+        Ok(Bins {
+            count: (n / 2).saturating_sub(1),
+            duration_s: duration,
+            dn: 1.0 / (v * duration),
+            band: (f1 / v, f2 / v),
+            g: spec.psd.gd0_m3() * ride_iso::N0_CYCLES_PER_M.powf(w),
+            w,
+        })
+    }
+
+    /// At most the harmonics inside the band: those whose bins reach `[n1, n2]`.
+    fn in_band_bound(&self) -> usize {
+        let (n1, n2) = self.band;
+        let in_band =
+            ((n2 / self.dn + 1.5).min(self.count as f64) - (n1 / self.dn - 1.5).max(0.0)).max(0.0);
+        in_band as usize + 1
+    }
+
+    /// Draws the phases of every harmonic in ascending `k` (also outside the band) from `rng`
+    /// and hands each in-band one to `f`: `k`, its 53 random bits and its amplitude `A_k`.
+    #[inline(always)]
+    fn draw(&self, rng: &mut Xoshiro256PlusPlus, mut f: impl FnMut(usize, u64, f64)) {
+        let (dn, (n1, n2)) = (self.dn, self.band);
+        for i in 0..self.count {
+            let bits = rng.next_u64() >> 11;
+            let k = i + 1;
+            let centre = k as f64 * dn;
+            let (a, b) = ((centre - 0.5 * dn).max(n1), (centre + 0.5 * dn).min(n2));
+            if a >= b {
+                continue;
+            }
+            f(
+                k,
+                bits,
+                (2.0 * power_law_integral(self.g, self.w, a, b)).sqrt(),
+            );
+        }
+    }
+
+    /// Harmonic `k` with phase bits `bits` and amplitude `amplitude`.
+    fn harmonic(&self, k: usize, bits: u64, amplitude: f64) -> Harmonic {
+        Harmonic {
+            frequency_hz: k as f64 / self.duration_s,
+            amplitude_m: amplitude,
+            phase_rad: 2.0 * std::f64::consts::PI * to_unit(bits),
+        }
+    }
+
+    /// The deterministic amplitudes' harmonics, drawn again from the seed.
+    fn deterministic_harmonics(&self, seed: u64) -> Vec<Harmonic> {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let mut v = Vec::with_capacity(self.in_band_bound());
+        self.draw(&mut rng, |k, bits, a| v.push(self.harmonic(k, bits, a)));
+        v
+    }
 }
 
 /// A synthesised random road record: samples at `t_j = j/fs`, periodic with its length.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// With deterministic amplitudes the list of harmonics is not kept by the synthesis (at 24 bytes
+/// a harmonic it was a fifth of the synthesis's memory): [`RandomRoad::harmonics`] draws it
+/// again from the seed the first time it is asked for, the same numbers bit for bit.
+#[derive(Debug, Clone)]
 pub struct RandomRoad {
     spec: RoadSpec,
     fs_hz: f64,
     samples: Vec<f64>,
-    harmonics: Vec<Harmonic>,
+    bins: Bins,
+    harmonic_count: usize,
+    harmonics: std::sync::OnceLock<Vec<Harmonic>>,
     band_mean_square_m2: f64,
+}
+
+impl PartialEq for RandomRoad {
+    fn eq(&self, other: &Self) -> bool {
+        self.spec == other.spec
+            && self.fs_hz == other.fs_hz
+            && self.samples == other.samples
+            && self.band_mean_square_m2 == other.band_mean_square_m2
+            && self.harmonics() == other.harmonics()
+    }
 }
 
 /// A vector of `len` copies of `value`, or [`RoadError::OutOfMemory`] instead of an abort.
@@ -248,102 +374,73 @@ fn power_law_integral(g: f64, w: f64, a: f64, b: f64) -> f64 {
 impl RandomRoad {
     /// Synthesises `n` samples at `fs_hz` (see the module documentation).
     pub fn synthesise(spec: &RoadSpec, fs_hz: f64, n: usize) -> Result<Self, RoadError> {
-        let v = positive("speed", spec.speed_m_s)?;
-        positive("sampling rate", fs_hz)?;
-        let (f1, f2) = spec.band_hz;
-        let nyquist = 0.5 * fs_hz;
-        if !(f1.is_finite() && f2.is_finite() && 0.0 < f1 && f1 < f2 && f2 < nyquist) {
-            return Err(RoadError::Band {
-                f1_hz: f1,
-                f2_hz: f2,
-                nyquist_hz: nyquist,
-            });
-        }
-        let duration = n as f64 / fs_hz;
-        if duration * f1 < 1.0 {
-            return Err(RoadError::RecordTooShort {
-                duration_s: duration,
-                f1_hz: f1,
-            });
-        }
-        let length_m = v * duration;
-        let dn = 1.0 / length_m;
-        let (n1, n2) = (f1 / v, f2 / v);
-        let w = spec.psd.waviness();
-        // Gd(n) = g · n^(−w).
-        let g = spec.psd.gd0_m3() * ride_iso::N0_CYCLES_PER_M.powf(w);
-        let count = (n / 2).saturating_sub(1);
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(spec.seed);
-        // Every buffer sized by the input is allocated fallibly (no abort on a huge record); the
-        // harmonics inside the band are at most those whose bins reach [n1, n2].
-        let in_band = ((n2 / dn + 1.5).min(count as f64) - (n1 / dn - 1.5).max(0.0)).max(0.0);
+        let bins = Bins::new(spec, fs_hz, n)?;
+        let deterministic = spec.amplitudes == Amplitudes::Deterministic;
+        // Every buffer sized by the input is allocated fallibly (no abort on a huge record).
         let mut harmonics = Vec::new();
-        harmonics
-            .try_reserve_exact(in_band as usize + 1)
-            .map_err(|_| RoadError::OutOfMemory {
-                samples: n,
-                bytes: (in_band as usize + 1) * std::mem::size_of::<Harmonic>(),
-            })?;
+        if !deterministic {
+            let bound = bins.in_band_bound();
+            harmonics
+                .try_reserve_exact(bound)
+                .map_err(|_| RoadError::OutOfMemory {
+                    samples: n,
+                    bytes: bound * std::mem::size_of::<Harmonic>(),
+                })?;
+        }
         // The half spectrum of a real inverse FFT of length n: bins 0..=n/2. Planning it (its
-        // twiddles: ≈ n sin_cos) takes as long as drawing the phases, so it runs on a second
-        // thread meanwhile (inline when no thread can be started).
-        let plan = move || (n > 0).then(|| RealFftPlanner::<f64>::new().plan_fft_inverse(n));
+        // twiddles: ≈ n sin_cos) and touching its output buffers take as long as drawing the
+        // phases, so they run on a second thread meanwhile (inline when no thread can be
+        // started).
         let half = if n > 0 { n / 2 + 1 } else { 0 };
-        let draw = move || -> Result<(Vec<Complex64>, Vec<Harmonic>), RoadError> {
+        let draw = move || -> Result<(Vec<Complex64>, Vec<Harmonic>, usize), RoadError> {
             let mut spectrum = try_filled(half, Complex64::new(0.0, 0.0), n)?;
             let table = phasor_table();
-            let deterministic = spec.amplitudes == Amplitudes::Deterministic;
-            // All phases are drawn in ascending k (also outside the band), then the Rayleigh
-            // draws.
-            for i in 0..count {
-                let bits = rng.next_u64() >> 11;
-                let phase = 2.0 * std::f64::consts::PI * to_unit(bits);
-                let k = i + 1;
-                let centre = k as f64 * dn;
-                let (a, b) = ((centre - 0.5 * dn).max(n1), (centre + 0.5 * dn).min(n2));
-                if a >= b {
-                    continue;
-                }
-                let amplitude = (2.0 * power_law_integral(g, w, a, b)).sqrt();
-                // X_k = (A_k/2) e^{iφ_k}: the real inverse FFT adds the conjugate bin, so that
-                // y_j = Σ A_k cos(2π jk/N + φ_k). Deterministic amplitudes are final here.
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(spec.seed);
+            let mut count = 0;
+            // X_k = (A_k/2) e^{iφ_k}: the real inverse FFT adds the conjugate bin, so that
+            // y_j = Σ A_k cos(2π jk/N + φ_k). Deterministic amplitudes are final here.
+            bins.draw(&mut rng, |k, bits, amplitude| {
                 spectrum[k] = unit_phasor(bits, table);
+                count += 1;
                 if deterministic {
                     spectrum[k] *= 0.5 * amplitude;
+                } else {
+                    harmonics.push(bins.harmonic(k, bits, amplitude));
                 }
-                harmonics.push(Harmonic {
-                    frequency_hz: k as f64 / duration,
-                    amplitude_m: amplitude,
-                    phase_rad: phase,
-                });
-            }
+            });
             if !deterministic {
-                let mut rng2 = rng;
+                // The Rayleigh draws follow all the phases.
                 for h in &mut harmonics {
-                    h.amplitude_m *= (-(1.0 - uniform(&mut rng2)).ln()).sqrt();
-                    let k = (h.frequency_hz * duration).round() as usize;
+                    h.amplitude_m *= (-(1.0 - uniform(&mut rng)).ln()).sqrt();
+                    let k = (h.frequency_hz * bins.duration_s).round() as usize;
                     spectrum[k] *= 0.5 * h.amplitude_m;
                 }
             }
-            Ok((spectrum, harmonics))
+            Ok((spectrum, harmonics, count))
         };
-        let (c2r, drawn) = std::thread::scope(|scope| {
-            let planning = std::thread::Builder::new().spawn_scoped(scope, plan);
+        let (planned, drawn) = std::thread::scope(|scope| {
+            let planning = std::thread::Builder::new().spawn_scoped(scope, || plan_inverse(n));
             let drawn = draw();
-            let c2r = match planning.map(|p| p.join()) {
-                Ok(Ok(c2r)) => c2r,
-                _ => plan(),
+            let planned = match planning.map(|p| p.join()) {
+                Ok(Ok(planned)) => planned,
+                _ => plan_inverse(n),
             };
-            (c2r, drawn)
+            (planned, drawn)
         });
-        let (mut spectrum, harmonics) = drawn?;
-        let samples = inverse(c2r.as_deref(), &mut spectrum, n)?;
+        let (mut spectrum, harmonics, harmonic_count) = drawn?;
+        let (c2r, mut samples, mut scratch) = planned?;
+        inverse(c2r.as_deref(), &mut spectrum, &mut samples, &mut scratch);
         Ok(RandomRoad {
             spec: *spec,
             fs_hz,
             samples,
-            harmonics,
-            band_mean_square_m2: power_law_integral(g, w, n1, n2),
+            bins,
+            harmonic_count,
+            harmonics: match deterministic {
+                true => std::sync::OnceLock::new(),
+                false => std::sync::OnceLock::from(harmonics),
+            },
+            band_mean_square_m2: power_law_integral(bins.g, bins.w, bins.band.0, bins.band.1),
         })
     }
 
@@ -374,7 +471,7 @@ impl RandomRoad {
         let count = (n / 2).saturating_sub(1);
         let draws = count
             + if spec.amplitudes == Amplitudes::Rayleigh {
-                base.harmonics.len()
+                base.harmonic_count
             } else {
                 0
             };
@@ -382,7 +479,7 @@ impl RandomRoad {
             rng.next_u64();
         }
         let mixing: Vec<Complex64> = base
-            .harmonics
+            .harmonics()
             .iter()
             .map(|h| {
                 let c = coherence(h.frequency_hz / spec.speed_m_s).clamp(0.0, 1.0);
@@ -401,7 +498,7 @@ impl RandomRoad {
                 continue;
             }
             let mut spectrum = try_filled(half, Complex64::new(0.0, 0.0), n)?;
-            let mut harmonics = base.harmonics.clone();
+            let mut harmonics = base.harmonics().to_vec();
             for (h, m) in harmonics.iter_mut().zip(&mixing) {
                 let k = (h.frequency_hz * duration).round() as usize;
                 let mut shift = Complex64::from_polar(
@@ -416,10 +513,13 @@ impl RandomRoad {
                 h.phase_rad = x.arg();
                 h.amplitude_m = 2.0 * x.norm();
             }
-            let samples = inverse(c2r.as_deref(), &mut spectrum, n)?;
+            let mut samples = try_filled(n, 0.0, n)?;
+            let scratch_len = c2r.as_ref().map_or(0, |f| f.get_scratch_len());
+            let mut scratch = try_filled(scratch_len, Complex64::new(0.0, 0.0), n)?;
+            inverse(c2r.as_deref(), &mut spectrum, &mut samples, &mut scratch);
             out.push(RandomRoad {
                 samples,
-                harmonics,
+                harmonics: std::sync::OnceLock::from(harmonics),
                 ..base.clone()
             });
         }
@@ -450,9 +550,16 @@ impl RandomRoad {
         }
     }
 
-    /// The harmonics inside the band, ascending in frequency.
+    /// The harmonics inside the band, ascending in frequency (with deterministic amplitudes
+    /// drawn again from the seed on the first call: a pass over the phases, no transform).
     pub fn harmonics(&self) -> &[Harmonic] {
-        &self.harmonics
+        self.harmonics
+            .get_or_init(|| self.bins.deterministic_harmonics(self.spec.seed))
+    }
+
+    /// The number of harmonics inside the band (without building their list).
+    pub fn harmonic_count(&self) -> usize {
+        self.harmonic_count
     }
 
     /// `∫ Gd(n) dn` over the generated spatial band, m²: the record's mean square for deterministic

@@ -526,7 +526,7 @@ fn random_road(
         band_hz: [f1, f2],
         spatial_band_cycles_per_m: [f1 / at.m_s, f2 / at.m_s],
         amplitudes: amplitudes_serde::name(amplitudes),
-        harmonics: synthesised.harmonics().len(),
+        harmonics: synthesised.harmonic_count(),
         band_rms_m: synthesised.band_mean_square_m2().sqrt(),
         rng: "Xoshiro256++ seed_from_u64",
         periodic_with_record: true,

@@ -467,7 +467,12 @@ impl<'m> Simulation<'m> {
                 // The unweighted metrics are accumulated inside the stepping kernel.
                 let mut metrics =
                     std::mem::replace(&mut rec.metrics, ride_time::Metrics::new(0, 0));
-                sim.simulate_metrics(road, &mut metrics, |s, w| rec.record_observed(&s, w));
+                if rec.sink.discards() && rec.responses.is_none() && rec.weighted.is_none() {
+                    // Nothing else wants the samples: the kernel calls nothing per step.
+                    sim.simulate_metrics(road, &mut metrics, |_, _| {});
+                } else {
+                    sim.simulate_metrics(road, &mut metrics, |s, w| rec.record_observed(&s, w));
+                }
                 rec.metrics = metrics;
             }
         }

@@ -32,11 +32,21 @@ pub struct SeriesSample<'a> {
 pub trait SeriesSink {
     /// One sample.
     fn sample(&mut self, sample: &SeriesSample<'_>);
+
+    /// True when the sink ignores every sample, so that a simulation without a weighting or
+    /// responses need not build them (its stepping kernel then calls nothing per sample).
+    fn discards(&self) -> bool {
+        false
+    }
 }
 
 /// No series is kept.
 impl SeriesSink for () {
     fn sample(&mut self, _: &SeriesSample<'_>) {}
+
+    fn discards(&self) -> bool {
+        true
+    }
 }
 
 impl<F: FnMut(&SeriesSample<'_>)> SeriesSink for F {
