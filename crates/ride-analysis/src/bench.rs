@@ -463,6 +463,11 @@ fn time_domain<E: From<AnalysisError>>(
     };
     for (label, hold, consumer) in [
         (
+            "time domain FOH, state update only",
+            ride_time::Hold::Foh,
+            ride_time::bench::Consumer::StateOnly,
+        ),
+        (
             "time domain FOH, kernel only",
             ride_time::Hold::Foh,
             ride_time::bench::Consumer::Minimal,
@@ -501,6 +506,16 @@ fn time_domain<E: From<AnalysisError>>(
             t.best_s * 1e3
         ))?;
     }
+    let road = ride_time::bench::time_road(ride_time::bench::FS_HZ, duration, repeats.min(5))
+        .map_err(|e| fail(e.to_string()))?;
+    emit(&format!(
+        "{:<44} {:>10.2} {:>10.2} ms ({} samples; first {:.1} ms)",
+        "road synthesis, class E at 80 km/h",
+        road.best_s * 1e3,
+        road.median_s * 1e3,
+        road.samples,
+        road.first_s * 1e3
+    ))?;
     for (label, k) in [
         ("time domain FOH + 8 Wk filters, K = 1", 1),
         ("time domain FOH + 8 Wk filters, K = 4", 4),

@@ -1,7 +1,7 @@
 //! `cargo bench -p ride-time`: ns per time step for an hour of 200 Hz driving (sizes in
 //! `ride_time::bench`).
 use ride_iso::WeightingCurve;
-use ride_time::bench::{time_steps, time_weighted_steps, Consumer, DURATION_S, FS_HZ};
+use ride_time::bench::{time_road, time_steps, time_weighted_steps, Consumer, DURATION_S, FS_HZ};
 use ride_time::Hold;
 
 fn main() {
@@ -13,6 +13,7 @@ fn main() {
         model.len()
     );
     for (hold, consumer) in [
+        (Hold::Foh, Consumer::StateOnly),
         (Hold::Foh, Consumer::Minimal),
         (Hold::Foh, Consumer::Metrics),
         (Hold::Zoh, Consumer::Minimal),
@@ -31,6 +32,14 @@ fn main() {
             t.discretise_us
         );
     }
+    let r = time_road(FS_HZ, DURATION_S, 11).expect("class E road synthesises");
+    println!(
+        "road synthesis (class E, 80 km/h, {} samples): first {:.2} ms, best {:.2} ms, median {:.2} ms",
+        r.samples,
+        r.first_s * 1e3,
+        r.best_s * 1e3,
+        r.median_s * 1e3
+    );
     // ISO 2631-1 weighting: the model at K·fs, one Wk filter per DOF, both metrics.
     for (k, curve) in [
         (1, None),

@@ -6,7 +6,8 @@ use std::time::Instant;
 use ride_model::Model;
 
 use crate::{
-    Discretised, Hold, Metrics, SimulationOptions, TimeError, WeightedMetrics, WeightedSimulation,
+    Amplitudes, Discretised, Hold, Metrics, RandomRoad, RoadError, RoadSpec, SimulationOptions,
+    TimeError, WeightedMetrics, WeightedSimulation,
 };
 
 /// The benchmark's record: an hour of driving at 200 Hz (720 000 steps).
@@ -26,6 +27,9 @@ pub enum Consumer {
     MetricsInSink,
     /// Only the head's and the last DOF's accelerations summed: the kernel's own cost.
     Minimal,
+    /// Only the state's first and last entries summed: the state update alone (the compiler
+    /// drops the outputs nobody reads), what one core of a split kernel would do.
+    StateOnly,
 }
 
 /// Best and median time of repeated simulations.
@@ -83,6 +87,11 @@ pub fn time_steps(
                 }
                 Consumer::MetricsInSink => {
                     plan.simulate(road.iter().copied(), |s| metrics.observe(&s));
+                }
+                Consumer::StateOnly => {
+                    plan.simulate(road.iter().copied(), |s| {
+                        sum += s.state[0] + s.state[s.state.len() - 1];
+                    });
                 }
                 Consumer::Minimal => {
                     plan.simulate(road.iter().copied(), |s| {
@@ -170,5 +179,51 @@ pub fn time_weighted_steps(
         best_ns_per_step: best / steps.max(1) as f64 * 1e9,
         median_ns_per_step: median / steps.max(1) as f64 * 1e9,
         discretise_us: discretise * 1e6,
+    })
+}
+
+/// Times of repeated syntheses of a random road.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoadTiming {
+    /// Samples per road.
+    pub samples: usize,
+    /// The first synthesis, s: the one a process pays (fresh pages for every buffer).
+    pub first_s: f64,
+    /// Best of the repeats, s (the allocator reuses the pages of the earlier ones).
+    pub best_s: f64,
+    /// Median of the repeats, s.
+    pub median_s: f64,
+}
+
+/// Times `repeats` syntheses of `duration_s` of ISO 8608 class E road (waviness 2) at 80 km/h,
+/// `fs_hz`, band 0.5–80 Hz, seed 1, deterministic amplitudes: what `ride simulate --excitation
+/// road --road-class E` synthesises.
+///
+/// # Errors
+/// The errors of [`RandomRoad::synthesise`].
+pub fn time_road(fs_hz: f64, duration_s: f64, repeats: usize) -> Result<RoadTiming, RoadError> {
+    let spec = RoadSpec {
+        psd: ride_iso::RoadPsd::from_class(ride_iso::RoadClass::E, 2.0)
+            .expect("class E with waviness 2"),
+        speed_m_s: 80.0 / 3.6,
+        band_hz: (0.5, 80.0),
+        seed: 1,
+        amplitudes: Amplitudes::Deterministic,
+    };
+    let n = (duration_s * fs_hz).round() as usize;
+    let mut times = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let t = Instant::now();
+        let road = RandomRoad::synthesise(black_box(&spec), fs_hz, n)?;
+        times.push(t.elapsed().as_secs_f64());
+        black_box(road.samples()[n / 2]);
+    }
+    let first = times[0];
+    times.sort_by(f64::total_cmp);
+    Ok(RoadTiming {
+        samples: n,
+        first_s: first,
+        best_s: times[0],
+        median_s: times[times.len() / 2],
     })
 }

@@ -170,20 +170,20 @@ fn inverse(
     }
 }
 
-/// The inverse FFT of `n` points planned, with its output and scratch buffers allocated and
-/// touched: what the second thread of [`RandomRoad::synthesise`] prepares.
-type Planned = (
-    Option<std::sync::Arc<dyn realfft::ComplexToReal<f64>>>,
-    Vec<f64>,
-    Vec<Complex64>,
-);
+/// The inverse FFT of `n` points planned (on the second thread of [`RandomRoad::synthesise`]).
+type Plan = Option<std::sync::Arc<dyn realfft::ComplexToReal<f64>>>;
 
-fn plan_inverse(n: usize) -> Result<Planned, RoadError> {
-    let c2r = (n > 0).then(|| RealFftPlanner::<f64>::new().plan_fft_inverse(n));
-    let samples = try_filled(n, 0.0, n)?;
-    let scratch_len = c2r.as_ref().map_or(0, |f| f.get_scratch_len());
-    let scratch = try_filled(scratch_len, Complex64::new(0.0, 0.0), n)?;
-    Ok((c2r, samples, scratch))
+fn plan_inverse(n: usize) -> Plan {
+    (n > 0).then(|| RealFftPlanner::<f64>::new().plan_fft_inverse(n))
+}
+
+/// The output and scratch buffers of an inverse FFT of `n` points with `scratch_len` of
+/// scratch, zeroed (their pages touched).
+fn buffers(n: usize, scratch_len: usize) -> Result<(Vec<f64>, Vec<Complex64>), RoadError> {
+    Ok((
+        try_filled(n, 0.0, n)?,
+        try_filled(scratch_len, Complex64::new(0.0, 0.0), n)?,
+    ))
 }
 
 /// The harmonics of a record of `n` samples at `fs`: which bins lie in the band and their
@@ -418,17 +418,20 @@ impl RandomRoad {
             }
             Ok((spectrum, harmonics, count))
         };
-        let (planned, drawn) = std::thread::scope(|scope| {
+        // The planning thread takes longer: the drawing thread also touches the output buffer.
+        let (c2r, drawn) = std::thread::scope(|scope| {
             let planning = std::thread::Builder::new().spawn_scoped(scope, || plan_inverse(n));
-            let drawn = draw();
-            let planned = match planning.map(|p| p.join()) {
-                Ok(Ok(planned)) => planned,
+            let drawn = draw().and_then(|d| Ok((d, try_filled(n, 0.0, n)?)));
+            let c2r = match planning.map(|p| p.join()) {
+                Ok(Ok(c2r)) => c2r,
                 _ => plan_inverse(n),
             };
-            (planned, drawn)
+            (c2r, drawn)
         });
-        let (mut spectrum, harmonics, harmonic_count) = drawn?;
-        let (c2r, mut samples, mut scratch) = planned?;
+        let ((mut spectrum, harmonics, harmonic_count), mut samples) = drawn?;
+        // No scratch for the lengths of the paper's records (0 for 120 000, 720 000, 2 880 000).
+        let scratch_len = c2r.as_ref().map_or(0, |f| f.get_scratch_len());
+        let mut scratch = try_filled(scratch_len, Complex64::new(0.0, 0.0), n)?;
         inverse(c2r.as_deref(), &mut spectrum, &mut samples, &mut scratch);
         Ok(RandomRoad {
             spec: *spec,
@@ -513,9 +516,8 @@ impl RandomRoad {
                 h.phase_rad = x.arg();
                 h.amplitude_m = 2.0 * x.norm();
             }
-            let mut samples = try_filled(n, 0.0, n)?;
             let scratch_len = c2r.as_ref().map_or(0, |f| f.get_scratch_len());
-            let mut scratch = try_filled(scratch_len, Complex64::new(0.0, 0.0), n)?;
+            let (mut samples, mut scratch) = buffers(n, scratch_len)?;
             inverse(c2r.as_deref(), &mut spectrum, &mut samples, &mut scratch);
             out.push(RandomRoad {
                 samples,

@@ -63,6 +63,34 @@ fn road_rms_equals_the_band_integral_and_samples_equal_the_harmonic_sum() {
     assert_eq!(road.sample(n + 5), road.samples()[5], "periodic extension");
 }
 
+/// The deterministic road keeps no list of harmonics: `harmonics()` draws it again from the
+/// seed. It must be the list the Rayleigh synthesis keeps (same phases, bit for bit, same bins),
+/// with the amplitudes of the band integral, and as long as `harmonic_count()`.
+#[test]
+fn harmonics_drawn_again_equal_the_synthesised_ones() {
+    let (fs, n) = (200.0, 200 * 90);
+    let det = RandomRoad::synthesise(&class_e(5, Amplitudes::Deterministic), fs, n).unwrap();
+    let ray = RandomRoad::synthesise(&class_e(5, Amplitudes::Rayleigh), fs, n).unwrap();
+    assert_eq!(det.harmonic_count(), det.harmonics().len());
+    assert_eq!(ray.harmonic_count(), ray.harmonics().len());
+    assert_eq!(det.harmonics().len(), ray.harmonics().len());
+    for (d, r) in det.harmonics().iter().zip(ray.harmonics()) {
+        assert_eq!(d.phase_rad.to_bits(), r.phase_rad.to_bits());
+        assert_eq!(d.frequency_hz.to_bits(), r.frequency_hz.to_bits());
+    }
+    // A clone compares equal before and after its list is drawn.
+    let copy = det.clone();
+    assert_eq!(copy, det);
+    let v = class_e(5, Amplitudes::Deterministic).speed_m_s;
+    let want = 4096e-6 * 0.01 * (v / 0.5 - v / 80.0);
+    let sum_a2: f64 = det
+        .harmonics()
+        .iter()
+        .map(|h| h.amplitude_m.powi(2) / 2.0)
+        .sum();
+    assert_close("Σ A²/2 of the list drawn again", sum_a2, want, 1e-13, want);
+}
+
 #[test]
 fn welch_psd_of_the_road_matches_iso_8608_within_statistical_bounds() {
     // 600 s, segments of 2048 samples (10.24 s): K = 116 half-overlapping segments. The relative
