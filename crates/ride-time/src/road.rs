@@ -21,9 +21,11 @@
 //! `e^{2πij/1024}` and a Taylor series of degree 7 for the remaining angle below `2π/1024`, within
 //! 1e-15 of `sin_cos(2πu)`, tested) and, for waviness 2, one division instead of two `powf`;
 //! then one real inverse FFT. Memory: the half spectrum (`8N` bytes), the samples (`8N`), the
-//! FFT's scratch (at most `8N`) and the in-band harmonics (24 bytes each, at most `12N`):
-//! about 36 bytes a sample (5·10⁷ samples: 1.8 GB; the complex FFT of the previous version took
-//! 48 bytes a sample and a copy).
+//! FFT's scratch (at most `8N`; none at the paper's lengths) and, with Rayleigh amplitudes, the
+//! in-band harmonics (24 bytes each, at most `12N`): at most about 36 bytes a sample (5·10⁷
+//! samples: 1.8 GB; the complex FFT of the previous version took 48 bytes a sample and a copy).
+//! Deterministic amplitudes keep no list of harmonics: [`RandomRoad::harmonics`] draws it again
+//! from the seed when it is first asked for (the same numbers bit for bit).
 //!
 //! ## Randomness and reproducibility
 //! Phases `φ_k = 2π u_k` and the Rayleigh draws `u_k` come from Xoshiro256++ (`rand::rngs::
