@@ -37,6 +37,9 @@ use ride_model::{ElementKind, Model, Node, ParameterKind, Response, Term};
 
 use crate::{ClosedRoute, FreqError};
 
+mod selected;
+pub use selected::{ChainOutput, SelectedGradient, SelectedScratch, SelectionError};
+
 /// Largest estimated relative error of a mean square the chain closed form returns; beyond it
 /// ([`FreqError::IllConditioned`]) a mode is far less damped than the others (the bound grows like
 /// the ratio of their damping ratios) and another route is needed.
@@ -953,6 +956,7 @@ fn to_rms_gradient(d_ms: &[Vec<f64>], rms: &[f64]) -> Vec<Vec<f64>> {
 /// The adjoint of one numerator's mean square through the Hurwitz closed form: `nw_bar` of the
 /// (weighted) numerator, `dw_bar` of the (weighted) denominator, with buffers reused across
 /// numerators (the backward sweep allocates nothing per DOF).
+#[derive(Debug, Clone)]
 struct Adjoint {
     deg: usize,
     v: Vec<f64>,
@@ -1036,6 +1040,7 @@ impl Adjoint {
 
 /// The backward sweep through `Ñ_i = f·Q_i·P_{i−1}`, the products `Q_j = l_j Q_{j+1}` and the
 /// minors' recursion, accumulating the adjoints of every link, diagonal and road coefficient.
+#[derive(Debug, Clone)]
 struct Sweep {
     n: usize,
     minors_bar: Vec<Vec<f64>>,

@@ -134,6 +134,7 @@ pub fn solve_factored<T: Scalar>(h: &[T], piv: &[usize], x: &mut [f64]) {
 }
 
 /// Real LU factors with partial pivoting (`P A = L U`), for solves with `A` and `Aᵀ`.
+#[derive(Debug, Clone)]
 pub struct RealLu {
     n: usize,
     lu: Vec<f64>,
@@ -142,20 +143,50 @@ pub struct RealLu {
 
 impl RealLu {
     /// Factors the `n × n` row-major matrix `lu` (consumed); `None` when a pivot is exactly zero.
-    pub fn factor(n: usize, mut lu: Vec<f64>) -> Option<Self> {
-        let mut perm: Vec<usize> = (0..n).collect();
+    pub fn factor(n: usize, lu: Vec<f64>) -> Option<Self> {
+        let mut f = RealLu {
+            n,
+            lu,
+            perm: Vec::with_capacity(n),
+        };
+        f.factor_in_place().then_some(f)
+    }
+
+    /// An empty factorisation whose storage [`RealLu::refactor`] fills and reuses.
+    pub fn empty() -> Self {
+        RealLu {
+            n: 0,
+            lu: Vec::new(),
+            perm: Vec::new(),
+        }
+    }
+
+    /// Factors the `n × n` row-major matrix `a` into the storage of `self` (no allocation once it
+    /// has held a matrix this large), with the arithmetic of [`RealLu::factor`]; `false` when a
+    /// pivot is exactly zero (the factors are then unspecified).
+    pub fn refactor(&mut self, n: usize, a: &[f64]) -> bool {
+        self.n = n;
+        self.lu.clear();
+        self.lu.extend_from_slice(a);
+        self.factor_in_place()
+    }
+
+    fn factor_in_place(&mut self) -> bool {
+        let (n, lu) = (self.n, &mut self.lu);
+        self.perm.clear();
+        self.perm.extend(0..n);
         for k in 0..n {
             let p = (k..n)
                 .max_by(|&a, &b| lu[a * n + k].abs().total_cmp(&lu[b * n + k].abs()))
                 .unwrap_or(k);
             if lu[p * n + k] == 0.0 {
-                return None;
+                return false;
             }
             if p != k {
                 for j in 0..n {
                     lu.swap(k * n + j, p * n + j);
                 }
-                perm.swap(k, p);
+                self.perm.swap(k, p);
             }
             for i in k + 1..n {
                 let f = lu[i * n + k] / lu[k * n + k];
@@ -165,13 +196,21 @@ impl RealLu {
                 }
             }
         }
-        Some(RealLu { n, lu, perm })
+        true
     }
 
     /// `H x = b` (P H = L U).
     pub fn solve(&self, b: &[f64]) -> Vec<f64> {
+        let mut x = Vec::with_capacity(self.n);
+        self.solve_into(b, &mut x);
+        x
+    }
+
+    /// [`RealLu::solve`] into a reused `x`.
+    pub fn solve_into(&self, b: &[f64], x: &mut Vec<f64>) {
         let n = self.n;
-        let mut x: Vec<f64> = self.perm.iter().map(|&i| b[i]).collect();
+        x.clear();
+        x.extend(self.perm.iter().map(|&i| b[i]));
         for i in 0..n {
             for j in 0..i {
                 x[i] -= self.lu[i * n + j] * x[j];
@@ -183,7 +222,6 @@ impl RealLu {
             }
             x[i] /= self.lu[i * n + i];
         }
-        x
     }
 
     /// `Hᵀ x = b`: `Uᵀ Lᵀ P x = b`, into `x`.

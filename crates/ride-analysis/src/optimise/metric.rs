@@ -1,7 +1,7 @@
 //! The metrics `ride optimise` minimises and bounds, with their analytic gradients with respect to
 //! the chosen parameters: over the full band from the chain closed form planned once (reverse
 //! mode), over a band from [`crate::gradient::gradients`] (the adjoint on the quadrature).
-use ride_freq::closed::ChainEvaluator;
+use ride_freq::closed::{ChainEvaluator, ChainOutput, SelectedGradient, SelectedScratch};
 use ride_freq::Band;
 use ride_iso::TemporalRoadPsd;
 use ride_model::Model;
@@ -90,6 +90,8 @@ pub enum Source {
         road: TemporalRoadPsd,
         /// Indices of the optimised parameters in the evaluator's vector.
         index: Vec<usize>,
+        /// The gradient of the metrics last asked for, planned at their first evaluation.
+        plan: Option<Box<ChainPlan>>,
     },
     /// The band-limited adjoint on a copy of the model.
     Band {
@@ -146,6 +148,7 @@ impl Source {
                 evaluator: Box::new(evaluator),
                 road,
                 index,
+                plan: None,
             })
         } else {
             Ok(Source::Band {
@@ -163,25 +166,13 @@ impl Source {
                 evaluator,
                 road,
                 index,
+                plan,
             } => {
-                let mut full = evaluator.nominal().to_vec();
-                for (k, &i) in index.iter().enumerate() {
-                    full[i] = p[k];
-                }
-                let g = evaluator
-                    .gradient(&full, road)
-                    .map_err(|e| AnalysisError::failed(format!("the closed form failed: {e}")))?;
-                Sensitivities {
-                    rms: &g.metrics.rms_m_s2,
-                    response: &g.metrics.response_rms,
-                    seat: g.metrics.seat,
-                    stht: g.metrics.stht,
-                    d_rms: &g.d_rms,
-                    d_response: &g.d_response_rms,
-                    d_seat: g.d_seat.as_deref(),
-                    d_stht: g.d_stht.as_deref(),
-                }
-                .of(metrics, index)
+                let plan = match plan {
+                    Some(plan) if plan.metrics == metrics => plan,
+                    _ => plan.insert(Box::new(ChainPlan::new(evaluator, metrics, index)?)),
+                };
+                plan.evaluate(p, index, road)?
             }
             Source::Band {
                 model,
@@ -210,6 +201,59 @@ impl Source {
             }
         };
         Ok((values, grads))
+    }
+}
+
+/// The derivatives of a list of metrics with respect to the optimised parameters by the chain
+/// closed form: only those metrics' adjoints, on a reused scratch (what every step of the
+/// optimiser asks; [`ChainEvaluator::gradient`] would give every DOF's and response's).
+pub struct ChainPlan {
+    metrics: Vec<Metric>,
+    gradient: SelectedGradient,
+    scratch: SelectedScratch,
+    /// The evaluator's parameter vector, the optimised entries set before each evaluation.
+    full: Vec<f64>,
+}
+
+impl ChainPlan {
+    fn new(evaluator: &ChainEvaluator, metrics: &[Metric], index: &[usize]) -> Result<Self> {
+        let outputs: Vec<ChainOutput> = metrics
+            .iter()
+            .map(|m| match *m {
+                Metric::Rms(d) => ChainOutput::Rms(d),
+                Metric::Seat => ChainOutput::Seat,
+                Metric::Stht => ChainOutput::Stht,
+                Metric::Response(r) => ChainOutput::Response(r),
+            })
+            .collect();
+        let gradient = SelectedGradient::new(evaluator, &outputs, index)
+            .map_err(|e| AnalysisError::failed(format!("the closed form's plan failed: {e}")))?;
+        Ok(ChainPlan {
+            metrics: metrics.to_vec(),
+            scratch: gradient.scratch(),
+            gradient,
+            full: evaluator.nominal().to_vec(),
+        })
+    }
+
+    /// The metrics and their derivatives at `p` (the parameters `index`, physical units).
+    fn evaluate(
+        &mut self,
+        p: &[f64],
+        index: &[usize],
+        road: &TemporalRoadPsd,
+    ) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+        for (&i, &v) in index.iter().zip(p) {
+            self.full[i] = v;
+        }
+        self.gradient
+            .evaluate(&self.full, road, &mut self.scratch)
+            .map_err(|e| AnalysisError::failed(format!("the closed form failed: {e}")))?;
+        let s = &self.scratch;
+        let derivatives = (0..self.metrics.len())
+            .map(|i| s.derivatives(i).to_vec())
+            .collect();
+        Ok((s.values().to_vec(), derivatives))
     }
 }
 
