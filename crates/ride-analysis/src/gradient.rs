@@ -11,7 +11,7 @@ use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize, Serializer};
 
 use crate::error::{AnalysisError, Result};
-use crate::input::require_stable;
+use crate::input::check_stable;
 use crate::metrics::{Metrics, PerDof};
 use crate::number::{show, CsvWriter};
 use crate::responses::{self, PerResponse};
@@ -98,41 +98,17 @@ pub fn elasticity(p: f64, d: f64, j: f64) -> f64 {
 
 /// The gradients of `model`'s spectral metrics as `config` asks.
 pub fn gradients(model: &Model, config: &GradientConfig) -> Result<Gradients> {
-    let road = config.road.at_speed_or_class_e(config.speed_kmh)?;
-    let band = check_band(config.band)?;
-    require_stable(model)?;
-    let rs = responses::resolve(model, &config.responses)?;
+    let (road, band, rs) = checked(model, config)?;
     if model.contacts().len() > 1 {
         return several_inputs(model, config, &road, band, rs);
     }
     Ok(match band {
         Band::Full => {
-            if road.white_velocity_level().is_none() {
-                return Err(AnalysisError::conflict(
-                    "band",
-                    "full",
-                    "the exact full-band gradient needs waviness 2 (white road velocity); give a finite band",
-                    "waviness",
-                    show(road.road().waviness()),
-                ));
-            }
-            let ev = ChainEvaluator::with_responses(model, config.weighting, &rs).map_err(|e| {
-                AnalysisError::invalid("band", "full", format!("{e}; give a finite band"))
-            })?;
+            let ev = full_band_evaluator(model, config, &road, &rs)?;
             let r = ev
                 .gradient(ev.nominal(), &road)
                 .map_err(|e| AnalysisError::freq(model.name(), e))?;
-            if let Some(i) = r.metrics.response_rms.iter().position(|v| !v.is_finite()) {
-                let e = FreqError::DivergentResponse {
-                    response: rs[i].label().to_string(),
-                    reason: if rs[i].zero_static_gain() {
-                        Divergence::HighFrequency
-                    } else {
-                        Divergence::StaticGain
-                    },
-                };
-                return Err(AnalysisError::freq(model.name(), e));
-            }
+            refuse_divergent(model, &rs, &r.metrics.response_rms)?;
             Gradients {
                 response_rms: r.metrics.response_rms.clone(),
                 d_response_rms: r.d_response_rms,
@@ -170,6 +146,89 @@ pub fn gradients(model: &Model, config: &GradientConfig) -> Result<Gradients> {
 /// The band gradient of a model with several road contacts (a vehicle): the adjoint over the
 /// multi-input cross-PSD with the tracks' coherence ([`ride_freq::inputs::gradient`]). The full
 /// band is refused: with the wheelbase delays the PSD is not rational, so no closed form applies.
+/// The checks every request passes first: the road at its speed, the band, the model's stability
+/// (from its poles), the responses.
+fn checked(
+    model: &Model,
+    config: &GradientConfig,
+) -> Result<(ride_iso::TemporalRoadPsd, Band, Vec<Response>)> {
+    let road = config.road.at_speed_or_class_e(config.speed_kmh)?;
+    let band = check_band(config.band)?;
+    check_stable(model)?;
+    let rs = responses::resolve(model, &config.responses)?;
+    Ok((road, band, rs))
+}
+
+/// The full band's evaluator of a single-contact model: white road velocity and a chain.
+fn full_band_evaluator(
+    model: &Model,
+    config: &GradientConfig,
+    road: &ride_iso::TemporalRoadPsd,
+    rs: &[Response],
+) -> Result<ChainEvaluator> {
+    if road.white_velocity_level().is_none() {
+        return Err(AnalysisError::conflict(
+            "band",
+            "full",
+            "the exact full-band gradient needs waviness 2 (white road velocity); give a finite band",
+            "waviness",
+            show(road.road().waviness()),
+        ));
+    }
+    ChainEvaluator::with_responses(model, config.weighting, rs)
+        .map_err(|e| AnalysisError::invalid("band", "full", format!("{e}; give a finite band")))
+}
+
+/// Refuses a response whose full-band RMS diverges (`rms`, one per response of `rs`).
+fn refuse_divergent(model: &Model, rs: &[Response], rms: &[f64]) -> Result<()> {
+    let Some(i) = rms.iter().position(|v| !v.is_finite()) else {
+        return Ok(());
+    };
+    let e = FreqError::DivergentResponse {
+        response: rs[i].label().to_string(),
+        reason: if rs[i].zero_static_gain() {
+            Divergence::HighFrequency
+        } else {
+            Divergence::StaticGain
+        },
+    };
+    Err(AnalysisError::freq(model.name(), e))
+}
+
+/// What [`gradients`] refuses of a full-band request (`config.band` full), without computing the
+/// gradient: the checks, a vehicle, the chain, an evaluation's errors and a divergent response at
+/// the model's values (from one evaluation of the values alone). The planned evaluator and the
+/// road, for the optimiser's repeated evaluations.
+pub(crate) fn full_band_plan(
+    model: &Model,
+    config: &GradientConfig,
+) -> Result<(ChainEvaluator, ride_iso::TemporalRoadPsd)> {
+    let (road, _, rs) = checked(model, config)?;
+    if model.contacts().len() > 1 {
+        return Err(no_vehicle_closed_form(model));
+    }
+    let ev = full_band_evaluator(model, config, &road, &rs)?;
+    let values = ev
+        .evaluate(ev.nominal(), &road)
+        .map_err(|e| AnalysisError::freq(model.name(), e))?;
+    refuse_divergent(model, &rs, &values.response_rms)?;
+    Ok((ev, road))
+}
+
+/// The refusal of the full band for a model with several road contacts.
+fn no_vehicle_closed_form(model: &Model) -> AnalysisError {
+    AnalysisError::invalid(
+        "band",
+        "full",
+        format!(
+            "model {} has {} road contacts: with the wheelbase delays the PSD is not rational \
+             and no closed form applies; give a finite band F1,F2",
+            crate::sanitize(model.name()),
+            model.contacts().len()
+        ),
+    )
+}
+
 fn several_inputs(
     model: &Model,
     config: &GradientConfig,
@@ -178,16 +237,7 @@ fn several_inputs(
     rs: Vec<Response>,
 ) -> Result<Gradients> {
     if band == Band::Full {
-        return Err(AnalysisError::invalid(
-            "band",
-            "full",
-            format!(
-                "model {} has {} road contacts: with the wheelbase delays the PSD is not rational \
-                 and no closed form applies; give a finite band F1,F2",
-                crate::sanitize(model.name()),
-                model.contacts().len()
-            ),
-        ));
+        return Err(no_vehicle_closed_form(model));
     }
     let options = SpectralOptions {
         band,

@@ -133,13 +133,27 @@ pub fn read_text(field: &'static str, path: &Path, limit: usize, what: &str) -> 
 /// imaginary axis: an undamped mode), before a spectral computation would produce infinities;
 /// returns the modal form it computed, for reuse.
 pub fn require_stable(model: &Model) -> Result<ModalForm> {
-    let modal = ModalForm::new(model).map_err(|e| {
-        AnalysisError::failed(format!("model {}: {e}", crate::sanitize(model.name())))
-    })?;
-    if modal.is_stable() {
-        return Ok(modal);
+    let modal = ModalForm::new(model).map_err(|e| modal_failed(model, e))?;
+    refuse_unstable(model, modal.poles())?;
+    Ok(modal)
+}
+
+/// [`require_stable`]'s verdict and refusal, from the same poles without the rest of the modal
+/// form (the residues' deflation plans), for an analysis that needs only the verdict.
+pub fn check_stable(model: &Model) -> Result<()> {
+    let poles = ModalForm::poles_of(model).map_err(|e| modal_failed(model, e))?;
+    refuse_unstable(model, &poles)
+}
+
+fn modal_failed(model: &Model, e: ride_freq::FreqError) -> AnalysisError {
+    AnalysisError::failed(format!("model {}: {e}", crate::sanitize(model.name())))
+}
+
+fn refuse_unstable(model: &Model, poles: &[num_complex::Complex64]) -> Result<()> {
+    if ride_freq::modal::all_stable(poles) {
+        return Ok(());
     }
-    let p = modal.least_damped_pole();
+    let p = ride_freq::modal::least_damped(poles);
     Err(AnalysisError::Unstable {
         model: model.name().to_string(),
         pole_re: p.re,
@@ -209,4 +223,42 @@ pub fn single_input(model: &Model, what: &str) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The poles-only check gives the modal form's verdict and refusal: every preset, and
+    /// models with their dampers at zero (undamped modes on the imaginary axis, within rounding).
+    #[test]
+    fn check_stable_is_require_stable_without_the_modal_form() {
+        let mut models: Vec<Model> = presets::NAMES
+            .iter()
+            .map(|n| presets::by_name(n).unwrap())
+            .collect();
+        for name in ["quarter-car", "paper-8dof"] {
+            let mut m = presets::by_name(name).unwrap();
+            let dampers: Vec<String> = m
+                .parameters()
+                .iter()
+                .filter(|p| p.kind == ride_model::ParameterKind::Damping)
+                .map(|p| p.name.clone())
+                .collect();
+            for d in &dampers {
+                m.set(d, 0.0).unwrap();
+            }
+            models.push(m);
+        }
+        let mut qc = presets::by_name("quarter-car").unwrap();
+        qc.set("c_s", 0.0).unwrap();
+        models.push(qc);
+        let mut refused = 0;
+        for m in &models {
+            let full = require_stable(m).map(|_| ());
+            refused += usize::from(full.is_err());
+            assert_eq!(check_stable(m), full, "{}", m.name());
+        }
+        assert_eq!(refused, 3, "the three undamped models");
+    }
 }

@@ -110,57 +110,14 @@ impl ModalForm {
     /// `R_k = φ_k (φ_kᵀ (b + λ_k b_c)) / (φ_kᵀ Z'(λ_k) φ_k)`, `Z'(s) = 2 M s + C`.
     /// This avoids inverting the eigenvector matrix.
     pub fn from_parts(mats: &Matrices, ss: &StateSpace) -> Result<Self, FreqError> {
-        let ns = ss.states();
-        let n = ss.dofs();
-        let a = Mat::<f64>::from_fn(ns, ns, |i, j| ss.a[(i, j)]);
-        let eig = a.eigen().map_err(|_| FreqError::EigenNoConvergence)?;
-        let u = eig.U();
-        let s = eig.S();
-        let mut poles: Vec<C64> = Vec::with_capacity(ns);
-        let mut shapes = vec![C64::new(0.0, 0.0); n * ns];
-        let mut residues = vec![C64::new(0.0, 0.0); n * ns];
-        let mut pole_norms = Vec::with_capacity(ns);
-        let mut z = vec![C64::new(0.0, 0.0); n * n];
-        let mut phi = vec![C64::new(0.0, 0.0); n];
-        let mut y = vec![C64::new(0.0, 0.0); n];
-        for k in 0..ns {
-            let mut lambda = s[k];
-            for (d, p) in phi.iter_mut().enumerate() {
-                *p = u[(d, k)];
-            }
-            normalise(&mut phi);
-            for _ in 0..3 {
-                dynamic_stiffness(mats, lambda, &mut z);
-                derivative_times(mats, lambda, &phi, &mut y);
-                if !lu_solve_in_place(n, &mut z, &mut y) || y.iter().any(|c| !c.is_finite()) {
-                    break; // λ is exact to working precision
-                }
-                phi.copy_from_slice(&y);
-                normalise(&mut phi);
-                dynamic_stiffness(mats, lambda, &mut z);
-                let num = bilinear(&phi, &z, n);
-                derivative_times(mats, lambda, &phi, &mut y);
-                let den: C64 = phi.iter().zip(&y).map(|(a, b)| a * b).sum();
-                if den.norm() == 0.0 {
-                    return Err(FreqError::Defective);
-                }
-                lambda -= num / den;
-            }
-            derivative_times(mats, lambda, &phi, &mut y);
-            let den: C64 = phi.iter().zip(&y).map(|(a, b)| a * b).sum();
-            if den.norm() == 0.0 || !den.is_finite() {
-                return Err(FreqError::Defective);
-            }
-            let force: C64 = (0..n)
-                .map(|d| phi[d] * (mats.road_stiffness[d] + lambda * mats.road_damping[d]))
-                .sum();
-            for d in 0..n {
-                shapes[d * ns + k] = phi[d];
-                residues[d * ns + k] = phi[d] * force / den;
-            }
-            poles.push(lambda);
-            pole_norms.push(den);
-        }
+        let Refined {
+            n,
+            poles,
+            residues,
+            shapes,
+            pole_norms,
+        } = Refined::new(mats, ss)?;
+        let ns = poles.len();
         let degrees = relative_degrees(ss);
         let deflated = (0..n)
             .map(|d| Deflation::plan(&poles, &residues[d * ns..(d + 1) * ns], degrees[d]))
@@ -173,6 +130,13 @@ impl ModalForm {
             pole_norms,
             deflated,
         })
+    }
+
+    /// The poles of [`ModalForm::new`] alone, bit for bit (the same eigenvalues refined the same
+    /// way), without the deflation plans of its residues: what a stability check needs, in a
+    /// fraction of the time.
+    pub fn poles_of(model: &Model) -> Result<Vec<C64>, FreqError> {
+        Ok(Refined::new(&model.assemble(), &model.state_space())?.poles)
     }
 
     /// Number of DOFs.
@@ -360,21 +324,12 @@ impl ModalForm {
     /// True when every pole has a negative real part (the model is asymptotically stable, so that
     /// `H(jω)` is finite for every real ω and spectral RMS values are finite).
     pub fn is_stable(&self) -> bool {
-        self.poles.iter().all(|p| p.re < 0.0)
+        all_stable(&self.poles)
     }
 
     /// The pole with the largest real part (the least damped).
     pub fn least_damped_pole(&self) -> C64 {
-        self.poles
-            .iter()
-            .copied()
-            .fold(C64::new(f64::NEG_INFINITY, 0.0), |a, p| {
-                if p.re > a.re {
-                    p
-                } else {
-                    a
-                }
-            })
+        least_damped(&self.poles)
     }
 
     /// Sorts the poles into oscillatory modes and real poles.
@@ -476,6 +431,98 @@ fn derivative_times(m: &Matrices, lambda: C64, phi: &[C64], y: &mut [C64]) {
             acc += m.damping[(i, j)] * phi[j];
         }
         y[i] = acc;
+    }
+}
+
+/// True when every pole of `poles` has a negative real part ([`ModalForm::is_stable`]).
+pub fn all_stable(poles: &[C64]) -> bool {
+    poles.iter().all(|p| p.re < 0.0)
+}
+
+/// The pole of `poles` with the largest real part ([`ModalForm::least_damped_pole`]).
+pub fn least_damped(poles: &[C64]) -> C64 {
+    poles
+        .iter()
+        .copied()
+        .fold(C64::new(f64::NEG_INFINITY, 0.0), |a, p| {
+            if p.re > a.re {
+                p
+            } else {
+                a
+            }
+        })
+}
+
+/// The eigenvalues of the state matrix refined on the quadratic eigenproblem, with their
+/// displacement shapes, residues and `φᵀ Z'(λ) φ` (see [`ModalForm::from_parts`]).
+struct Refined {
+    n: usize,
+    poles: Vec<C64>,
+    residues: Vec<C64>,
+    shapes: Vec<C64>,
+    pole_norms: Vec<C64>,
+}
+
+impl Refined {
+    fn new(mats: &Matrices, ss: &StateSpace) -> Result<Self, FreqError> {
+        let ns = ss.states();
+        let n = ss.dofs();
+        let a = Mat::<f64>::from_fn(ns, ns, |i, j| ss.a[(i, j)]);
+        let eig = a.eigen().map_err(|_| FreqError::EigenNoConvergence)?;
+        let u = eig.U();
+        let s = eig.S();
+        let mut poles: Vec<C64> = Vec::with_capacity(ns);
+        let mut shapes = vec![C64::new(0.0, 0.0); n * ns];
+        let mut residues = vec![C64::new(0.0, 0.0); n * ns];
+        let mut pole_norms = Vec::with_capacity(ns);
+        let mut z = vec![C64::new(0.0, 0.0); n * n];
+        let mut phi = vec![C64::new(0.0, 0.0); n];
+        let mut y = vec![C64::new(0.0, 0.0); n];
+        for k in 0..ns {
+            let mut lambda = s[k];
+            for (d, p) in phi.iter_mut().enumerate() {
+                *p = u[(d, k)];
+            }
+            normalise(&mut phi);
+            for _ in 0..3 {
+                dynamic_stiffness(mats, lambda, &mut z);
+                derivative_times(mats, lambda, &phi, &mut y);
+                if !lu_solve_in_place(n, &mut z, &mut y) || y.iter().any(|c| !c.is_finite()) {
+                    break; // λ is exact to working precision
+                }
+                phi.copy_from_slice(&y);
+                normalise(&mut phi);
+                dynamic_stiffness(mats, lambda, &mut z);
+                let num = bilinear(&phi, &z, n);
+                derivative_times(mats, lambda, &phi, &mut y);
+                let den: C64 = phi.iter().zip(&y).map(|(a, b)| a * b).sum();
+                if den.norm() == 0.0 {
+                    return Err(FreqError::Defective);
+                }
+                lambda -= num / den;
+            }
+            derivative_times(mats, lambda, &phi, &mut y);
+            let den: C64 = phi.iter().zip(&y).map(|(a, b)| a * b).sum();
+            if den.norm() == 0.0 || !den.is_finite() {
+                return Err(FreqError::Defective);
+            }
+            let force: C64 = (0..n)
+                .map(|d| phi[d] * (mats.road_stiffness[d] + lambda * mats.road_damping[d]))
+                .sum();
+            for d in 0..n {
+                shapes[d * ns + k] = phi[d];
+                residues[d * ns + k] = phi[d] * force / den;
+            }
+            poles.push(lambda);
+            pole_norms.push(den);
+        }
+        Ok(Refined {
+            n,
+            poles,
+            residues,
+            shapes,
+            pole_norms,
+        })
     }
 }
 

@@ -134,16 +134,10 @@ impl Source {
                 "named twice; name each parameter once",
             ));
         }
-        // Validates the road, band and the model's stability once.
-        let check = gradient::gradients(model, config)?;
-        drop(check);
         if config.band == Band::Full {
-            let road = config.road.at_speed_or_class_e(config.speed_kmh)?;
-            let rs = responses::resolve(model, &config.responses)?;
-            let evaluator =
-                ChainEvaluator::with_responses(model, config.weighting, &rs).map_err(|e| {
-                    AnalysisError::invalid("band", "full", format!("{e}; give a finite band"))
-                })?;
+            // Validates the road, band, the model's stability and the responses once, as
+            // `gradient::gradients` would, from the values alone.
+            let (evaluator, road) = gradient::full_band_plan(model, config)?;
             Ok(Source::Chain {
                 evaluator: Box::new(evaluator),
                 road,
@@ -151,6 +145,8 @@ impl Source {
                 plan: None,
             })
         } else {
+            // Validates the road, band, the model's stability and the responses once.
+            drop(gradient::gradients(model, config)?);
             Ok(Source::Band {
                 model: Box::new(model.clone()),
                 config: config.clone(),

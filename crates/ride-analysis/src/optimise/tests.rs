@@ -281,3 +281,54 @@ fn bad_inputs_are_refused_naming_the_field() {
         Some("params")
     );
 }
+
+/// The full band's plan (`gradient::full_band_plan`, the values at the model's values only)
+/// refuses what `gradient::gradients` (the gradient there) refuses, with the same error, and
+/// accepts what it accepts.
+#[test]
+fn the_full_band_plan_refuses_what_the_gradient_refuses() {
+    let mut undamped = quarter();
+    undamped.set("c_s", 0.0).unwrap();
+    let vehicle = ride_model::presets::full_car_driver();
+    let rough = GradientConfig {
+        road: RoadConfig {
+            level: Some(RoadLevel::Class(ride_iso::RoadClass::C)),
+            waviness: 2.5,
+        },
+        ..full_band()
+    };
+    let static_gain = GradientConfig {
+        responses: vec!["disp:s".into()],
+        ..full_band()
+    };
+    let unknown = GradientConfig {
+        responses: vec!["bogus".into()],
+        ..full_band()
+    };
+    let travel = GradientConfig {
+        responses: vec!["suspension_travel".into()],
+        weighting: Some(ride_iso::WeightingCurve::Wk),
+        ..full_band()
+    };
+    let slow = GradientConfig {
+        speed_kmh: -1.0,
+        ..full_band()
+    };
+    let mut refused = 0;
+    for (m, c) in [
+        (&undamped, full_band()),
+        (&vehicle, full_band()),
+        (&quarter(), rough),
+        (&quarter(), static_gain),
+        (&quarter(), unknown),
+        (&quarter(), slow),
+        (&quarter(), travel),
+        (&quarter(), full_band()),
+    ] {
+        let plan = crate::gradient::full_band_plan(m, &c).map(|_| ());
+        let full = crate::gradient::gradients(m, &c).map(|_| ());
+        refused += usize::from(full.is_err());
+        assert_eq!(plan, full, "{} {c:?}", m.name());
+    }
+    assert_eq!(refused, 6);
+}
