@@ -205,6 +205,53 @@ fn fit_and_optimise<E: From<AnalysisError>>(
         "optimise: 2 parameters, 1 constraint, full band closed form, 1 start ({evaluations} evaluations), best / median of {OPTIMISE_REPEATS}: {:.3} / {:.3} ms",
         best * 1e3,
         median * 1e3
+    ))?;
+    optimiser_evaluation(&qc, &road, emit)
+}
+
+/// Evaluations per timed sample of [`optimiser_evaluation`].
+const EVALUATION_BATCH: usize = 100;
+
+/// One evaluation of the benchmark optimisation at its start: the objective's and the
+/// constraint's values and derivatives with respect to (c_s, k_s) from the selected-output
+/// gradient it uses, against the all-outputs reverse-mode gradient.
+fn optimiser_evaluation<E: From<AnalysisError>>(
+    qc: &Model,
+    road: &ride_iso::TemporalRoadPsd,
+    emit: &mut impl FnMut(&str) -> std::result::Result<(), E>,
+) -> std::result::Result<(), E> {
+    use ride_freq::closed::{ChainEvaluator, ChainOutput, SelectedGradient};
+    let fail = |e: String| AnalysisError::failed(e);
+    let rs = qc
+        .responses(&["suspension_travel"])
+        .map_err(|e| fail(e.to_string()))?;
+    let ev = ChainEvaluator::with_responses(qc, None, &rs).map_err(|e| fail(e.to_string()))?;
+    let index: Vec<usize> = ["c_s", "k_s"]
+        .iter()
+        .map(|n| qc.parameter_index(n).map_err(|e| fail(e.to_string())))
+        .collect::<std::result::Result<_, _>>()?;
+    let s = qc
+        .dof_index("s")
+        .ok_or_else(|| fail("quarter-car has no DOF s".into()))?;
+    let outputs = [ChainOutput::Rms(s), ChainOutput::Response(0)];
+    let plan = SelectedGradient::new(&ev, &outputs, &index).map_err(|e| fail(e.to_string()))?;
+    let mut scratch = plan.scratch();
+    let p = ev.nominal().to_vec();
+    let (sel, _) = time(REPEATS.max(20), || {
+        for _ in 0..EVALUATION_BATCH {
+            black_box(plan.evaluate(black_box(&p), road, &mut scratch).ok());
+        }
+    });
+    let (all, _) = time(REPEATS.max(20), || {
+        for _ in 0..EVALUATION_BATCH {
+            black_box(ev.gradient(black_box(&p), road).ok());
+        }
+    });
+    let per = |t: f64| t / EVALUATION_BATCH as f64 * 1e6;
+    emit(&format!(
+        "optimise evaluation (rms_s, travel; d/d c_s, k_s): selected-output gradient {:.3} µs, all-outputs gradient {:.3} µs (best of 20 batches of {EVALUATION_BATCH})",
+        per(sel),
+        per(all)
     ))
 }
 
