@@ -18,7 +18,9 @@
 //! Gradients are reverse-mode ([`ChainEvaluator::gradient`]: one evaluation, then per DOF a
 //! transposed Hurwitz solve and a backward sweep through the polynomial recursions), with
 //! forward-mode dual numbers `v + ε·dv/dp` ([`ChainEvaluator::gradient_forward`], one pass per
-//! parameter) kept as their oracle; both are exact to rounding (no step size).
+//! parameter) kept as their oracle; both are exact to rounding (no step size). An optimiser, which
+//! needs a few outputs with respect to a few parameters at every step, plans a
+//! [`SelectedGradient`] once: the same arithmetic for those entries only, on a reused scratch.
 //!
 //! ## Responses
 //! A response ([`ChainEvaluator::with_responses`]) `R = Σ gain·s^order·(x_a − x_b)` per metre of

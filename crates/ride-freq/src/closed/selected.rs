@@ -117,6 +117,8 @@ pub struct SelectedScratch {
     d_ms: Vec<f64>,
     values: Vec<f64>,
     derivatives: Vec<f64>,
+    /// Number of selected parameters (the length of a row of `derivatives`).
+    params: usize,
 }
 
 impl SelectedScratch {
@@ -130,8 +132,7 @@ impl SelectedScratch {
     /// # Panics
     /// If `i` is not an index of the plan's outputs.
     pub fn derivatives(&self, i: usize) -> &[f64] {
-        let np = self.derivatives.len() / self.values.len().max(1);
-        &self.derivatives[i * np..(i + 1) * np]
+        &self.derivatives[i * self.params..(i + 1) * self.params]
     }
 }
 
@@ -221,6 +222,7 @@ impl SelectedGradient {
             d_ms: vec![0.0; rows * self.params.len()],
             values: vec![0.0; self.outputs.len()],
             derivatives: vec![0.0; self.outputs.len() * self.params.len()],
+            params: self.params.len(),
         }
     }
 
