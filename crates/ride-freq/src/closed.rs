@@ -37,6 +37,8 @@ use ride_model::{ElementKind, Model, Node, ParameterKind, Response, Term};
 
 use crate::{ClosedRoute, FreqError};
 
+mod reference;
+
 /// Largest estimated relative error of a mean square the chain closed form returns; beyond it
 /// ([`FreqError::IllConditioned`]) a mode is far less damped than the others (the bound grows like
 /// the ratio of their damping ratios) and another route is needed.
@@ -636,6 +638,7 @@ impl ChainEvaluator {
         let wdeg = self.weighting.as_ref().map_or(0, |(_, d)| d.len() - 1);
         let cap = 2 * n + 2 + wdeg;
         let buf = || Vec::with_capacity(cap);
+        let lanes = n + self.responses.len();
         ChainScratch {
             kd: Vec::with_capacity(n),
             cd: Vec::with_capacity(n),
@@ -649,13 +652,16 @@ impl ChainEvaluator {
             t2: buf(),
             den: buf(),
             d: buf(),
-            h: Vec::with_capacity(cap * cap),
+            lu: HurwitzLu::with_capacity(cap),
             u: buf(),
-            piv: Vec::with_capacity(cap),
             y: Vec::with_capacity(cap),
             out: Vec::with_capacity(n),
             rnums: (0..self.responses.len()).map(|_| buf()).collect(),
             rout: Vec::with_capacity(self.responses.len()),
+            tops: Vec::with_capacity(lanes),
+            e: Vec::with_capacity(lanes * cap),
+            nt: Vec::with_capacity(cap),
+            ns: Vec::with_capacity(cap),
         }
     }
 
@@ -681,16 +687,39 @@ impl ChainEvaluator {
         ))
     }
 
-    /// Mean squares into `s.out`; every buffer lives in `s`, so a reused scratch allocates nothing.
+    /// Mean squares into `s.out` (DOFs) and `s.rout` (responses); every buffer lives in `s`, so a
+    /// reused scratch allocates nothing. The numbers are those of the plain route kept in
+    /// [`reference`], bit for bit: every sum is taken in the same order, and the kernels skip only
+    /// terms that are exactly zero by structure (see [`HurwitzLu`] and [`autocorrelations`]).
     fn mean_squares_into<T: Scalar>(
         &self,
         p: &[T],
         level: f64,
         s: &mut ChainScratch<T>,
     ) -> Result<(), FreqError> {
+        let road = self.assemble_into(p, s);
+        minors_into(s);
+        numerators_into(road, s);
+        // Responses per unit road velocity, from the unweighted Ñ_i = nums[i]/s and P_{n−1}.
+        for (r, resp) in self.responses.iter().enumerate() {
+            response_numerator(resp, p, &s.nums, &s.den, &mut s.rnums[r]);
+        }
+        if let Some(w) = &self.weighting {
+            self.weigh(w, s);
+        }
+        // Descending coefficients d_k of s^(deg−k).
+        s.d.clear();
+        s.d.extend(s.den.iter().rev().copied());
+        s.lu.factor_solve(&s.d, &mut s.u)?;
+        condition_probe(&s.d, &s.lu, &s.u, &mut s.y);
+        self.finish_mean_squares(level, s)
+    }
+
+    /// The diagonal (`z_ii = K_ii + C_ii s + m_i s²`) and link (`l_i = k_i + c_i s`) coefficients
+    /// of parameter vector `p` into `s`; returns the road coupling `[k, c]` at the last DOF.
+    fn assemble_into<T: Scalar>(&self, p: &[T], s: &mut ChainScratch<T>) -> [T; 2] {
         let n = self.n;
         let zero = T::constant(0.0);
-        let one = T::constant(1.0);
         for v in [&mut s.kd, &mut s.cd, &mut s.m] {
             v.clear();
             v.resize(n, zero);
@@ -713,94 +742,136 @@ impl ChainEvaluator {
                 }
             }
         }
-        // Leading principal minors P_k (ascending coefficients); minors[k + 1] = P_k.
-        s.minors[0].clear();
-        s.minors[0].push(one);
-        for k in 0..n {
-            let z = [s.kd[k], s.cd[k], s.m[k]];
-            poly_mul_into(&z, &s.minors[k], &mut s.t1);
-            if k > 0 {
-                let l = [s.lk[k - 1], s.lc[k - 1]];
-                poly_mul_into(&l, &l, &mut s.q);
-                poly_mul_into(&s.q, &s.minors[k - 1], &mut s.t2);
-                for (a, b) in s.t1.iter_mut().zip(&s.t2) {
-                    *a = *a - *b;
-                }
-            }
-            let (head, tail) = s.minors.split_at_mut(k + 1);
-            let _ = head;
-            tail[0].clear();
-            tail[0].extend_from_slice(&s.t1);
-        }
-        s.den.clear();
-        s.den.extend_from_slice(&s.minors[n]);
-        let road = [rk, rc];
-        // Q_i = Π_{j=i}^{n−2} l_j, built from the bottom; N_i = s · f · Q_i · P_{i−1}.
+        [rk, rc]
+    }
+
+    /// Multiplies the denominator and every DOF's numerator by the weighting (`W_d`, `W_n`), and
+    /// each response's numerator by `W_n` (acceleration) or by `W_d` (the others: it cancels
+    /// against the weighted denominator).
+    fn weigh<T: Scalar>(&self, (wn, wd): &(Vec<f64>, Vec<f64>), s: &mut ChainScratch<T>) {
+        s.t1.clear();
+        s.t1.extend(wd.iter().map(|&c| T::constant(c)));
+        poly_mul_into(&s.den, &s.t1, &mut s.t2);
+        std::mem::swap(&mut s.den, &mut s.t2);
         s.q.clear();
-        s.q.push(one);
-        for i in (0..n).rev() {
-            if i + 1 < n {
-                poly_mul_into(&[s.lk[i], s.lc[i]], &s.q, &mut s.t1);
-                s.q.clear();
-                s.q.extend_from_slice(&s.t1);
-            }
-            poly_mul_into(&road, &s.q, &mut s.t1);
-            poly_mul_into(&s.t1, &s.minors[i], &mut s.t2);
-            let num = &mut s.nums[i];
-            num.clear();
-            num.push(zero);
-            num.extend_from_slice(&s.t2);
+        s.q.extend(wn.iter().map(|&c| T::constant(c)));
+        for num in s.nums.iter_mut() {
+            poly_mul_into(num, &s.q, &mut s.t2);
+            std::mem::swap(num, &mut s.t2);
         }
-        // Responses per unit road velocity, from the unweighted Ñ_i = nums[i]/s and P_{n−1}.
         for (r, resp) in self.responses.iter().enumerate() {
-            response_numerator(resp, p, &s.nums, &s.den, &mut s.rnums[r]);
+            let w = if resp.weighted { &s.q } else { &s.t1 };
+            poly_mul_into(&s.rnums[r], w, &mut s.t2);
+            std::mem::swap(&mut s.rnums[r], &mut s.t2);
         }
-        if let Some((wn, wd)) = &self.weighting {
-            s.t1.clear();
-            s.t1.extend(wd.iter().map(|&c| T::constant(c)));
-            poly_mul_into(&s.den, &s.t1, &mut s.t2);
-            s.den.clear();
-            s.den.extend_from_slice(&s.t2);
-            s.t1.clear();
-            s.t1.extend(wn.iter().map(|&c| T::constant(c)));
-            for i in 0..n {
-                poly_mul_into(&s.nums[i], &s.t1, &mut s.t2);
-                s.nums[i].clear();
-                s.nums[i].extend_from_slice(&s.t2);
-            }
-            // Acceleration responses weighted (W_n), the others by W_d, which cancels in N/D.
-            s.q.clear();
-            s.q.extend(wd.iter().map(|&c| T::constant(c)));
-            for (r, resp) in self.responses.iter().enumerate() {
-                let w = if resp.weighted { &s.t1 } else { &s.q };
-                poly_mul_into(&s.rnums[r], w, &mut s.t2);
-                s.rnums[r].clear();
-                s.rnums[r].extend_from_slice(&s.t2);
-            }
+    }
+
+    /// The mean squares of the DOFs' numerators into `s.out`, then of the responses' into
+    /// `s.rout` (`+∞` for one not strictly proper or with a static gain), from their
+    /// autocorrelations; the first error in that order is returned.
+    fn finish_mean_squares<T: Scalar>(
+        &self,
+        level: f64,
+        s: &mut ChainScratch<T>,
+    ) -> Result<(), FreqError> {
+        let (n, deg) = (self.n, s.d.len() - 1);
+        s.tops.clear();
+        for q in 0..n + self.responses.len() {
+            let proper = q < n || self.responses[q - n].zero_static_gain;
+            let num = numerator_of(&s.nums, &s.rnums, q);
+            s.tops.push(if proper { trim(num, deg) } else { None });
         }
-        // Descending coefficients d_k of s^(deg−k).
-        s.d.clear();
-        s.d.extend(s.den.iter().rev().copied());
-        hurwitz_first_column(&s.d, &mut s.h, &mut s.u, &mut s.piv)?;
-        condition_probe(&s.d, &s.h, &s.piv, &s.u, &mut s.y);
+        autocorrelations(s, deg);
         s.out.clear();
-        for i in 0..n {
-            let ms = numerator_mean_square(&s.nums[i], &s.d, &s.u, &s.y, level, &|| {
-                self.dof_names[i].clone()
-            })?;
-            s.out.push(ms);
-        }
         s.rout.clear();
-        for (r, resp) in self.responses.iter().enumerate() {
-            let ms = if resp.zero_static_gain {
-                numerator_mean_square(&s.rnums[r], &s.d, &s.u, &s.y, level, &|| resp.label.clone())?
-            } else {
-                // R(0) ≠ 0: a 1/s term per unit road velocity, divergent at low frequencies.
-                T::constant(f64::INFINITY)
+        for (q, top) in s.tops.iter().enumerate() {
+            let ms = match top {
+                None => T::constant(f64::INFINITY),
+                Some(t) => {
+                    let name = || match q.checked_sub(n) {
+                        None => self.dof_names[q].clone(),
+                        Some(r) => self.responses[r].label.clone(),
+                    };
+                    let e = &s.e[q * deg..(q + 1) * deg];
+                    mean_square(e, *t, &s.d, &s.u, &s.y, level, &name)?
+                }
             };
-            s.rout.push(ms);
+            if q < n {
+                s.out.push(ms);
+            } else {
+                s.rout.push(ms);
+            }
         }
         Ok(())
+    }
+
+    /// The mean squares of every DOF and response at `p` (`(DOFs, responses)`), by the kernels of
+    /// [`ChainEvaluator::evaluate`] on a fresh scratch; dual numbers give their derivatives.
+    pub fn mean_squares<T: Scalar>(
+        &self,
+        p: &[T],
+        road: &TemporalRoadPsd,
+    ) -> Result<(Vec<T>, Vec<T>), FreqError> {
+        let level = white_level(road)?;
+        let mut s = self.scratch::<T>();
+        self.mean_squares_into(p, level, &mut s)?;
+        Ok((s.out, s.rout))
+    }
+
+    /// [`ChainEvaluator::mean_squares`] by the plain route the kernels replaced (dense loops, one
+    /// numerator at a time, [`crate::linalg::gepp_in_place`]): kept as their oracle, equal bit for
+    /// bit (`tests/closed.rs`).
+    pub fn mean_squares_reference<T: Scalar>(
+        &self,
+        p: &[T],
+        road: &TemporalRoadPsd,
+    ) -> Result<(Vec<T>, Vec<T>), FreqError> {
+        let level = white_level(road)?;
+        let mut s = self.scratch::<T>();
+        reference::mean_squares_into(self, p, level, &mut s)?;
+        Ok((s.out, s.rout))
+    }
+}
+
+/// The leading principal minors `P_k = z_kk P_{k−1} − l_{k−1}² P_{k−2}` (ascending coefficients,
+/// `minors[k + 1] = P_k`, `P_{−1} = 1`) into `s.minors`, and `s.den = P_{n−1}`.
+fn minors_into<T: Scalar>(s: &mut ChainScratch<T>) {
+    let n = s.m.len();
+    s.minors[0].clear();
+    s.minors[0].push(T::constant(1.0));
+    for k in 0..n {
+        let (done, rest) = s.minors.split_at_mut(k + 1);
+        let pk = &mut rest[0];
+        poly_mul_into(&[s.kd[k], s.cd[k], s.m[k]], &done[k], pk);
+        if k > 0 {
+            let l = [s.lk[k - 1], s.lc[k - 1]];
+            poly_mul_into(&l, &l, &mut s.q);
+            poly_mul_into(&s.q, &done[k - 1], &mut s.t2);
+            for (a, &b) in pk.iter_mut().zip(&s.t2) {
+                *a = *a - b;
+            }
+        }
+    }
+    s.den.clear();
+    s.den.extend_from_slice(&s.minors[n]);
+}
+
+/// The unweighted numerators `N_i = s · f · Q_i · P_{i−1}` of every DOF into `s.nums`
+/// (`Q_i = Π_{j=i}^{n−2} l_j`, built from the bottom; `f = road`).
+fn numerators_into<T: Scalar>(road: [T; 2], s: &mut ChainScratch<T>) {
+    let n = s.m.len();
+    s.q.clear();
+    s.q.push(T::constant(1.0));
+    for i in (0..n).rev() {
+        if i + 1 < n {
+            poly_mul_into(&[s.lk[i], s.lc[i]], &s.q, &mut s.t1);
+            std::mem::swap(&mut s.q, &mut s.t1);
+        }
+        poly_mul_into(&road, &s.q, &mut s.t1);
+        let num = &mut s.nums[i];
+        num.clear();
+        num.resize(s.t1.len() + s.minors[i].len(), T::constant(0.0));
+        poly_mul_add(&s.t1, &s.minors[i], &mut num[1..]);
     }
 }
 
@@ -856,57 +927,125 @@ fn response_numerator<T: Scalar>(
     }
 }
 
-/// The mean square of one numerator `num` (ascending, weighted as its denominator is) over the
-/// Hurwitz solution `u` of the descending denominator `d`; `+∞` when `num` is not strictly proper.
+/// Numerator `q` of an evaluation: DOF `q` below `n = nums.len()`, response `q − n` above.
+fn numerator_of<'a, T>(nums: &'a [Vec<T>], rnums: &'a [Vec<T>], q: usize) -> &'a [T] {
+    match q.checked_sub(nums.len()) {
+        None => &nums[q],
+        Some(r) => &rnums[r],
+    }
+}
+
+/// A strictly proper numerator's length once its exactly-zero coefficients of degree ≥ `deg` are
+/// dropped, and whether one of them has a nonzero derivative (the tire damper `c_u` at 0 for the
+/// unsprung mass: the derivative of the mean square diverges).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Trim {
+    top: usize,
+    derivative_diverges: bool,
+}
+
+/// The [`Trim`] of `num` over a denominator of degree `deg`; `None` when `num` is not strictly
+/// proper (a road damper at this DOF, unweighted: the full-band mean square is infinite). Only
+/// coefficients of degree ≥ `deg` are dropped: lower zero ones still carry derivatives (a zero
+/// road damper at s¹ of every numerator).
+fn trim<T: Scalar>(num: &[T], deg: usize) -> Option<Trim> {
+    let mut top = num.len();
+    let mut derivative_diverges = false;
+    while top > deg && num[top - 1].value() == 0.0 {
+        derivative_diverges |= num[top - 1].derivative() != 0.0;
+        top -= 1;
+    }
+    (top <= deg).then_some(Trim {
+        top,
+        derivative_diverges,
+    })
+}
+
+/// Numerators whose autocorrelations [`autocorrelations`] sums side by side.
+const LANES: usize = 4;
+
+/// `e_m` of every strictly proper numerator `q` (those with a `s.tops[q]`) into `s.e[q·deg + m]`:
+/// the coefficient of `s^{2m}` in `N(s)N(−s)`, `Σ_{a+b=2m} (−1)^b N_a N_b` with `a` ascending, for
+/// `m < top` (the others are 0 and unused). [`LANES`] numerators at a time, their coefficients
+/// interleaved and padded with zeros to the longest: a padded term adds an exact zero (`+0` to a
+/// sum that starts at `+0`, or to a nonzero one), so each lane is the single numerator's sum bit
+/// for bit; `(−1)^b N_b` is taken once per coefficient (`x − y` is `x + (−y)` exactly).
+fn autocorrelations<T: Scalar>(s: &mut ChainScratch<T>, deg: usize) {
+    let zero = T::constant(0.0);
+    s.e.clear();
+    s.e.resize(s.tops.len() * deg, zero);
+    let mut q = 0;
+    while q < s.tops.len() {
+        // The next LANES proper numerators.
+        let (mut group, mut count, mut top) = ([0usize; LANES], 0, 0);
+        while q < s.tops.len() && count < LANES {
+            if let Some(t) = s.tops[q] {
+                group[count] = q;
+                count += 1;
+                top = top.max(t.top);
+            }
+            q += 1;
+        }
+        if count == 0 {
+            break;
+        }
+        s.nt.clear();
+        s.nt.resize(top, [zero; LANES]);
+        s.ns.clear();
+        s.ns.resize(top, [zero; LANES]);
+        for (l, &g) in group[..count].iter().enumerate() {
+            let num = numerator_of(&s.nums, &s.rnums, g);
+            let len = s.tops[g].map_or(0, |t| t.top);
+            for (a, &c) in num[..len].iter().enumerate() {
+                s.nt[a][l] = c;
+                s.ns[a][l] = if a % 2 == 0 { c } else { -c };
+            }
+        }
+        for m in 0..top {
+            let lo = (2 * m).saturating_sub(top - 1);
+            let mut acc = [zero; LANES];
+            for a in lo..=(2 * m).min(top - 1) {
+                let (x, y) = (&s.nt[a], &s.ns[2 * m - a]);
+                for l in 0..LANES {
+                    acc[l] = acc[l] + x[l] * y[l];
+                }
+            }
+            for (l, &g) in group[..count].iter().enumerate() {
+                s.e[g * deg + m] = acc[l];
+            }
+        }
+    }
+}
+
+/// The mean square of one strictly proper numerator (trimmed to `t`, weighted as its denominator
+/// is) from its autocorrelation `e` and the Hurwitz solution `u` of the descending denominator
+/// `d`: `−(π/d_0) Σ_j e_{deg−1−j} u_j` times `level/(4π)`, refused when the error bound of the
+/// solve (probe `y`) exceeds [`CHAIN_MAX_REL_ERROR`] or a value overflows.
 #[allow(clippy::too_many_arguments)]
-fn numerator_mean_square<T: Scalar>(
-    num: &[T],
+fn mean_square<T: Scalar>(
+    e: &[T],
+    t: Trim,
     d: &[T],
     u: &[T],
     y: &[f64],
     level: f64,
     name: &dyn Fn() -> String,
 ) -> Result<T, FreqError> {
-    let zero = T::constant(0.0);
     let deg = d.len() - 1;
-    // Drop exactly-zero leading coefficients of degree ≥ deg. One whose value is zero but
-    // whose derivative is not (the tire damper c_u at 0 for the unsprung mass) makes the
-    // derivative diverge.
-    let mut top = num.len();
-    let mut derivative_diverges = false;
-    // Only coefficients of degree ≥ deg are dropped: lower zero coefficients still carry
-    // derivatives (a zero road damper at s¹ of every numerator).
-    while top > deg && num[top - 1].value() == 0.0 {
-        derivative_diverges |= num[top - 1].derivative() != 0.0;
-        top -= 1;
-    }
-    if top > deg {
-        // Not strictly proper (a road damper at this DOF, unweighted): the full-band mean
-        // square is infinite. Reported as +∞ for this DOF only.
-        return Ok(T::constant(f64::INFINITY));
-    }
-    // e_m: coefficient of s^(2m) in N(s)N(−s), dotted with the Hurwitz solution (and, for
-    // the error bound, with the probes and in absolute value).
-    let mut acc = zero;
+    let mut acc = T::constant(0.0);
     let (mut probe, mut abs) = (0.0f64, 0.0f64);
     for j in 0..deg {
         let mm = deg - 1 - j;
-        if 2 * mm > 2 * (top - 1) {
+        if mm >= t.top {
             continue;
         }
-        let mut e = zero;
-        let lo = (2 * mm).saturating_sub(top - 1);
-        for a in lo..=(2 * mm).min(top - 1) {
-            let b = 2 * mm - a;
-            let t = num[a] * num[b];
-            e = if b % 2 == 0 { e + t } else { e - t };
-        }
+        let e = e[mm];
         acc = acc + e * u[j];
         let ev = e.value();
         probe += ev * y[j];
         abs += (ev * u[j].value()).abs();
     }
-    // Relative error bound of this DOF's mean square (GEPP, then the dot product).
+    // Relative error bound of this mean square (GEPP, then the dot product).
     let bound = 2.0 * deg as f64 * f64::EPSILON * (probe.abs() + abs) / acc.value().abs();
     // (A NaN bound, from an overflow on the way, is refused too.)
     if bound.is_nan() || bound > CHAIN_MAX_REL_ERROR {
@@ -925,7 +1064,7 @@ fn numerator_mean_square<T: Scalar>(
     if !ms.value().is_finite() {
         return Err(FreqError::Overflow { dof: name() });
     }
-    Ok(if derivative_diverges {
+    Ok(if t.derivative_diverges {
         ms.with_infinite_derivative()
     } else {
         ms
@@ -1155,13 +1294,20 @@ pub struct ChainScratch<T> {
     t2: Vec<T>,
     den: Vec<T>,
     d: Vec<T>,
-    h: Vec<T>,
+    lu: HurwitzLu<T>,
     u: Vec<T>,
-    piv: Vec<usize>,
     y: Vec<f64>,
     out: Vec<T>,
     rnums: Vec<Vec<T>>,
     rout: Vec<T>,
+    /// Per numerator (DOFs, then responses), its [`Trim`] if it is strictly proper.
+    tops: Vec<Option<Trim>>,
+    /// The autocorrelations of every numerator, `deg` each.
+    e: Vec<T>,
+    /// [`LANES`] numerators' coefficients, interleaved.
+    nt: Vec<[T; LANES]>,
+    /// The same with alternating signs.
+    ns: Vec<[T; LANES]>,
 }
 
 impl ChainScratch<f64> {
@@ -1194,12 +1340,20 @@ fn white_level(road: &TemporalRoadPsd) -> Result<f64, FreqError> {
     })
 }
 
+/// `out = a * b` (convolution of ascending coefficients).
 fn poly_mul_into<T: Scalar>(a: &[T], b: &[T], out: &mut Vec<T>) {
     out.clear();
     out.resize(a.len() + b.len() - 1, T::constant(0.0));
+    poly_mul_add(a, b, out);
+}
+
+/// `out += a * b` for `out` of length `a.len() + b.len() − 1`: each coefficient gets its terms in
+/// ascending order of `a`'s index (the order of the plain double loop, so the same bits).
+fn poly_mul_add<T: Scalar>(a: &[T], b: &[T], out: &mut [T]) {
+    debug_assert_eq!(out.len() + 1, a.len() + b.len());
     for (i, &x) in a.iter().enumerate() {
-        for (j, &y) in b.iter().enumerate() {
-            out[i + j] = out[i + j] + x * y;
+        for (o, &y) in out[i..].iter_mut().zip(b) {
+            *o = *o + x * y;
         }
     }
 }
@@ -1220,23 +1374,157 @@ fn hurwitz_matrix<T: Scalar>(d: &[T], h: &mut Vec<T>) {
     }
 }
 
-/// Solves `H u = e_0` for the Hurwitz matrix `H_{rc} = d_{2c+1−r}` of the descending coefficients `d`
-/// (LU with partial pivoting on the values). Fails if `D` is not stable enough to pivot. The
-/// factors stay in `h` (unit-lower multipliers below the diagonal, rows interchanged as a whole)
-/// and the interchanges in `piv`, for [`crate::linalg::solve_factored`].
-fn hurwitz_first_column<T: Scalar>(
-    d: &[T],
-    h: &mut Vec<T>,
-    rhs: &mut Vec<T>,
-    piv: &mut Vec<usize>,
-) -> Result<(), FreqError> {
-    let n = d.len() - 1;
-    let zero = T::constant(0.0);
-    hurwitz_matrix(d, h);
-    rhs.clear();
-    rhs.resize(n, zero);
-    rhs[0] = T::constant(1.0);
-    crate::linalg::gepp_in_place(n, h, rhs, piv)
+/// The Hurwitz matrix of a denominator factored by LU with partial pivoting on the values, and
+/// `H u = e_0` solved, on the rows' spans: row `r` of `H_{rc} = d_{2c+1−r}` is nonzero only in
+/// columns `⌊r/2⌋ ..= ⌊(n+r−1)/2⌋`, an elimination step widens a row at most to its pivot row's
+/// span, and a row is interchanged with its span. Outside the spans the dense elimination
+/// ([`crate::linalg::gepp_in_place`], the oracle in `reference`) subtracts products with exact
+/// zeros, which change nothing (no entry of this matrix is a negative zero: its coefficients
+/// are positive and elimination only subtracts); so the factors and `u` are the same, bit for bit,
+/// and the loops skip about half the work.
+#[derive(Debug, Clone)]
+struct HurwitzLu<T> {
+    n: usize,
+    /// The factors, row-major `n × n`: unit-lower multipliers below the diagonal, `U` on and above
+    /// it, rows interchanged as a whole.
+    h: Vec<T>,
+    /// The row interchanged with row `k` at step `k`.
+    piv: Vec<usize>,
+    /// Per (interchanged) row, its first column that may be nonzero.
+    first: Vec<usize>,
+    /// Per row, its last column that may be nonzero.
+    last: Vec<usize>,
+}
+
+impl<T: Scalar> HurwitzLu<T> {
+    fn with_capacity(cap: usize) -> Self {
+        HurwitzLu {
+            n: 0,
+            h: Vec::with_capacity(cap * cap),
+            piv: Vec::with_capacity(cap),
+            first: Vec::with_capacity(cap),
+            last: Vec::with_capacity(cap),
+        }
+    }
+
+    /// Factors the Hurwitz matrix of the descending coefficients `d` and solves `H u = e_0` into
+    /// `u`. Fails if `D` is not stable enough to pivot (a zero pivot).
+    fn factor_solve(&mut self, d: &[T], u: &mut Vec<T>) -> Result<(), FreqError> {
+        let n = d.len() - 1;
+        self.n = n;
+        hurwitz_matrix(d, &mut self.h);
+        self.first.clear();
+        self.first.extend((0..n).map(|r| r / 2));
+        self.last.clear();
+        self.last
+            .extend((0..n).map(|r| ((n + r - 1) / 2).min(n - 1)));
+        u.clear();
+        u.resize(n, T::constant(0.0));
+        u[0] = T::constant(1.0);
+        self.piv.clear();
+        for k in 0..n {
+            let p = self.pivot(k)?;
+            self.interchange(k, p, u);
+            self.eliminate(k, u);
+        }
+        self.back_substitute(u);
+        Ok(())
+    }
+
+    /// The row of the largest `|value|` in column `k` at or below row `k` (the first of equals).
+    fn pivot(&self, k: usize) -> Result<usize, FreqError> {
+        let (n, h) = (self.n, &self.h);
+        let mut p = k;
+        for i in k + 1..n {
+            if h[i * n + k].value().abs() > h[p * n + k].value().abs() {
+                p = i;
+            }
+        }
+        if h[p * n + k].value() == 0.0 {
+            return Err(FreqError::Defective);
+        }
+        Ok(p)
+    }
+
+    /// Interchanges rows `k` and `p` (their spans, with the multipliers left of them) and `u`'s.
+    fn interchange(&mut self, k: usize, p: usize, u: &mut [T]) {
+        self.piv.push(p);
+        if p == k {
+            return;
+        }
+        let n = self.n;
+        let width = self.last[k].max(self.last[p]) + 1;
+        let (above, below) = self.h.split_at_mut(p * n);
+        above[k * n..k * n + width].swap_with_slice(&mut below[..width]);
+        u.swap(k, p);
+        self.first.swap(k, p);
+        self.last.swap(k, p);
+    }
+
+    /// Step `k`: every lower row with a nonzero in column `k` minus its multiple of row `k`, on row
+    /// `k`'s span; the multiplier stored in its place (a row whose multiplier underflows to zero
+    /// is left as it is, as the dense elimination leaves it).
+    fn eliminate(&mut self, k: usize, u: &mut [T]) {
+        let (n, last) = (self.n, self.last[k]);
+        let (upper, lower) = self.h.split_at_mut((k + 1) * n);
+        let pivot_row = &upper[k * n..];
+        let (pivot, span) = (pivot_row[k], &pivot_row[k + 1..=last]);
+        let uk = u[k];
+        for (i, row) in (k + 1..n).zip(lower.chunks_exact_mut(n)) {
+            let hik = row[k];
+            if hik.value() == 0.0 {
+                continue;
+            }
+            let f = hik / pivot;
+            if f.value() == 0.0 {
+                continue;
+            }
+            for (x, &y) in row[k + 1..=last].iter_mut().zip(span) {
+                *x = *x - f * y;
+            }
+            u[i] = u[i] - f * uk;
+            row[k] = f;
+            self.last[i] = self.last[i].max(last);
+        }
+    }
+
+    /// `U u = (the eliminated right-hand side)`, in place, on the rows' spans.
+    fn back_substitute(&self, u: &mut [T]) {
+        let n = self.n;
+        for k in (0..n).rev() {
+            let row = &self.h[k * n..(k + 1) * n];
+            let mut acc = u[k];
+            for (x, &y) in row[k + 1..=self.last[k]].iter().zip(&u[k + 1..]) {
+                acc = acc - *x * y;
+            }
+            u[k] = acc / row[k];
+        }
+    }
+
+    /// `H x = b` with the factors (values only), in place: [`crate::linalg::solve_factored`] on
+    /// the rows' spans.
+    fn solve_values(&self, x: &mut [f64]) {
+        let n = self.n;
+        for (k, &p) in self.piv.iter().enumerate() {
+            x.swap(k, p);
+        }
+        for i in 0..n {
+            let (row, f) = (&self.h[i * n..i * n + i], self.first[i]);
+            let mut acc = x[i];
+            for (l, &xk) in row[f..].iter().zip(&x[f..]) {
+                acc -= l.value() * xk;
+            }
+            x[i] = acc;
+        }
+        for k in (0..n).rev() {
+            let row = &self.h[k * n..(k + 1) * n];
+            let mut acc = x[k];
+            for (r, &xj) in row[k + 1..=self.last[k]].iter().zip(&x[k + 1..]) {
+                acc -= r.value() * xj;
+            }
+            x[k] = acc / row[k].value();
+        }
+    }
 }
 
 /// The probe of the Hurwitz solve's conditioning: `y = H⁻¹ (σ ∘ |H||u|)` with alternating signs
@@ -1246,7 +1534,7 @@ fn hurwitz_first_column<T: Scalar>(
 /// even coefficients makes them do (checked against the exact bound for the presets, weighted and
 /// not, and lightly damped chains: equal, or smaller only where the bound is far above the actual
 /// error). One solve instead of one per DOF (a small-sample estimate, Kenney–Laub).
-fn condition_probe<T: Scalar>(d: &[T], h: &[T], piv: &[usize], u: &[T], y: &mut Vec<f64>) {
+fn condition_probe<T: Scalar>(d: &[T], lu: &HurwitzLu<T>, u: &[T], y: &mut Vec<f64>) {
     let n = d.len() - 1;
     y.clear();
     for r in 0..n {
@@ -1259,7 +1547,7 @@ fn condition_probe<T: Scalar>(d: &[T], h: &[T], piv: &[usize], u: &[T], y: &mut 
         }
         y.push(if r % 2 == 0 { acc } else { -acc });
     }
-    crate::linalg::solve_factored(h, piv, y);
+    lu.solve_values(y);
 }
 
 /// `c = a * b` (convolution).
