@@ -614,7 +614,12 @@ impl ChainEvaluator {
                 got: p.len(),
             });
         }
-        for ((k, v), name) in self.kinds.iter().zip(p).zip(&self.names) {
+        let params = self.kinds.iter().zip(&self.names).zip(&self.nominal);
+        for (((k, name), nominal), v) in params.zip(p) {
+            // The model's own values are valid (a model always is): only changed ones are checked.
+            if v == nominal {
+                continue;
+            }
             k.check(name, *v)
                 .map_err(|e| FreqError::Parameter(e.to_string()))?;
         }
@@ -962,7 +967,7 @@ fn trim<T: Scalar>(num: &[T], deg: usize) -> Option<Trim> {
 }
 
 /// Numerators whose autocorrelations [`autocorrelations`] sums side by side.
-const LANES: usize = 4;
+const LANES: usize = 8;
 
 /// `e_m` of every strictly proper numerator `q` (those with a `s.tops[q]`) into `s.e[q·deg + m]`:
 /// the coefficient of `s^{2m}` in `N(s)N(−s)`, `Σ_{a+b=2m} (−1)^b N_a N_b` with `a` ascending, for
@@ -1315,6 +1320,11 @@ impl ChainScratch<f64> {
     pub fn response_rms(&self) -> Vec<f64> {
         self.rout.iter().map(|v| v.sqrt()).collect()
     }
+
+    /// The mean square of every response of the last evaluation (their RMS without a vector).
+    pub fn response_mean_squares(&self) -> &[f64] {
+        &self.rout
+    }
 }
 
 /// `∂(RMS_a/RMS_b)/∂p` for every parameter by the quotient rule, when both roles exist.
@@ -1412,12 +1422,19 @@ impl<T: Scalar> HurwitzLu<T> {
     fn factor_solve(&mut self, d: &[T], u: &mut Vec<T>) -> Result<(), FreqError> {
         let n = d.len() - 1;
         self.n = n;
-        hurwitz_matrix(d, &mut self.h);
         self.first.clear();
         self.first.extend((0..n).map(|r| r / 2));
         self.last.clear();
         self.last
             .extend((0..n).map(|r| ((n + r - 1) / 2).min(n - 1)));
+        // H_{rc} = d_{2c+1−r} on the spans ([`hurwitz_matrix`] without the tests of every entry).
+        self.h.clear();
+        self.h.resize(n * n, T::constant(0.0));
+        for (r, row) in self.h.chunks_exact_mut(n).enumerate() {
+            for c in self.first[r]..=self.last[r] {
+                row[c] = d[2 * c + 1 - r];
+            }
+        }
         u.clear();
         u.resize(n, T::constant(0.0));
         u[0] = T::constant(1.0);

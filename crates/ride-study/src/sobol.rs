@@ -291,21 +291,23 @@ impl SobolDesign {
 
     /// The `k + 2` points of row `row`: `A`, `B`, then `AB_i` for each parameter.
     pub fn row_points(&self, row: usize) -> Vec<Vec<f64>> {
+        let mut flat = Vec::new();
+        self.row_points_into(row, &mut flat);
+        flat.chunks_exact(self.k()).map(<[f64]>::to_vec).collect()
+    }
+
+    /// [`SobolDesign::row_points`] one after another into `out` (cleared first, `(k + 2) k`
+    /// values), into a buffer reused from row to row.
+    pub fn row_points_into(&self, row: usize, out: &mut Vec<f64>) {
         let k = self.k();
         let unit = |dim: usize| sobol_burley::sample(row as u32, dim as u32, self.seed) as f64;
-        let a: Vec<f64> = (0..k)
-            .map(|i| self.distributions[i].quantile(unit(i)))
-            .collect();
-        let b: Vec<f64> = (0..k)
-            .map(|i| self.distributions[i].quantile(unit(k + i)))
-            .collect();
-        let mut out = vec![a.clone(), b.clone()];
+        out.clear();
+        out.extend((0..k).map(|i| self.distributions[i].quantile(unit(i))));
+        out.extend((0..k).map(|i| self.distributions[i].quantile(unit(k + i))));
         for i in 0..k {
-            let mut ab = a.clone();
-            ab[i] = b[i];
-            out.push(ab);
+            out.extend_from_within(..k);
+            out[(2 + i) * k + i] = out[k + i];
         }
-        out
     }
 
     /// Evaluates rows `rows` of the design with `f` (parallel; results in row order). `tick` is called
@@ -335,17 +337,40 @@ impl SobolDesign {
         f: impl Fn(&mut S, &[f64]) -> Result<Vec<f64>, E> + Sync + Send,
         tick: impl Fn() + Sync,
     ) -> Result<Partial, E> {
+        let append = |s: &mut S, x: &[f64], out: &mut Vec<f64>| {
+            out.extend(f(s, x)?);
+            Ok(())
+        };
+        self.run_into(rows, metrics, signature, init, append, tick)
+    }
+
+    /// As [`SobolDesign::run_with`], with `f` appending a point's metrics to the row's outputs
+    /// (no vector per evaluation; the points of a row are made in a buffer of the job's).
+    pub fn run_into<S, E: Send>(
+        &self,
+        rows: Range<usize>,
+        metrics: Vec<String>,
+        signature: String,
+        init: impl Fn() -> S + Sync + Send,
+        f: impl Fn(&mut S, &[f64], &mut Vec<f64>) -> Result<(), E> + Sync + Send,
+        tick: impl Fn() + Sync,
+    ) -> Result<Partial, E> {
+        let (k, width) = (self.k(), (self.k() + 2) * metrics.len());
         let outputs: Result<Vec<Vec<f64>>, E> = rows
             .clone()
             .into_par_iter()
-            .map_init(init, |state, row| {
-                let mut all = Vec::new();
-                for x in self.row_points(row) {
-                    all.extend(f(state, &x)?);
-                }
-                tick();
-                Ok(all)
-            })
+            .map_init(
+                || (init(), Vec::new()),
+                |(state, points), row| {
+                    self.row_points_into(row, points);
+                    let mut all = Vec::with_capacity(width);
+                    for x in points.chunks_exact(k) {
+                        f(state, x, &mut all)?;
+                    }
+                    tick();
+                    Ok(all)
+                },
+            )
             .collect();
         Ok(Partial {
             design: self.clone(),

@@ -241,3 +241,41 @@ fn indices_do_not_depend_on_the_thread_count() {
         assert_eq!(bits(&other), bits(&one), "{threads} threads");
     }
 }
+
+#[test]
+fn row_points_are_a_b_and_a_with_one_column_of_b_and_run_into_equals_run() {
+    let d = SobolDesign::new(
+        vec!["x1".into(), "x2".into(), "x3".into()],
+        uniform_pi(3),
+        64,
+        3,
+    )
+    .unwrap();
+    let mut flat = Vec::new();
+    for row in [0, 1, 37, 63] {
+        let pts = d.row_points(row);
+        d.row_points_into(row, &mut flat);
+        assert_eq!(pts.concat(), flat);
+        let (a, b) = (&pts[0], &pts[1]);
+        assert!(
+            a.iter().zip(b).all(|(x, y)| x != y),
+            "row {row}: A and B differ"
+        );
+        for (i, ab) in pts[2..].iter().enumerate() {
+            for j in 0..3 {
+                assert_eq!(ab[j], if j == i { b[j] } else { a[j] }, "row {row} AB_{i}");
+            }
+        }
+    }
+    let whole = d
+        .run(0..64, vec!["y".into()], "s".into(), ishigami, || {})
+        .unwrap();
+    let append = |_: &mut (), x: &[f64], out: &mut Vec<f64>| {
+        out.extend(ishigami(x)?);
+        Ok::<(), ()>(())
+    };
+    let into = d
+        .run_into(0..64, vec!["y".into()], "s".into(), || (), append, || {})
+        .unwrap();
+    assert_eq!(into, whole);
+}

@@ -246,10 +246,12 @@ impl Evaluator<'_> {
 
     /// The metrics at `x`.
     pub fn eval(&self, x: &[f64]) -> Result<Vec<f64>> {
+        let mut out = Vec::new();
         match self.fast_scratch() {
-            Some(mut s) => self.eval_with(x, &mut s),
-            None => self.general(x),
+            Some(mut s) => self.eval_with(x, &mut s, &mut out)?,
+            None => return self.general(x),
         }
+        Ok(out)
     }
 
     /// Buffers for [`Evaluator::eval_in`], made once per thread: what the fast path allocates
@@ -260,9 +262,20 @@ impl Evaluator<'_> {
 
     /// [`Evaluator::eval`] with buffers from [`Evaluator::scratch`]: the same numbers.
     pub fn eval_in(&self, s: &mut EvalScratch, x: &[f64]) -> Result<Vec<f64>> {
+        let mut out = Vec::new();
+        self.eval_into(s, x, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`Evaluator::eval_in`] appending the metrics to `out` (no vector per evaluation); on an
+    /// error `out` is left as it was.
+    pub fn eval_into(&self, s: &mut EvalScratch, x: &[f64], out: &mut Vec<f64>) -> Result<()> {
         match &mut s.0 {
-            Some(s) => self.eval_with(x, s),
-            None => self.general(x),
+            Some(s) => self.eval_with(x, s, out),
+            None => {
+                out.extend(self.general(x)?);
+                Ok(())
+            }
         }
     }
 
@@ -275,8 +288,8 @@ impl Evaluator<'_> {
         })
     }
 
-    /// [`Evaluator::eval`] with the fast path's buffers.
-    fn eval_with(&self, x: &[f64], s: &mut FastScratch) -> Result<Vec<f64>> {
+    /// [`Evaluator::eval`] with the fast path's buffers, appended to `out`.
+    fn eval_with(&self, x: &[f64], s: &mut FastScratch, out: &mut Vec<f64>) -> Result<()> {
         let base = &self.study.base;
         if let Some((ev, road)) = &self.fast {
             // The same numbers as the general path (`SpectralPlan` runs this evaluator too), without
@@ -293,21 +306,32 @@ impl Evaluator<'_> {
                 });
             if grounded {
                 if let Ok((seat, stht)) = ev.evaluate_with(&s.p, road, &mut s.chain, &mut s.rms) {
-                    let responses = s.chain.response_rms();
-                    if s.rms.iter().chain(&responses).all(|r| r.is_finite()) {
-                        let m = crate::Metrics {
-                            rms_m_s2: s.rms.clone(),
-                            seat,
-                            stht,
-                        };
-                        let mut v = m.vector(base.name())?;
-                        v.extend(responses);
-                        return Ok(v);
+                    let responses = s.chain.response_mean_squares();
+                    if s.rms.iter().all(|r| r.is_finite())
+                        && responses.iter().all(|ms| ms.sqrt().is_finite())
+                    {
+                        // The RMS values, SEAT and STHT ([`crate::Metrics::vector`]), then the
+                        // responses.
+                        let start = out.len();
+                        out.extend_from_slice(&s.rms);
+                        out.extend(seat);
+                        out.extend(stht);
+                        if let Some(bad) = out[start..].iter().find(|v| !v.is_finite()) {
+                            let e = AnalysisError::failed(format!(
+                                "a metric is not finite ({bad}) for model {}",
+                                base.name()
+                            ));
+                            out.truncate(start);
+                            return Err(e);
+                        }
+                        out.extend(responses.iter().map(|ms| ms.sqrt()));
+                        return Ok(());
                     }
                 }
             }
         }
-        self.general(x)
+        out.extend(self.general(x)?);
+        Ok(())
     }
 
     /// The metrics at `x` by the analysis on a copy of the base model with `x` set.
@@ -343,7 +367,10 @@ impl Evaluator<'_> {
                 || self.fast_scratch(),
                 |s, (i, (x, o))| {
                     let r = match s {
-                        Some(s) => self.eval_with(x, s),
+                        Some(s) => {
+                            let mut v = Vec::with_capacity(m);
+                            self.eval_with(x, s, &mut v).map(|()| v)
+                        }
                         None => self.general(x),
                     };
                     (i, o, r)

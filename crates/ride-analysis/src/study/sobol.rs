@@ -129,12 +129,12 @@ pub fn run(study: &Study, config: &SobolConfig, tick: &(dyn Fn() + Sync)) -> Res
     let (design, rows) = design(study, config)?;
     let ev = study.evaluator(&design.parameters, "params")?;
     design
-        .run_with(
+        .run_into(
             rows,
             ev.names(),
             study.signature()?,
             || ev.scratch(),
-            |s, x| ev.eval_in(s, x),
+            |s, x, out| ev.eval_into(s, x, out),
             tick,
         )
         .map_err(|e| AnalysisError::failed(format!("sobol evaluation: {e}")))
