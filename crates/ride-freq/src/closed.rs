@@ -1351,6 +1351,7 @@ fn white_level(road: &TemporalRoadPsd) -> Result<f64, FreqError> {
 }
 
 /// `out = a * b` (convolution of ascending coefficients).
+#[inline(always)]
 fn poly_mul_into<T: Scalar>(a: &[T], b: &[T], out: &mut Vec<T>) {
     out.clear();
     out.resize(a.len() + b.len() - 1, T::constant(0.0));
@@ -1359,13 +1360,49 @@ fn poly_mul_into<T: Scalar>(a: &[T], b: &[T], out: &mut Vec<T>) {
 
 /// `out += a * b` for `out` of length `a.len() + b.len() − 1`: each coefficient gets its terms in
 /// ascending order of `a`'s index (the order of the plain double loop, so the same bits).
+#[inline(always)]
 fn poly_mul_add<T: Scalar>(a: &[T], b: &[T], out: &mut [T]) {
     debug_assert_eq!(out.len() + 1, a.len() + b.len());
-    for (i, &x) in a.iter().enumerate() {
-        for (o, &y) in out[i..].iter_mut().zip(b) {
-            *o = *o + x * y;
+    match *a {
+        // The chain's z (3 terms), l, l² and road coupling: coefficient by coefficient.
+        [a0, a1] => small_mul_add(&[a0, a1], b, out),
+        [a0, a1, a2] => small_mul_add(&[a0, a1, a2], b, out),
+        _ => {
+            for (i, &x) in a.iter().enumerate() {
+                for (o, &y) in out[i..].iter_mut().zip(b) {
+                    *o = *o + x * y;
+                }
+            }
         }
     }
+}
+
+/// [`poly_mul_add`] for `a` of `A` coefficients, one output coefficient at a time with its terms
+/// in ascending order of `a`'s index (the double loop's order); where every term exists the
+/// inner loop has no test, and the outer one runs over independent coefficients.
+#[inline(always)]
+fn small_mul_add<T: Scalar, const A: usize>(a: &[T; A], b: &[T], out: &mut [T]) {
+    let bl = b.len();
+    let edge = |m: usize, out: &mut [T]| {
+        let mut acc = out[m];
+        for i in m.saturating_sub(bl - 1)..=m.min(A - 1) {
+            acc = acc + a[i] * b[m - i];
+        }
+        out[m] = acc;
+    };
+    if bl < A {
+        (0..out.len()).for_each(|m| edge(m, out));
+        return;
+    }
+    (0..A - 1).for_each(|m| edge(m, out));
+    for (m, o) in out.iter_mut().enumerate().take(bl).skip(A - 1) {
+        let mut acc = *o;
+        for (i, &ai) in a.iter().enumerate() {
+            acc = acc + ai * b[m - i];
+        }
+        *o = acc;
+    }
+    (bl..out.len()).for_each(|m| edge(m, out));
 }
 
 /// The Hurwitz matrix `H_{rc} = d_{2c+1−r}` (row-major, `n × n`) of the descending coefficients
