@@ -524,3 +524,60 @@ fn issue_19_seat_optimum_with_a_bound_and_the_travel_limit_active_converges() {
     let mu_band = band_con["multiplier"].as_f64().unwrap();
     assert!(rel(mu_band, mu) < 0.02, "{mu_band} vs {mu}");
 }
+
+/// A limit no point of the box meets: the constraint is reported violated (JSON `satisfied`
+/// false, the table says by how much and what to do), not "inactive" with a zero multiplier.
+#[test]
+fn optimise_reports_a_constraint_it_could_not_meet_as_violated() {
+    let args = [
+        "optimise",
+        "--preset",
+        "quarter-car",
+        "--set",
+        "c_u=100",
+        "--params",
+        "k_s",
+        "--objective",
+        "rms_s",
+        "--constraint",
+        "rms_rel_u_road<=0.01",
+        "--band",
+        "full",
+        "--starts",
+        "1",
+    ];
+    let (code, table, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(table.contains("VIOLATED by "), "{table}");
+    assert!(
+        table.contains("no start found a point of the box"),
+        "{table}"
+    );
+    assert!(!table.contains("inactive"), "{table}");
+    let mut json_args = args.to_vec();
+    json_args.extend(["--format", "json"]);
+    let (_, json, _) = run(&json_args);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let c = &v["constraints"][0];
+    assert_eq!(c["satisfied"], false);
+    assert!(c["value"].as_f64().unwrap() > 1.01 * c["limit"].as_f64().unwrap());
+    assert_eq!(v["converged"], false);
+    // A feasible problem's constraints are satisfied.
+    let (_, ok, _) = run(&[
+        "optimise",
+        "--preset",
+        "quarter-car",
+        "--params",
+        "k_s,c_s",
+        "--objective",
+        "rms_s",
+        "--constraint",
+        "rms_rel_s_u<=0.02",
+        "--band",
+        "full",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&ok).unwrap();
+    assert_eq!(v["constraints"][0]["satisfied"], true);
+}

@@ -28,6 +28,9 @@ use crate::plot::{Axis, Plot, Series};
 
 pub mod metric;
 
+/// Largest scaled violation `metric/limit − 1` of a constraint counted as met.
+const FEASIBLE: f64 = 1e-6;
+
 pub use metric::{Metric, Source};
 
 /// Most starts.
@@ -96,6 +99,9 @@ pub struct ConstraintReport {
     pub value: f64,
     /// True when it binds.
     pub active: bool,
+    /// True when the metric is within its limit (to 1e-6 relative); false when no start found a
+    /// point of the box that meets it (the least violation found is reported).
+    pub satisfied: bool,
     /// `μ = −∂f*/∂limit` (module documentation).
     pub multiplier: f64,
 }
@@ -342,6 +348,7 @@ impl Problem {
         let mut best: Option<AlResult> = None;
         let (mut iterations, mut evaluations) = (0, 0);
         let violation = |r: &AlResult| r.at.g.iter().fold(0.0f64, |s, g| s.max(*g));
+        let feasible = |v: f64| v <= FEASIBLE;
         for u0 in points {
             let r = self.solve_from(u0)?;
             iterations += r.iterations;
@@ -350,7 +357,6 @@ impl Problem {
                 None => true,
                 Some(b) => {
                     let (vr, vb) = (violation(&r), violation(b));
-                    let feasible = |v: f64| v <= 1e-6;
                     match (feasible(vr), feasible(vb)) {
                         (true, false) => true,
                         (false, true) => false,
@@ -388,6 +394,7 @@ impl Problem {
                     limit: c.limit,
                     value: (r.at.g[i] + 1.0) * c.limit,
                     active: r.multipliers[i] > 0.0 || r.at.g[i].abs() <= 1e-6,
+                    satisfied: r.at.g[i] <= FEASIBLE,
                     multiplier: r.multipliers[i] * self.f0 / c.limit,
                 })
                 .collect(),
@@ -605,14 +612,28 @@ impl OptimiseReport {
             g(self.objective.value)
         );
         for c in &self.constraints {
+            let state = match (c.satisfied, c.active) {
+                (false, _) => format!(
+                    "VIOLATED by {} %",
+                    fixed(100.0 * (c.value / c.limit - 1.0), 2, false)
+                ),
+                (true, true) => "active".to_string(),
+                (true, false) => "inactive".to_string(),
+            };
             let _ = writeln!(
                 s,
-                "  subject to {} <= {}: {}  {}  multiplier {}",
+                "  subject to {} <= {}: {}  {state}  multiplier {}",
                 c.metric,
                 g(c.limit),
                 g(c.value),
-                if c.active { "active" } else { "inactive" },
                 g(c.multiplier)
+            );
+        }
+        if self.constraints.iter().any(|c| !c.satisfied) {
+            let _ = writeln!(
+                s,
+                "  no start found a point of the box meeting every constraint: the least violation \
+                 found is shown (widen --bounds or relax the limit)"
             );
         }
         let _ = writeln!(
