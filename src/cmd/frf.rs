@@ -168,9 +168,6 @@ impl TryFrom<&FrfArgs> for FrfConfig {
     }
 }
 
-/// Rows formatted together (on every core) before they are written.
-const BLOCK_ROWS: usize = 8192;
-
 pub fn run(args: &FrfArgs) -> CliResult {
     let force = args.force.force;
     let out = OutputPath::optional("--out", args.out.as_ref(), force)?;
@@ -179,7 +176,7 @@ pub fn run(args: &FrfArgs) -> CliResult {
     let model = args.model.load()?;
     grid(&args.grid)?;
     let config = FrfConfig::try_from(args)?;
-    let mut frf = Frf::new(&model, &config)?;
+    let frf = Frf::new(&model, &config)?;
     let mut csv = CsvWriter::numeric(Sink::open(out.as_ref())?);
     csv.text_row(frf.header())
         .map_err(|e| csv.get_ref().error(e))?;
@@ -191,23 +188,15 @@ pub fn run(args: &FrfArgs) -> CliResult {
         db: args.plot_db,
     };
     let mut plot = plot_out.as_ref().map(|_| frf.plot_collector_with(options));
-    // Rows are formatted a block at a time on every core (most of the command's time), by a
-    // second thread while the next block is computed.
-    let width = frf.header().len();
-    let piped = csv.pipe_rows(width, BLOCK_ROWS, |pipe| {
-        frf.for_each_row(|row: &[f64]| -> CliResult<()> {
-            // A stopped writer's error is the pipe's.
-            pipe.push(row)
-                .map_err(|_| CliError::failure("--out: writer stopped"))?;
-            if let Some(p) = plot.as_mut() {
-                p.push(row);
-            }
-            Ok(())
-        })
+    // Blocks of rows computed and formatted on every core, written in order.
+    let piped = csv.write_blocks(&frf, |row: &[f64]| {
+        if let Some(p) = plot.as_mut() {
+            p.push(row);
+        }
     });
     match piped {
         Ok(()) => {}
-        Err(PipeError::Produce(e)) => return Err(e),
+        Err(PipeError::Produce(e)) => return Err(e.into()),
         Err(PipeError::Write(e)) => return Err(csv.get_ref().error(e)),
     }
     if let (Some(path), Some(plot)) = (&plot_out, plot) {

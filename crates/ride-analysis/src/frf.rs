@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{AnalysisError, Result};
 use crate::metrics::ensure_finite;
-use crate::number::show;
+use crate::number::{show, RowBlocks};
 use crate::plot::{Axis, Figure, Panel, Series};
 use crate::road::MAX_FREQUENCY_HZ;
 
@@ -279,7 +279,8 @@ fn singular(frequency_hz: f64, model_name: &str) -> AnalysisError {
 /// `H(jω)` of a model planned once (solver set up or modal form factored), evaluated on any
 /// frequencies as complex values, weighted by an ISO 2631-1 curve when asked; the STHT and SEAT
 /// curves from those values. [`Frf`] streams `ride frf`'s rows through it; the Python package
-/// fills numpy arrays with it.
+/// fills numpy arrays with it. A clone is a plan of its own (a thread's).
+#[derive(Clone)]
 pub struct FrfPlan {
     plan: ResponsePlan,
     /// The model and method, for the plans of the worker threads of [`FrfPlan::evaluate_parallel`].
@@ -673,93 +674,138 @@ impl Frf {
             + usize::from(self.plan.seat.is_some())
     }
 
+    /// Numbers a row: the length of [`Frf::header`].
+    pub fn width(&self) -> usize {
+        1 + 2 * self.plan.dofs
+            + usize::from(self.plan.stht.is_some())
+            + usize::from(self.plan.seat.is_some())
+            + 2 * self.channels.len()
+            + self
+                .per_input
+                .as_ref()
+                .map_or(0, |(p, _)| 2 * p.contacts() * self.plan.dofs)
+    }
+
     /// Computes every row in grid order and hands it to `sink` as `[f, |H_1|, ∠H_1, …, stht,
     /// seat]` (the phases unwrapped along the grid with [`FrfConfig::unwrap_phase`]); a
-    /// non-finite value stops with an error, as does an error of `sink`.
+    /// non-finite value stops with an error after the rows before it, as does an error of
+    /// `sink`. One thread; [`crate::number::CsvWriter::write_blocks`] writes the same rows on
+    /// every core ([`RowBlocks`]).
     pub fn for_each_row<E: From<AnalysisError>>(
-        &mut self,
+        &self,
         mut sink: impl FnMut(&[f64]) -> std::result::Result<(), E>,
     ) -> std::result::Result<(), E> {
-        let dofs = self.plan.dofs;
-        let mut freqs = Vec::with_capacity(BLOCK);
-        let mut values = vec![C64::new(0.0, 0.0); BLOCK * dofs];
-        let mut ratios = [vec![0.0; BLOCK], vec![0.0; BLOCK]];
-        let mut resp: Vec<C64> = Vec::with_capacity(BLOCK * self.channels.len());
-        let mut row = Vec::with_capacity(1 + 2 * dofs + 2);
-        let mut previous: Vec<Option<f64>> = vec![None; dofs + self.channels.len()];
-        let mut start = 0;
-        while start < self.grid.len() {
-            let end = (start + BLOCK).min(self.grid.len());
-            freqs.clear();
-            freqs.extend((start..end).map(|i| self.grid.at(i)));
-            let n = freqs.len();
-            let h = &mut values[..n * dofs];
-            self.plan.evaluate(&freqs, h)?;
-            // Responses from the unweighted H (the plan is unweighted when there are responses
-            // and a weighting); then the weighting of the DOF columns and the accelerations.
-            resp.clear();
-            for (i, &f) in freqs.iter().enumerate() {
-                let omega = 2.0 * std::f64::consts::PI * f;
-                let hi = &mut h[i * dofs..(i + 1) * dofs];
-                let g = self.weighting.as_ref().map(|w| w.response(f));
-                for c in &self.channels {
-                    let r = c.evaluate(omega, hi);
-                    resp.push(match g {
-                        Some(g) if c.is_weighted() => r * g,
-                        _ => r,
-                    });
-                }
-                if let Some(g) = g {
-                    hi.iter_mut().for_each(|v| *v *= g);
-                }
+        let (mut worker, mut carry, mut rows) = (self.worker(), self.carry(), Vec::new());
+        for k in 0..self.blocks() {
+            rows.clear();
+            let produced = self.block_rows(&mut worker, k, &mut rows);
+            self.unwrap_rows(&mut carry, &mut rows);
+            for row in rows.chunks_exact(self.width()) {
+                sink(row)?;
             }
-            let [stht, seat] = &mut ratios;
-            if let Some(r) = self.plan.stht {
-                ratio_curve(h, dofs, r, &mut stht[..n]);
-            }
-            if let Some(r) = self.plan.seat {
-                ratio_curve(h, dofs, r, &mut seat[..n]);
-            }
-            for (i, &f) in freqs.iter().enumerate() {
-                row.clear();
-                row.push(f);
-                for (v, prev) in h[i * dofs..(i + 1) * dofs].iter().zip(&mut previous) {
-                    let (m, mut p) = (v.norm(), phase_deg(*v));
-                    ensure_finite("ride frf", [m, p])?;
-                    if self.unwrap_phase {
-                        p = unwrap(*prev, p);
-                        *prev = Some(p);
-                    }
-                    row.push(m);
-                    row.push(p);
-                }
-                let first = row.len();
-                if self.plan.stht.is_some() {
-                    row.push(ratios[0][i]);
-                }
-                if self.plan.seat.is_some() {
-                    row.push(ratios[1][i]);
-                }
-                ensure_finite("ride frf", row[first..].iter().copied())?;
-                let nr = self.channels.len();
-                for (r, prev) in resp[i * nr..(i + 1) * nr].iter().zip(&mut previous[dofs..]) {
-                    let (m, mut p) = (r.norm(), phase_deg(*r));
-                    ensure_finite("ride frf", [m, p])?;
-                    if self.unwrap_phase {
-                        p = unwrap(*prev, p);
-                        *prev = Some(p);
-                    }
-                    row.push(m);
-                    row.push(p);
-                }
-                if let Some((p, w)) = &self.per_input {
-                    per_input_columns(p, w.as_ref(), f, &self.plan.model_name, &mut row)?;
-                }
-                sink(&row)?;
-            }
-            start = end;
+            produced?;
         }
         Ok(())
+    }
+
+    /// The rows of block `k` (frequencies `k·BLOCK..`, phases wrapped) appended to `rows`; on an
+    /// error (a natural frequency of an undamped model, a non-finite value), the rows before it.
+    fn block_rows(&self, w: &mut FrfWorker, k: usize, rows: &mut Vec<f64>) -> Result<()> {
+        let dofs = self.plan.dofs;
+        let (start, end) = (k * BLOCK, ((k + 1) * BLOCK).min(self.grid.len()));
+        w.freqs.clear();
+        w.freqs.extend((start..end).map(|i| self.grid.at(i)));
+        let n = w.freqs.len();
+        let h = &mut w.values[..n * dofs];
+        w.plan.evaluate(&w.freqs, h)?;
+        self.weigh_and_respond(&w.freqs, h, &mut w.resp);
+        let [stht, seat] = &mut w.ratios;
+        if let Some(r) = self.plan.stht {
+            ratio_curve(h, dofs, r, &mut stht[..n]);
+        }
+        if let Some(r) = self.plan.seat {
+            ratio_curve(h, dofs, r, &mut seat[..n]);
+        }
+        let nr = self.channels.len();
+        for (i, &f) in w.freqs.iter().enumerate() {
+            let at = rows.len();
+            let values = (&h[i * dofs..(i + 1) * dofs], &w.resp[i * nr..(i + 1) * nr]);
+            if let Err(e) = self.push_row(f, values, [stht[i], seat[i]], rows) {
+                rows.truncate(at);
+                return Err(e);
+            }
+        }
+        Ok(())
+    }
+
+    /// The responses of a block from the unweighted `h` into `resp` (frequency-major), then the
+    /// weighting of `h` and of the acceleration responses (the plan is unweighted when there
+    /// are responses and a weighting).
+    fn weigh_and_respond(&self, freqs: &[f64], h: &mut [C64], resp: &mut Vec<C64>) {
+        let dofs = self.plan.dofs;
+        resp.clear();
+        for (&f, hi) in freqs.iter().zip(h.chunks_exact_mut(dofs)) {
+            let omega = 2.0 * std::f64::consts::PI * f;
+            let g = self.weighting.as_ref().map(|w| w.response(f));
+            for c in &self.channels {
+                let r = c.evaluate(omega, hi);
+                resp.push(match g {
+                    Some(g) if c.is_weighted() => r * g,
+                    _ => r,
+                });
+            }
+            if let Some(g) = g {
+                hi.iter_mut().for_each(|v| *v *= g);
+            }
+        }
+    }
+
+    /// One row appended to `rows`: `f`, magnitude and phase of every DOF (`values.0`), STHT and
+    /// SEAT (of `ratios`, when the model has them), every response (`values.1`), each contact's
+    /// own transmissibility.
+    fn push_row(
+        &self,
+        f: f64,
+        (h, resp): (&[C64], &[C64]),
+        ratios: [f64; 2],
+        rows: &mut Vec<f64>,
+    ) -> Result<()> {
+        rows.push(f);
+        push_polar(h, rows)?;
+        let first = rows.len();
+        if self.plan.stht.is_some() {
+            rows.push(ratios[0]);
+        }
+        if self.plan.seat.is_some() {
+            rows.push(ratios[1]);
+        }
+        ensure_finite("ride frf", rows[first..].iter().copied())?;
+        push_polar(resp, rows)?;
+        if let Some((p, w)) = &self.per_input {
+            per_input_columns(p, w.as_ref(), f, &self.plan.model_name, rows)?;
+        }
+        Ok(())
+    }
+
+    /// The phases of `rows` (DOFs and responses) unwrapped along the grid on from `previous`
+    /// (each one's last phase, updated), with [`FrfConfig::unwrap_phase`]; blocks in order.
+    fn unwrap_rows(&self, previous: &mut [Option<f64>], rows: &mut [f64]) {
+        if !self.unwrap_phase {
+            return;
+        }
+        let dofs = self.plan.dofs;
+        let responses =
+            rows_first_response(dofs, self.plan.stht.is_some(), self.plan.seat.is_some());
+        for row in rows.chunks_exact_mut(self.width()) {
+            let phases = (0..dofs)
+                .map(|d| 2 + 2 * d)
+                .chain((0..self.channels.len()).map(|c| responses + 1 + 2 * c));
+            for (i, prev) in phases.zip(previous.iter_mut()) {
+                let p = unwrap(*prev, row[i]);
+                row[i] = p;
+                *prev = Some(p);
+            }
+        }
     }
 
     /// A collector of the rows for the transmissibility plot (decimated, see [`Decimator`]), drawn
@@ -801,6 +847,73 @@ impl Frf {
             },
         }
     }
+}
+
+/// One thread's state for the blocks of an [`Frf`]: a plan of its own and a block's buffers.
+pub struct FrfWorker {
+    plan: FrfPlan,
+    freqs: Vec<f64>,
+    values: Vec<C64>,
+    ratios: [Vec<f64>; 2],
+    resp: Vec<C64>,
+}
+
+/// The rows of `ride frf`, [`BLOCK`] frequencies a block; the phase unwrapping is the carry.
+impl RowBlocks for Frf {
+    type Worker = FrfWorker;
+    type Carry = Vec<Option<f64>>;
+    type Error = AnalysisError;
+
+    fn width(&self) -> usize {
+        Frf::width(self)
+    }
+
+    fn blocks(&self) -> usize {
+        self.grid.len().div_ceil(BLOCK)
+    }
+
+    fn worker(&self) -> FrfWorker {
+        let dofs = self.plan.dofs;
+        FrfWorker {
+            plan: self.plan.clone(),
+            freqs: Vec::with_capacity(BLOCK),
+            values: vec![C64::new(0.0, 0.0); BLOCK * dofs],
+            ratios: [vec![0.0; BLOCK], vec![0.0; BLOCK]],
+            resp: Vec::with_capacity(BLOCK * self.channels.len()),
+        }
+    }
+
+    fn carry(&self) -> Vec<Option<f64>> {
+        vec![None; self.plan.dofs + self.channels.len()]
+    }
+
+    fn ordered(&self) -> bool {
+        self.unwrap_phase
+    }
+
+    fn rows(&self, worker: &mut FrfWorker, k: usize, rows: &mut Vec<f64>) -> Result<()> {
+        self.block_rows(worker, k, rows)
+    }
+
+    fn pass_on(&self, carry: &mut Vec<Option<f64>>, rows: &mut [f64]) {
+        self.unwrap_rows(carry, rows)
+    }
+}
+
+/// Index in a row of the first response's magnitude: after `f`, the DOFs and STHT and SEAT.
+fn rows_first_response(dofs: usize, stht: bool, seat: bool) -> usize {
+    1 + 2 * dofs + usize::from(stht) + usize::from(seat)
+}
+
+/// Magnitude and (wrapped) phase of every value appended to `rows`; a non-finite one refused.
+fn push_polar(values: &[C64], rows: &mut Vec<f64>) -> Result<()> {
+    for v in values {
+        let (m, p) = (v.norm(), phase_deg(*v));
+        ensure_finite("ride frf", [m, p])?;
+        rows.push(m);
+        rows.push(p);
+    }
+    Ok(())
 }
 
 /// `p` (degrees) plus the multiple of 360° that puts it nearest `previous`.

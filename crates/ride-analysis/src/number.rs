@@ -8,6 +8,9 @@
 //! layout to the `core::fmt` oracle ([`num_by_fmt`]) bit for bit.
 use std::io;
 
+mod blocks;
+pub use blocks::RowBlocks;
+
 /// A number as CSV writes it: the shortest decimal that reads back to the same f64, in exponent
 /// form outside [1e-5, 1e16) (a decayed `1.2e-200` is 8 characters, not 200).
 #[derive(Debug, Clone, Copy)]
@@ -48,25 +51,32 @@ impl NumBuf {
     /// `v` as [`Num`] writes it.
     #[inline]
     pub fn format(&mut self, v: f64) -> &str {
-        if may_tie(v) {
-            return self.format_by_fmt(v);
-        }
+        // The bytes are ASCII digits, signs, '.', 'e', `NaN` and `inf`.
+        std::str::from_utf8(self.format_bytes(v)).unwrap_or_default()
+    }
+
+    /// [`NumBuf::format`] as bytes (no UTF-8 check: what the CSV rows copy).
+    #[inline]
+    pub fn format_bytes(&mut self, v: f64) -> &[u8] {
         // zmij's fixed range is exactly [1e-5, 1e16) (decimal exponents -5..=15), like ours; it
         // writes integers as `100.0` and exponents as `1e+16`, where Rust writes `100` and `1e16`.
-        let large = v.abs() >= 1e16 && v.is_finite();
-        let s = self.digits.format(v);
-        if large {
-            let b = s.as_bytes();
-            let plus = b.iter().position(|&c| c == b'+').unwrap_or(b.len());
-            let n = b.len() - 1;
-            self.out[..plus].copy_from_slice(&b[..plus]);
-            self.out[plus..n].copy_from_slice(&b[plus + 1..]);
-            // The bytes are ASCII digits, signs, '.' and 'e'.
-            return std::str::from_utf8(&self.out[..n]).unwrap_or_default();
+        // Which of these applies is read from the bits, not from the digits just written (reading
+        // them back stalled on the stores: 10 % of a long CSV).
+        let layout = layout(v);
+        if layout == Layout::Tie {
+            return self.format_by_fmt(v).as_bytes();
         }
-        match s.strip_suffix(".0") {
-            Some(integer) => integer,
-            None => s,
+        let b = self.digits.format(v).as_bytes();
+        match layout {
+            Layout::Integer => &b[..b.len() - 2],
+            Layout::Large => {
+                let plus = b.iter().position(|&c| c == b'+').unwrap_or(b.len());
+                let n = b.len() - 1;
+                self.out[..plus].copy_from_slice(&b[..plus]);
+                self.out[plus..n].copy_from_slice(&b[plus + 1..]);
+                &self.out[..n]
+            }
+            Layout::AsIs | Layout::Tie => b,
         }
     }
 
@@ -95,43 +105,84 @@ impl std::fmt::Display for NumByFmt {
     }
 }
 
-/// Whether `v` may lie exactly halfway between two shortest decimals, where `zmij` rounds the
-/// last digit to even and `core::fmt` up: only when the exact decimal value of `v` has 17 or 18
-/// significant digits (a shortest form has 16 or 17 digits when two of them round-trip, one
-/// more for the tie's `5`). Such values (short dyadic fractions like 2⁻²⁵) take `core::fmt`'s path.
+/// How zmij's digits of `v` become [`Num`]'s.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Layout {
+    /// As zmij writes them: non-integers, exponent forms below 1e-5, `NaN`, `inf`.
+    AsIs,
+    /// An integer below 1e16 (zero included): zmij's `.0` dropped.
+    Integer,
+    /// At least 1e16 (exponent form): zmij's `+` of the exponent dropped.
+    Large,
+    /// `v` may lie exactly halfway between two shortest decimals, where `zmij` rounds the last
+    /// digit to even and `core::fmt` up: only when the exact decimal value of `v` has 17 or 18
+    /// significant digits (a shortest form has 16 or 17 digits when two of them round-trip, one
+    /// more for the tie's `5`). Such values (short dyadic fractions like 2⁻²⁵) take `core::fmt`'s
+    /// path.
+    Tie,
+}
+
+/// The [`Layout`] of `v`, from its bits: `v = m·2^e` with `m` odd; an integer when `e ≥ 0`.
 #[inline]
-fn may_tie(v: f64) -> bool {
+fn layout(v: f64) -> Layout {
     let bits = v.to_bits();
     let biased = ((bits >> 52) & 0x7ff) as i32;
-    if biased == 0 || biased == 0x7ff {
-        // Zero, subnormals (hundreds of exact digits), NaN and infinities.
-        return false;
+    if biased == 0 {
+        // Zero (`0.0`) or a subnormal (hundreds of exact digits: never a tie).
+        return if bits << 1 == 0 {
+            Layout::Integer
+        } else {
+            Layout::AsIs
+        };
+    }
+    if biased == 0x7ff {
+        return Layout::AsIs;
     }
     let m = (bits & ((1u64 << 52) - 1)) | (1u64 << 52);
     let tz = m.trailing_zeros();
     let e = biased - 1075 + tz as i32;
-    // Most values: an odd 53-bit significand times 2^e with e < -27 has more than 18 digits.
-    if !(-27..=60).contains(&e) {
-        return false;
-    }
     let m = m >> tz;
     const TEN_16: u128 = 10_000_000_000_000_000;
     const TEN_18: u128 = 1_000_000_000_000_000_000;
     if e < 0 {
-        // The exact value is m·5^-e·10^e, and m·5^-e is odd: no trailing zeros to strip.
+        // A fraction (below 2^53 < 1e16). An odd m times 2^e with e < -27 has more than 18
+        // digits; otherwise the exact value is m·5^-e·10^e, and m·5^-e is odd: no trailing zeros.
+        if e < -27 {
+            return Layout::AsIs;
+        }
         let n = u128::from(m) * u128::from(POW5[(-e) as usize]);
-        (TEN_16..TEN_18).contains(&n)
-    } else {
-        // An integer m·2^e: strip its trailing decimal zeros.
-        let mut n = u128::from(m) << e;
-        if n >= TEN_18 * 1000 {
-            return false;
-        }
-        while n % 10 == 0 {
-            n /= 10;
-        }
-        (TEN_16..TEN_18).contains(&n)
+        return if (TEN_16..TEN_18).contains(&n) {
+            Layout::Tie
+        } else {
+            Layout::AsIs
+        };
     }
+    if v.abs() < 1e16 {
+        // Below 1e16 an integer has at most 16 digits: never a tie.
+        return Layout::Integer;
+    }
+    if e > 60 {
+        return Layout::Large;
+    }
+    // An integer m·2^e: strip its trailing decimal zeros.
+    let mut n = u128::from(m) << e;
+    if n >= TEN_18 * 1000 {
+        return Layout::Large;
+    }
+    while n % 10 == 0 {
+        n /= 10;
+    }
+    if (TEN_16..TEN_18).contains(&n) {
+        Layout::Tie
+    } else {
+        Layout::Large
+    }
+}
+
+/// Whether `v` takes `core::fmt`'s path ([`Layout::Tie`]).
+#[cfg(test)]
+fn may_tie(v: f64) -> bool {
+    layout(v) == Layout::Tie
 }
 
 /// 5^k for k ≤ 27 (5^27 < 2^64).
@@ -173,24 +224,86 @@ pub struct CsvWriter<W: io::Write> {
 /// Rows per task of [`CsvWriter::number_rows`].
 const ROWS_PER_TASK: usize = 512;
 
+/// Bytes a number of a row takes at most with its separator: `-1.2345678901234567e-308` and `,`.
+const MAX_CELL: usize = 25;
+
 /// Rows of numbers as the csv crate writes them, straight into bytes: a number (digits, a sign,
 /// `.`, `e`, `inf`, `NaN`) never needs quoting, so the record is its fields joined by `,` and
 /// ended by `\n` in every quoting style; skipping the csv writer's per-field state machine and
 /// its buffer's extra copy halves the cost of a long table. `csv_rows_of_numbers_match_the_csv_crate`
 /// holds the bytes to the csv crate's.
 fn number_block(block: &[f64], width: usize) -> Vec<u8> {
-    let mut out = Vec::with_capacity(block.len() * 24);
-    let mut num = NumBuf::new();
-    for row in block.chunks(width) {
-        for (i, &v) in row.iter().enumerate() {
-            if i > 0 {
-                out.push(b',');
-            }
-            out.extend_from_slice(num.format(v).as_bytes());
-        }
-        out.push(b'\n');
-    }
+    let mut out = Vec::new();
+    let n = number_block_into(block, width, &mut out);
+    out.truncate(n);
     out
+}
+
+/// Numbers formatted before the first of them is copied out ([`number_block_into`]).
+const GROUP: usize = 8;
+
+/// [`number_block`] into the front of `out`, which is grown when too short and never shrunk (a
+/// buffer reused block after block is zeroed once); returns the number of bytes written.
+///
+/// The numbers are formatted [`GROUP`] at a time, each into a buffer of its own, and copied out
+/// after the group: a number's digits read back right after zmij stored them (in pieces) stall
+/// on store forwarding (≈ 10 cycles, a tenth of a long CSV's time); a group later they are in
+/// the cache.
+pub(crate) fn number_block_into(block: &[f64], width: usize, out: &mut Vec<u8>) -> usize {
+    let need = block.len() * MAX_CELL;
+    if out.len() < need {
+        out.resize(need, 0);
+    }
+    let mut bufs: [NumBuf; GROUP] = std::array::from_fn(|_| NumBuf::new());
+    let (mut at, mut column) = (0, 0);
+    for group in block.chunks(GROUP) {
+        let mut digits: [&[u8]; GROUP] = [&[]; GROUP];
+        for ((d, buf), &v) in digits.iter_mut().zip(bufs.iter_mut()).zip(group) {
+            *d = buf.format_bytes(v);
+        }
+        for d in &digits[..group.len()] {
+            at = put(out, at, d);
+            column += 1;
+            out[at] = if column == width {
+                column = 0;
+                b'\n'
+            } else {
+                b','
+            };
+            at += 1;
+        }
+    }
+    at
+}
+
+/// Copies `s` (a formatted number, at most 24 bytes) into `out` at `at` by two overlapping
+/// fixed-size moves instead of a `memcpy` call (a tenth of a long CSV's time); returns the end.
+#[inline]
+fn put(out: &mut [u8], at: usize, s: &[u8]) -> usize {
+    let n = s.len();
+    let dst = &mut out[at..at + n];
+    if n >= 16 {
+        let (head, tail) = (word::<16>(s, 0), word::<16>(s, n - 16));
+        dst[..16].copy_from_slice(&head);
+        dst[n - 16..].copy_from_slice(&tail);
+    } else if n >= 8 {
+        let (head, tail) = (word::<8>(s, 0), word::<8>(s, n - 8));
+        dst[..8].copy_from_slice(&head);
+        dst[n - 8..].copy_from_slice(&tail);
+    } else {
+        for (d, c) in dst.iter_mut().zip(s) {
+            *d = *c;
+        }
+    }
+    at + n
+}
+
+/// The `N` bytes of `s` from `at` as an array (one load).
+#[inline]
+fn word<const N: usize>(s: &[u8], at: usize) -> [u8; N] {
+    let mut w = [0; N];
+    w.copy_from_slice(&s[at..at + N]);
+    w
 }
 
 fn builder(numeric: bool) -> csv::WriterBuilder {
@@ -263,7 +376,6 @@ impl<W: io::Write> CsvWriter<W> {
     pub fn number_rows(&mut self, rows: &[f64], width: usize) -> io::Result<()> {
         use rayon::prelude::*;
         assert!(width > 0 && rows.len() % width == 0, "whole rows");
-        let numeric = self.numeric;
         let blocks: Vec<Vec<u8>> = rows
             .par_chunks(ROWS_PER_TASK * width)
             .map(|block| number_block(block, width))
@@ -271,20 +383,29 @@ impl<W: io::Write> CsvWriter<W> {
         if blocks.is_empty() {
             return Ok(());
         }
-        // The csv writer hands out its inner writer only by value: take it, append the blocks,
-        // and wrap it again (at a row boundary, so no state is lost).
+        self.with_inner(|out| blocks.iter().try_for_each(|b| out.write_all(b)))
+    }
+
+    /// Runs `f` on the inner writer, the bytes buffered so far flushed into it first (an error
+    /// of that flush is returned as `f`'s would be).
+    fn with_inner<R, E: From<io::Error>>(
+        &mut self,
+        f: impl FnOnce(&mut W) -> std::result::Result<R, E>,
+    ) -> std::result::Result<R, E> {
+        // The csv writer hands out its inner writer only by value: take it, run `f`, and wrap it
+        // again (at a row boundary, so no state is lost).
         let inner = self.inner.take().expect("a CsvWriter holds its writer");
         let mut out = match inner.into_inner() {
             Ok(out) => out,
             Err(e) => {
                 let error = io::Error::new(e.error().kind(), e.error().to_string());
                 self.inner = Some(e.into_inner());
-                return Err(error);
+                return Err(error.into());
             }
         };
-        let written = blocks.iter().try_for_each(|b| out.write_all(b));
-        self.inner = Some(builder(numeric).from_writer(out));
-        written
+        let result = f(&mut out);
+        self.inner = Some(builder(self.numeric).from_writer(out));
+        result
     }
 
     /// One number of the current row, as [`Num`].
@@ -350,7 +471,7 @@ impl<W: io::Write> CsvWriter<W> {
     }
 }
 
-/// Why [`CsvWriter::pipe_rows`] stopped.
+/// Why [`CsvWriter::write_blocks`] stopped.
 #[derive(Debug)]
 pub enum PipeError<E> {
     /// The producer's own error.
@@ -359,88 +480,9 @@ pub enum PipeError<E> {
     Write(io::Error),
 }
 
-/// What [`RowPipe::push`] returns once the writer has failed: stop producing (the writer's error
-/// is [`CsvWriter::pipe_rows`]'s).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct WriterStopped;
-
-/// The producer's end of [`CsvWriter::pipe_rows`]: rows go into a block, full blocks to the
-/// writer thread, which hands the emptied ones back.
-pub struct RowPipe {
-    block: Vec<f64>,
-    capacity: usize,
-    full: std::sync::mpsc::SyncSender<Vec<f64>>,
-    empty: std::sync::mpsc::Receiver<Vec<f64>>,
-}
-
-impl RowPipe {
-    /// One row (of the pipe's width).
-    pub fn push(&mut self, row: &[f64]) -> std::result::Result<(), WriterStopped> {
-        self.block.extend_from_slice(row);
-        if self.block.len() < self.capacity {
-            return Ok(());
-        }
-        let next = self
-            .empty
-            .try_recv()
-            .unwrap_or_else(|_| Vec::with_capacity(self.capacity));
-        let full = std::mem::replace(&mut self.block, next);
-        self.full.send(full).map_err(|_| WriterStopped)
-    }
-}
-
-impl<W: io::Write + Send> CsvWriter<W> {
-    /// Rows of numbers, `width` a row, from `produce` (which pushes them into the [`RowPipe`]),
-    /// formatted and written by a second thread ([`CsvWriter::number_rows`], blocks of
-    /// `rows_per_block` rows) while `produce` computes the next ones: the bytes of
-    /// [`CsvWriter::number_rows`] on all the rows, in constant memory (three blocks). A system
-    /// that cannot start the thread is a [`PipeError::Write`].
-    pub fn pipe_rows<R, E>(
-        &mut self,
-        width: usize,
-        rows_per_block: usize,
-        produce: impl FnOnce(&mut RowPipe) -> std::result::Result<R, E>,
-    ) -> std::result::Result<R, PipeError<E>> {
-        use std::sync::mpsc;
-        let capacity = width.max(1) * rows_per_block.max(1);
-        let (full_tx, full_rx) = mpsc::sync_channel::<Vec<f64>>(1);
-        let (empty_tx, empty_rx) = mpsc::channel::<Vec<f64>>();
-        let mut pipe = RowPipe {
-            block: Vec::with_capacity(capacity),
-            capacity,
-            full: full_tx,
-            empty: empty_rx,
-        };
-        std::thread::scope(|scope| {
-            let writer = move || -> io::Result<()> {
-                for mut block in full_rx {
-                    self.number_rows(&block, width)?;
-                    block.clear();
-                    let _ = empty_tx.send(block);
-                }
-                Ok(())
-            };
-            let handle = std::thread::Builder::new().spawn_scoped(scope, writer);
-            let Ok(handle) = handle else {
-                return Err(PipeError::Write(io::Error::other(
-                    "cannot start the CSV writer's thread",
-                )));
-            };
-            let produced = produce(&mut pipe);
-            let RowPipe { block, full, .. } = pipe;
-            let last = full.send(block);
-            drop(full);
-            let written = handle
-                .join()
-                .unwrap_or_else(|_| Err(io::Error::other("the CSV writer's thread failed")));
-            match (written, last, produced) {
-                (Err(e), _, _) => Err(PipeError::Write(e)),
-                (Ok(()), Err(_), _) => Err(PipeError::Write(io::Error::other(
-                    "the CSV writer's thread stopped",
-                ))),
-                (Ok(()), Ok(()), r) => r.map_err(PipeError::Produce),
-            }
-        })
+impl<E> From<io::Error> for PipeError<E> {
+    fn from(e: io::Error) -> Self {
+        PipeError::Write(e)
     }
 }
 

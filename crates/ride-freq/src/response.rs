@@ -75,13 +75,16 @@ pub struct FrequencyResponse {
     pub values: Vec<C64>,
 }
 
+#[derive(Clone)]
 enum Kernel {
     Direct(Box<(DirectSolver, DirectScratch)>),
     Modal(Box<(ModalForm, ModalScratch)>),
 }
 
 /// A model's `H(jω)` planned once (the solver set up or the modal form factored), then evaluated
-/// on any number of frequency blocks: what a caller streaming a very long grid uses.
+/// on any number of frequency blocks: what a caller streaming a very long grid uses. A clone is a
+/// plan of its own (a thread's), with the same numbers.
+#[derive(Clone)]
 pub struct ResponsePlan {
     dofs: usize,
     kernel: Kernel,
