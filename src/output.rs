@@ -25,7 +25,8 @@ use std::fs::{File, OpenOptions};
 use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::{mpsc, Mutex};
+use std::thread::JoinHandle;
 
 use sha2::{Digest, Sha256};
 
@@ -238,6 +239,7 @@ impl OutputPath {
             return Ok(TempFile {
                 out: self.clone(),
                 tmp: None,
+                syncer: None,
                 writer: Some(BufWriter::with_capacity(1 << 16, f)),
             });
         }
@@ -251,6 +253,7 @@ impl OutputPath {
                     return Ok(TempFile {
                         out: self.clone(),
                         tmp: Some(tmp),
+                        syncer: Syncer::new(&f),
                         writer: Some(BufWriter::with_capacity(1 << 16, f)),
                     });
                 }
@@ -316,7 +319,78 @@ pub struct TempFile {
     out: OutputPath,
     /// The registered temporary (`None` when writing through a special file).
     tmp: Option<PathBuf>,
+    /// The temporary's background syncs (`None` for a special file).
+    syncer: Option<Syncer>,
     writer: Option<BufWriter<File>>,
+}
+
+/// Bytes written into a temporary file between two of its background syncs.
+const SYNC_EVERY_BYTES: u64 = 8 << 20;
+
+/// Syncs a temporary file to the disk on a thread of its own while it is written (`sync_data`
+/// every [`SYNC_EVERY_BYTES`], on a clone of its handle), so that the sync before publication
+/// ([`TempFile::commit`]) finds little left to write: the same durability, without waiting for
+/// all of a long CSV's pages at the end (≈ 20 ms for 37 MB on the development machine). A failed
+/// background sync fails the commit (a write-back error is reported to one sync only).
+struct Syncer {
+    file: File,
+    unsynced: u64,
+    running: Option<(mpsc::Sender<()>, JoinHandle<io::Result<()>>)>,
+}
+
+impl Syncer {
+    /// `None` when the handle cannot be cloned (the commit's sync then does all the work).
+    fn new(file: &File) -> Option<Syncer> {
+        Some(Syncer {
+            file: file.try_clone().ok()?,
+            unsynced: 0,
+            running: None,
+        })
+    }
+
+    /// Counts `n` bytes written; asks for a sync every [`SYNC_EVERY_BYTES`] (starting the
+    /// thread at the first).
+    fn wrote(&mut self, n: usize) {
+        self.unsynced += n as u64;
+        if self.unsynced < SYNC_EVERY_BYTES {
+            return;
+        }
+        self.unsynced = 0;
+        if self.running.is_none() {
+            let (tx, rx) = mpsc::channel::<()>();
+            let Ok(file) = self.file.try_clone() else {
+                return;
+            };
+            let thread = std::thread::Builder::new().spawn(move || {
+                while rx.recv().is_ok() {
+                    // Requests that piled up during a sync are served by the next one.
+                    while rx.try_recv().is_ok() {}
+                    file.sync_data()?;
+                }
+                Ok(())
+            });
+            match thread {
+                Ok(t) => self.running = Some((tx, t)),
+                Err(_) => return,
+            }
+        }
+        if let Some((tx, _)) = &self.running {
+            let _ = tx.send(());
+        }
+    }
+
+    /// Waits for the syncs asked for; the first failure.
+    fn finish(self) -> io::Result<()> {
+        match self.running {
+            None => Ok(()),
+            Some((tx, thread)) => {
+                drop(tx);
+                thread
+                    .join()
+                    .unwrap_or_else(|_| Err(io::Error::other("the sync thread failed")))
+            }
+        }
+    }
 }
 
 impl TempFile {
@@ -339,10 +413,11 @@ impl TempFile {
                 .map(drop)
                 .map_err(|e| self.error(e));
         };
+        let synced = self.syncer.take().map_or(Ok(()), Syncer::finish);
         let result = writer
             .into_inner()
             .map_err(|e| e.into_error())
-            .and_then(|f| f.sync_all());
+            .and_then(|f| synced.and_then(|()| f.sync_all()));
         if let Err(e) = result {
             remove_path(&tmp);
             unregister(&tmp);
@@ -377,7 +452,11 @@ impl TempFile {
 
 impl Write for TempFile {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        self.writer.as_mut().expect("not committed").write(buf)
+        let n = self.writer.as_mut().expect("not committed").write(buf)?;
+        if let Some(s) = self.syncer.as_mut() {
+            s.wrote(n);
+        }
+        Ok(n)
     }
 
     fn flush(&mut self) -> io::Result<()> {

@@ -23,6 +23,10 @@ pub const MIN_LOG_FREQUENCY_HZ: f64 = 1e-6;
 /// Frequencies computed and handed out together.
 const BLOCK: usize = 4096;
 
+/// Frequencies of a block of [`Frf`]'s rows ([`RowBlocks`]): a thread's buffers stay small
+/// (≈ 0.6 MB for 8 DOFs), and the last block, which one thread computes alone, short.
+const ROW_BLOCK: usize = 1024;
+
 /// Grid spacing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -708,29 +712,22 @@ impl Frf {
         Ok(())
     }
 
-    /// The rows of block `k` (frequencies `k·BLOCK..`, phases wrapped) appended to `rows`; on an
+    /// The rows of block `k` (frequencies `k·ROW_BLOCK..`, phases wrapped) appended to `rows`; on an
     /// error (a natural frequency of an undamped model, a non-finite value), the rows before it.
     fn block_rows(&self, w: &mut FrfWorker, k: usize, rows: &mut Vec<f64>) -> Result<()> {
         let dofs = self.plan.dofs;
-        let (start, end) = (k * BLOCK, ((k + 1) * BLOCK).min(self.grid.len()));
+        let (start, end) = (k * ROW_BLOCK, ((k + 1) * ROW_BLOCK).min(self.grid.len()));
         w.freqs.clear();
         w.freqs.extend((start..end).map(|i| self.grid.at(i)));
         let n = w.freqs.len();
         let h = &mut w.values[..n * dofs];
         w.plan.evaluate(&w.freqs, h)?;
         self.weigh_and_respond(&w.freqs, h, &mut w.resp);
-        let [stht, seat] = &mut w.ratios;
-        if let Some(r) = self.plan.stht {
-            ratio_curve(h, dofs, r, &mut stht[..n]);
-        }
-        if let Some(r) = self.plan.seat {
-            ratio_curve(h, dofs, r, &mut seat[..n]);
-        }
         let nr = self.channels.len();
         for (i, &f) in w.freqs.iter().enumerate() {
             let at = rows.len();
             let values = (&h[i * dofs..(i + 1) * dofs], &w.resp[i * nr..(i + 1) * nr]);
-            if let Err(e) = self.push_row(f, values, [stht[i], seat[i]], rows) {
+            if let Err(e) = self.push_row(f, values, rows) {
                 rows.truncate(at);
                 return Err(e);
             }
@@ -761,23 +758,16 @@ impl Frf {
     }
 
     /// One row appended to `rows`: `f`, magnitude and phase of every DOF (`values.0`), STHT and
-    /// SEAT (of `ratios`, when the model has them), every response (`values.1`), each contact's
-    /// own transmissibility.
-    fn push_row(
-        &self,
-        f: f64,
-        (h, resp): (&[C64], &[C64]),
-        ratios: [f64; 2],
-        rows: &mut Vec<f64>,
-    ) -> Result<()> {
+    /// SEAT (when the model has them: the ratios of the magnitudes just written, as
+    /// [`ratio_curve`] computes them), every response (`values.1`), each contact's own
+    /// transmissibility.
+    fn push_row(&self, f: f64, (h, resp): (&[C64], &[C64]), rows: &mut Vec<f64>) -> Result<()> {
+        let magnitude = rows.len() + 1;
         rows.push(f);
         push_polar(h, rows)?;
         let first = rows.len();
-        if self.plan.stht.is_some() {
-            rows.push(ratios[0]);
-        }
-        if self.plan.seat.is_some() {
-            rows.push(ratios[1]);
+        for (a, b) in [self.plan.stht, self.plan.seat].into_iter().flatten() {
+            rows.push(rows[magnitude + 2 * a] / rows[magnitude + 2 * b]);
         }
         ensure_finite("ride frf", rows[first..].iter().copied())?;
         push_polar(resp, rows)?;
@@ -854,11 +844,10 @@ pub struct FrfWorker {
     plan: FrfPlan,
     freqs: Vec<f64>,
     values: Vec<C64>,
-    ratios: [Vec<f64>; 2],
     resp: Vec<C64>,
 }
 
-/// The rows of `ride frf`, [`BLOCK`] frequencies a block; the phase unwrapping is the carry.
+/// The rows of `ride frf`, [`ROW_BLOCK`] frequencies a block; the phase unwrapping is the carry.
 impl RowBlocks for Frf {
     type Worker = FrfWorker;
     type Carry = Vec<Option<f64>>;
@@ -869,17 +858,16 @@ impl RowBlocks for Frf {
     }
 
     fn blocks(&self) -> usize {
-        self.grid.len().div_ceil(BLOCK)
+        self.grid.len().div_ceil(ROW_BLOCK)
     }
 
     fn worker(&self) -> FrfWorker {
         let dofs = self.plan.dofs;
         FrfWorker {
             plan: self.plan.clone(),
-            freqs: Vec::with_capacity(BLOCK),
-            values: vec![C64::new(0.0, 0.0); BLOCK * dofs],
-            ratios: [vec![0.0; BLOCK], vec![0.0; BLOCK]],
-            resp: Vec::with_capacity(BLOCK * self.channels.len()),
+            freqs: Vec::with_capacity(ROW_BLOCK),
+            values: vec![C64::new(0.0, 0.0); ROW_BLOCK * dofs],
+            resp: Vec::with_capacity(ROW_BLOCK * self.channels.len()),
         }
     }
 
