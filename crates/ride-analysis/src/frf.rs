@@ -847,7 +847,7 @@ pub struct FrfWorker {
     resp: Vec<C64>,
 }
 
-/// The rows of `ride frf`, [`ROW_BLOCK`] frequencies a block; the phase unwrapping is the carry.
+/// The rows of `ride frf`, 1024 frequencies a block; the phase unwrapping is the carry.
 impl RowBlocks for Frf {
     type Worker = FrfWorker;
     type Carry = Vec<Option<f64>>;
@@ -1228,6 +1228,79 @@ pub fn weighting_response(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `config`'s rows on every core ([`CsvWriter::write_blocks`]) and their observer against
+    /// [`Frf::for_each_row`] written row by row through the csv crate.
+    fn check_blocks_against_rows(model: &Model, config: &FrfConfig) {
+        use crate::number::{CsvWriter, PipeError};
+        let frf = Frf::new(model, config).unwrap();
+        let mut serial = CsvWriter::numeric(Vec::new());
+        let mut rows = Vec::new();
+        frf.for_each_row(|row: &[f64]| -> Result<()> {
+            serial.number_row(row).unwrap();
+            rows.extend_from_slice(row);
+            Ok(())
+        })
+        .unwrap();
+        let mut blocks = CsvWriter::numeric(Vec::new());
+        let mut seen = Vec::new();
+        let written = blocks.write_blocks(&frf, |row| seen.extend_from_slice(row));
+        assert!(
+            matches!(written, Ok(())),
+            "{:?}",
+            written.err().map(|e| match e {
+                PipeError::Produce(e) => e.to_string(),
+                PipeError::Write(e) => e.to_string(),
+            })
+        );
+        assert_eq!(rows.len(), frf.grid().len() * frf.width());
+        assert_eq!(frf.width(), frf.header().len());
+        assert!(seen == rows, "observed rows");
+        assert!(
+            blocks.into_inner().unwrap() == serial.into_inner().unwrap(),
+            "bytes"
+        );
+    }
+
+    #[test]
+    fn rows_written_on_every_core_are_the_rows_in_order() {
+        let grid = |points| GridSpec::Range {
+            fmin_hz: 0.05,
+            fmax_hz: 200.0,
+            points,
+            spacing: Spacing::Log,
+        };
+        let paper = ride_model::presets::paper_8dof();
+        // Several blocks and a short last one; unwrapping carried from block to block (the
+        // phases turn through many multiples of 360° over the grid); responses and a weighting.
+        check_blocks_against_rows(
+            &paper,
+            &FrfConfig {
+                grid: grid(5 * ROW_BLOCK + 17),
+                weighting: Some(WeightingCurve::Wk),
+                unwrap_phase: true,
+                responses: vec!["rel:s:road".into(), "acc:h".into()],
+                ..FrfConfig::default()
+            },
+        );
+        check_blocks_against_rows(
+            &paper,
+            &FrfConfig {
+                grid: grid(3 * ROW_BLOCK),
+                method: FrfMethod::Modal,
+                ..FrfConfig::default()
+            },
+        );
+        check_blocks_against_rows(
+            &ride_model::presets::half_car_driver(),
+            &FrfConfig {
+                grid: grid(2 * ROW_BLOCK + 1),
+                speed_kmh: Some(80.0),
+                per_input: true,
+                ..FrfConfig::default()
+            },
+        );
+    }
 
     #[test]
     fn decimation_keeps_every_extreme_in_frequency_order() {

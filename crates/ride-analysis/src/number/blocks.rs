@@ -207,7 +207,17 @@ impl<W: Write + Send> CsvWriter<W> {
         table: &T,
         observe: impl FnMut(&[f64]) + Send,
     ) -> Result<(), PipeError<T::Error>> {
-        let threads = rayon::current_num_threads().max(1);
+        self.write_blocks_on(table, rayon::current_num_threads(), observe)
+    }
+
+    /// [`CsvWriter::write_blocks`] on `threads` threads.
+    fn write_blocks_on<T: RowBlocks>(
+        &mut self,
+        table: &T,
+        threads: usize,
+        observe: impl FnMut(&[f64]) + Send,
+    ) -> Result<(), PipeError<T::Error>> {
+        let threads = threads.max(1);
         self.with_inner(|out| {
             let shared = Shared {
                 table,
@@ -232,5 +242,185 @@ impl<W: Write + Send> CsvWriter<W> {
                 None => Ok(()),
             }
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rows `[i, √i·c, running sum of i]` with `c` varying over every layout (the sum is the carry),
+    /// blocks of uneven lengths; an error at row `fail` (its index in the table).
+    struct Table {
+        lengths: Vec<usize>,
+        fail: Option<usize>,
+        ordered: bool,
+    }
+
+    impl Table {
+        fn start(&self, k: usize) -> usize {
+            self.lengths[..k].iter().sum()
+        }
+
+        fn value(i: usize) -> f64 {
+            let scale = [1.0, -1e-7, 3e17, 0.5, f64::MIN_POSITIVE, 2f64.powi(-25)];
+            (i as f64).sqrt() * scale[i % scale.len()]
+        }
+    }
+
+    impl RowBlocks for Table {
+        type Worker = usize;
+        type Carry = f64;
+        type Error = usize;
+
+        fn width(&self) -> usize {
+            3
+        }
+        fn blocks(&self) -> usize {
+            self.lengths.len()
+        }
+        fn worker(&self) -> usize {
+            0
+        }
+        fn carry(&self) -> f64 {
+            0.0
+        }
+        fn ordered(&self) -> bool {
+            self.ordered
+        }
+        fn rows(&self, calls: &mut usize, k: usize, rows: &mut Vec<f64>) -> Result<(), usize> {
+            *calls += 1;
+            let start = self.start(k);
+            for i in start..start + self.lengths[k] {
+                if self.fail == Some(i) {
+                    return Err(i);
+                }
+                rows.extend([i as f64, Table::value(i), 0.0]);
+            }
+            Ok(())
+        }
+        fn pass_on(&self, sum: &mut f64, rows: &mut [f64]) {
+            if self.ordered {
+                for row in rows.chunks_exact_mut(3) {
+                    *sum += row[0];
+                    row[2] = *sum;
+                }
+            }
+        }
+    }
+
+    /// The rows in order, one at a time, through the csv crate: the oracle.
+    fn serial(table: &Table) -> (Vec<u8>, Vec<f64>, Option<usize>) {
+        let mut csv = CsvWriter::numeric(Vec::new());
+        let (mut rows, mut sum) = (Vec::new(), 0.0);
+        let mut error = None;
+        for k in 0..table.blocks() {
+            let mut block = Vec::new();
+            let produced = table.rows(&mut 0, k, &mut block);
+            table.pass_on(&mut sum, &mut block);
+            for row in block.chunks_exact(3) {
+                csv.number_row(row).unwrap();
+            }
+            rows.extend(block);
+            if let Err(i) = produced {
+                error = Some(i);
+                break;
+            }
+        }
+        (csv.into_inner().unwrap(), rows, error)
+    }
+
+    fn parallel(table: &Table, threads: usize) -> (Vec<u8>, Vec<f64>, Option<usize>) {
+        let mut csv = CsvWriter::numeric(Vec::new());
+        let mut seen = Vec::new();
+        let r = csv.write_blocks_on(table, threads, |row| seen.extend_from_slice(row));
+        let error = match r {
+            Ok(()) => None,
+            Err(PipeError::Produce(i)) => Some(i),
+            Err(PipeError::Write(e)) => panic!("{e}"),
+        };
+        (csv.into_inner().unwrap(), seen, error)
+    }
+
+    fn tables() -> Vec<Table> {
+        let lengths = vec![7, 1, 300, 64, 0, 5, 128, 33, 1000, 2];
+        let mut all = Vec::new();
+        for ordered in [false, true] {
+            for fail in [None, Some(0), Some(7), Some(400), Some(1539)] {
+                all.push(Table {
+                    lengths: lengths.clone(),
+                    fail,
+                    ordered,
+                });
+            }
+        }
+        all.push(Table {
+            lengths: Vec::new(),
+            fail: None,
+            ordered: true,
+        });
+        all
+    }
+
+    #[test]
+    fn blocks_on_any_number_of_threads_write_the_serial_bytes() {
+        for table in tables() {
+            let expected = serial(&table);
+            for threads in [1, 2, 3, 8] {
+                // Repeated: the threads interleave differently each time.
+                for _ in 0..20 {
+                    let got = parallel(&table, threads);
+                    assert!(
+                        got == expected,
+                        "{threads} threads, fail {:?}, ordered {}",
+                        table.fail,
+                        table.ordered
+                    );
+                }
+            }
+        }
+    }
+
+    /// Accepts `limit` bytes, then fails every write.
+    struct Full {
+        bytes: Vec<u8>,
+        limit: usize,
+    }
+
+    impl Write for Full {
+        fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+            if self.bytes.len() + buf.len() > self.limit {
+                return Err(io::Error::new(io::ErrorKind::StorageFull, "full"));
+            }
+            self.bytes.extend_from_slice(buf);
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_failed_write_stops_the_table_with_nothing_after_it() {
+        let table = Table {
+            lengths: vec![50; 40],
+            fail: None,
+            ordered: true,
+        };
+        let (all, _, _) = serial(&table);
+        for threads in [1, 2, 4] {
+            let mut csv = CsvWriter::numeric(Full {
+                bytes: Vec::new(),
+                limit: all.len() / 2,
+            });
+            let mut seen = 0;
+            let r = csv.write_blocks_on(&table, threads, |_| seen += 1);
+            assert!(matches!(r, Err(PipeError::Write(_))), "{threads} threads");
+            let written = csv.with_inner(|w| io::Result::Ok(w.bytes.clone())).unwrap();
+            // Whole blocks from the start, the rows observed exactly those written.
+            assert!(all.starts_with(&written) && written.len() <= all.len() / 2);
+            assert_eq!(written.iter().filter(|&&b| b == b'\n').count(), seen);
+            assert_eq!(seen % 50, 0);
+        }
     }
 }
