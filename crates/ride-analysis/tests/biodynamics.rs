@@ -41,7 +41,7 @@ fn stht_equals_frfs_stht_mag_and_the_rigid_seat_preset() {
     let m = presets::paper_8dof();
     let g = grid(0.2, 40.0, 101);
     let b = biodynamics::run(&m, &BiodynamicsConfig { grid: g.clone() }).unwrap();
-    let mut frf = Frf::new(
+    let frf = Frf::new(
         &m,
         &FrfConfig {
             grid: g.clone(),

@@ -232,7 +232,7 @@ fn every_figure_of_the_report_and_of_frf_passes_the_structural_check() {
         (PlotKind::Bode, false),
         (PlotKind::Bode, true),
     ] {
-        let mut frf = Frf::new(
+        let frf = Frf::new(
             &model,
             &FrfConfig {
                 grid: GridSpec::Range {
