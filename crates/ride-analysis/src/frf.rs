@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{AnalysisError, Result};
 use crate::metrics::ensure_finite;
-use crate::number::show;
+use crate::number::{show, RowBlocks};
 use crate::plot::{Axis, Figure, Panel, Series};
 use crate::road::MAX_FREQUENCY_HZ;
 
@@ -22,6 +22,10 @@ pub const MIN_LOG_FREQUENCY_HZ: f64 = 1e-6;
 
 /// Frequencies computed and handed out together.
 const BLOCK: usize = 4096;
+
+/// Frequencies of a block of [`Frf`]'s rows ([`RowBlocks`]): a thread's buffers stay small
+/// (≈ 0.6 MB for 8 DOFs), and the last block, which one thread computes alone, short.
+const ROW_BLOCK: usize = 1024;
 
 /// Grid spacing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -279,7 +283,8 @@ fn singular(frequency_hz: f64, model_name: &str) -> AnalysisError {
 /// `H(jω)` of a model planned once (solver set up or modal form factored), evaluated on any
 /// frequencies as complex values, weighted by an ISO 2631-1 curve when asked; the STHT and SEAT
 /// curves from those values. [`Frf`] streams `ride frf`'s rows through it; the Python package
-/// fills numpy arrays with it.
+/// fills numpy arrays with it. A clone is a plan of its own (a thread's).
+#[derive(Clone)]
 pub struct FrfPlan {
     plan: ResponsePlan,
     /// The model and method, for the plans of the worker threads of [`FrfPlan::evaluate_parallel`].
@@ -673,93 +678,124 @@ impl Frf {
             + usize::from(self.plan.seat.is_some())
     }
 
+    /// Numbers a row: the length of [`Frf::header`].
+    pub fn width(&self) -> usize {
+        1 + 2 * self.plan.dofs
+            + usize::from(self.plan.stht.is_some())
+            + usize::from(self.plan.seat.is_some())
+            + 2 * self.channels.len()
+            + self
+                .per_input
+                .as_ref()
+                .map_or(0, |(p, _)| 2 * p.contacts() * self.plan.dofs)
+    }
+
     /// Computes every row in grid order and hands it to `sink` as `[f, |H_1|, ∠H_1, …, stht,
     /// seat]` (the phases unwrapped along the grid with [`FrfConfig::unwrap_phase`]); a
-    /// non-finite value stops with an error, as does an error of `sink`.
+    /// non-finite value stops with an error after the rows before it, as does an error of
+    /// `sink`. One thread; [`crate::number::CsvWriter::write_blocks`] writes the same rows on
+    /// every core ([`RowBlocks`]).
     pub fn for_each_row<E: From<AnalysisError>>(
-        &mut self,
+        &self,
         mut sink: impl FnMut(&[f64]) -> std::result::Result<(), E>,
     ) -> std::result::Result<(), E> {
-        let dofs = self.plan.dofs;
-        let mut freqs = Vec::with_capacity(BLOCK);
-        let mut values = vec![C64::new(0.0, 0.0); BLOCK * dofs];
-        let mut ratios = [vec![0.0; BLOCK], vec![0.0; BLOCK]];
-        let mut resp: Vec<C64> = Vec::with_capacity(BLOCK * self.channels.len());
-        let mut row = Vec::with_capacity(1 + 2 * dofs + 2);
-        let mut previous: Vec<Option<f64>> = vec![None; dofs + self.channels.len()];
-        let mut start = 0;
-        while start < self.grid.len() {
-            let end = (start + BLOCK).min(self.grid.len());
-            freqs.clear();
-            freqs.extend((start..end).map(|i| self.grid.at(i)));
-            let n = freqs.len();
-            let h = &mut values[..n * dofs];
-            self.plan.evaluate(&freqs, h)?;
-            // Responses from the unweighted H (the plan is unweighted when there are responses
-            // and a weighting); then the weighting of the DOF columns and the accelerations.
-            resp.clear();
-            for (i, &f) in freqs.iter().enumerate() {
-                let omega = 2.0 * std::f64::consts::PI * f;
-                let hi = &mut h[i * dofs..(i + 1) * dofs];
-                let g = self.weighting.as_ref().map(|w| w.response(f));
-                for c in &self.channels {
-                    let r = c.evaluate(omega, hi);
-                    resp.push(match g {
-                        Some(g) if c.is_weighted() => r * g,
-                        _ => r,
-                    });
-                }
-                if let Some(g) = g {
-                    hi.iter_mut().for_each(|v| *v *= g);
-                }
+        let (mut worker, mut carry, mut rows) = (self.worker(), self.carry(), Vec::new());
+        for k in 0..self.blocks() {
+            rows.clear();
+            let produced = self.block_rows(&mut worker, k, &mut rows);
+            self.unwrap_rows(&mut carry, &mut rows);
+            for row in rows.chunks_exact(self.width()) {
+                sink(row)?;
             }
-            let [stht, seat] = &mut ratios;
-            if let Some(r) = self.plan.stht {
-                ratio_curve(h, dofs, r, &mut stht[..n]);
-            }
-            if let Some(r) = self.plan.seat {
-                ratio_curve(h, dofs, r, &mut seat[..n]);
-            }
-            for (i, &f) in freqs.iter().enumerate() {
-                row.clear();
-                row.push(f);
-                for (v, prev) in h[i * dofs..(i + 1) * dofs].iter().zip(&mut previous) {
-                    let (m, mut p) = (v.norm(), phase_deg(*v));
-                    ensure_finite("ride frf", [m, p])?;
-                    if self.unwrap_phase {
-                        p = unwrap(*prev, p);
-                        *prev = Some(p);
-                    }
-                    row.push(m);
-                    row.push(p);
-                }
-                let first = row.len();
-                if self.plan.stht.is_some() {
-                    row.push(ratios[0][i]);
-                }
-                if self.plan.seat.is_some() {
-                    row.push(ratios[1][i]);
-                }
-                ensure_finite("ride frf", row[first..].iter().copied())?;
-                let nr = self.channels.len();
-                for (r, prev) in resp[i * nr..(i + 1) * nr].iter().zip(&mut previous[dofs..]) {
-                    let (m, mut p) = (r.norm(), phase_deg(*r));
-                    ensure_finite("ride frf", [m, p])?;
-                    if self.unwrap_phase {
-                        p = unwrap(*prev, p);
-                        *prev = Some(p);
-                    }
-                    row.push(m);
-                    row.push(p);
-                }
-                if let Some((p, w)) = &self.per_input {
-                    per_input_columns(p, w.as_ref(), f, &self.plan.model_name, &mut row)?;
-                }
-                sink(&row)?;
-            }
-            start = end;
+            produced?;
         }
         Ok(())
+    }
+
+    /// The rows of block `k` (frequencies `k·ROW_BLOCK..`, phases wrapped) appended to `rows`; on an
+    /// error (a natural frequency of an undamped model, a non-finite value), the rows before it.
+    fn block_rows(&self, w: &mut FrfWorker, k: usize, rows: &mut Vec<f64>) -> Result<()> {
+        let dofs = self.plan.dofs;
+        let (start, end) = (k * ROW_BLOCK, ((k + 1) * ROW_BLOCK).min(self.grid.len()));
+        w.freqs.clear();
+        w.freqs.extend((start..end).map(|i| self.grid.at(i)));
+        let n = w.freqs.len();
+        let h = &mut w.values[..n * dofs];
+        w.plan.evaluate(&w.freqs, h)?;
+        self.weigh_and_respond(&w.freqs, h, &mut w.resp);
+        let nr = self.channels.len();
+        for (i, &f) in w.freqs.iter().enumerate() {
+            let at = rows.len();
+            let values = (&h[i * dofs..(i + 1) * dofs], &w.resp[i * nr..(i + 1) * nr]);
+            if let Err(e) = self.push_row(f, values, rows) {
+                rows.truncate(at);
+                return Err(e);
+            }
+        }
+        Ok(())
+    }
+
+    /// The responses of a block from the unweighted `h` into `resp` (frequency-major), then the
+    /// weighting of `h` and of the acceleration responses (the plan is unweighted when there
+    /// are responses and a weighting).
+    fn weigh_and_respond(&self, freqs: &[f64], h: &mut [C64], resp: &mut Vec<C64>) {
+        let dofs = self.plan.dofs;
+        resp.clear();
+        for (&f, hi) in freqs.iter().zip(h.chunks_exact_mut(dofs)) {
+            let omega = 2.0 * std::f64::consts::PI * f;
+            let g = self.weighting.as_ref().map(|w| w.response(f));
+            for c in &self.channels {
+                let r = c.evaluate(omega, hi);
+                resp.push(match g {
+                    Some(g) if c.is_weighted() => r * g,
+                    _ => r,
+                });
+            }
+            if let Some(g) = g {
+                hi.iter_mut().for_each(|v| *v *= g);
+            }
+        }
+    }
+
+    /// One row appended to `rows`: `f`, magnitude and phase of every DOF (`values.0`), STHT and
+    /// SEAT (when the model has them: the ratios of the magnitudes just written, as
+    /// [`ratio_curve`] computes them), every response (`values.1`), each contact's own
+    /// transmissibility.
+    fn push_row(&self, f: f64, (h, resp): (&[C64], &[C64]), rows: &mut Vec<f64>) -> Result<()> {
+        let magnitude = rows.len() + 1;
+        rows.push(f);
+        push_polar(h, rows)?;
+        let first = rows.len();
+        for (a, b) in [self.plan.stht, self.plan.seat].into_iter().flatten() {
+            rows.push(rows[magnitude + 2 * a] / rows[magnitude + 2 * b]);
+        }
+        ensure_finite("ride frf", rows[first..].iter().copied())?;
+        push_polar(resp, rows)?;
+        if let Some((p, w)) = &self.per_input {
+            per_input_columns(p, w.as_ref(), f, &self.plan.model_name, rows)?;
+        }
+        Ok(())
+    }
+
+    /// The phases of `rows` (DOFs and responses) unwrapped along the grid on from `previous`
+    /// (each one's last phase, updated), with [`FrfConfig::unwrap_phase`]; blocks in order.
+    fn unwrap_rows(&self, previous: &mut [Option<f64>], rows: &mut [f64]) {
+        if !self.unwrap_phase {
+            return;
+        }
+        let dofs = self.plan.dofs;
+        let responses =
+            rows_first_response(dofs, self.plan.stht.is_some(), self.plan.seat.is_some());
+        for row in rows.chunks_exact_mut(self.width()) {
+            let phases = (0..dofs)
+                .map(|d| 2 + 2 * d)
+                .chain((0..self.channels.len()).map(|c| responses + 1 + 2 * c));
+            for (i, prev) in phases.zip(previous.iter_mut()) {
+                let p = unwrap(*prev, row[i]);
+                row[i] = p;
+                *prev = Some(p);
+            }
+        }
     }
 
     /// A collector of the rows for the transmissibility plot (decimated, see [`Decimator`]), drawn
@@ -801,6 +837,71 @@ impl Frf {
             },
         }
     }
+}
+
+/// One thread's state for the blocks of an [`Frf`]: a plan of its own and a block's buffers.
+pub struct FrfWorker {
+    plan: FrfPlan,
+    freqs: Vec<f64>,
+    values: Vec<C64>,
+    resp: Vec<C64>,
+}
+
+/// The rows of `ride frf`, 1024 frequencies a block; the phase unwrapping is the carry.
+impl RowBlocks for Frf {
+    type Worker = FrfWorker;
+    type Carry = Vec<Option<f64>>;
+    type Error = AnalysisError;
+
+    fn width(&self) -> usize {
+        Frf::width(self)
+    }
+
+    fn blocks(&self) -> usize {
+        self.grid.len().div_ceil(ROW_BLOCK)
+    }
+
+    fn worker(&self) -> FrfWorker {
+        let dofs = self.plan.dofs;
+        FrfWorker {
+            plan: self.plan.clone(),
+            freqs: Vec::with_capacity(ROW_BLOCK),
+            values: vec![C64::new(0.0, 0.0); ROW_BLOCK * dofs],
+            resp: Vec::with_capacity(ROW_BLOCK * self.channels.len()),
+        }
+    }
+
+    fn carry(&self) -> Vec<Option<f64>> {
+        vec![None; self.plan.dofs + self.channels.len()]
+    }
+
+    fn ordered(&self) -> bool {
+        self.unwrap_phase
+    }
+
+    fn rows(&self, worker: &mut FrfWorker, k: usize, rows: &mut Vec<f64>) -> Result<()> {
+        self.block_rows(worker, k, rows)
+    }
+
+    fn pass_on(&self, carry: &mut Vec<Option<f64>>, rows: &mut [f64]) {
+        self.unwrap_rows(carry, rows)
+    }
+}
+
+/// Index in a row of the first response's magnitude: after `f`, the DOFs and STHT and SEAT.
+fn rows_first_response(dofs: usize, stht: bool, seat: bool) -> usize {
+    1 + 2 * dofs + usize::from(stht) + usize::from(seat)
+}
+
+/// Magnitude and (wrapped) phase of every value appended to `rows`; a non-finite one refused.
+fn push_polar(values: &[C64], rows: &mut Vec<f64>) -> Result<()> {
+    for v in values {
+        let (m, p) = (v.norm(), phase_deg(*v));
+        ensure_finite("ride frf", [m, p])?;
+        rows.push(m);
+        rows.push(p);
+    }
+    Ok(())
 }
 
 /// `p` (degrees) plus the multiple of 360° that puts it nearest `previous`.
@@ -1127,6 +1228,79 @@ pub fn weighting_response(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `config`'s rows on every core ([`CsvWriter::write_blocks`]) and their observer against
+    /// [`Frf::for_each_row`] written row by row through the csv crate.
+    fn check_blocks_against_rows(model: &Model, config: &FrfConfig) {
+        use crate::number::{CsvWriter, PipeError};
+        let frf = Frf::new(model, config).unwrap();
+        let mut serial = CsvWriter::numeric(Vec::new());
+        let mut rows = Vec::new();
+        frf.for_each_row(|row: &[f64]| -> Result<()> {
+            serial.number_row(row).unwrap();
+            rows.extend_from_slice(row);
+            Ok(())
+        })
+        .unwrap();
+        let mut blocks = CsvWriter::numeric(Vec::new());
+        let mut seen = Vec::new();
+        let written = blocks.write_blocks(&frf, |row| seen.extend_from_slice(row));
+        assert!(
+            matches!(written, Ok(())),
+            "{:?}",
+            written.err().map(|e| match e {
+                PipeError::Produce(e) => e.to_string(),
+                PipeError::Write(e) => e.to_string(),
+            })
+        );
+        assert_eq!(rows.len(), frf.grid().len() * frf.width());
+        assert_eq!(frf.width(), frf.header().len());
+        assert!(seen == rows, "observed rows");
+        assert!(
+            blocks.into_inner().unwrap() == serial.into_inner().unwrap(),
+            "bytes"
+        );
+    }
+
+    #[test]
+    fn rows_written_on_every_core_are_the_rows_in_order() {
+        let grid = |points| GridSpec::Range {
+            fmin_hz: 0.05,
+            fmax_hz: 200.0,
+            points,
+            spacing: Spacing::Log,
+        };
+        let paper = ride_model::presets::paper_8dof();
+        // Several blocks and a short last one; unwrapping carried from block to block (the
+        // phases turn through many multiples of 360° over the grid); responses and a weighting.
+        check_blocks_against_rows(
+            &paper,
+            &FrfConfig {
+                grid: grid(5 * ROW_BLOCK + 17),
+                weighting: Some(WeightingCurve::Wk),
+                unwrap_phase: true,
+                responses: vec!["rel:s:road".into(), "acc:h".into()],
+                ..FrfConfig::default()
+            },
+        );
+        check_blocks_against_rows(
+            &paper,
+            &FrfConfig {
+                grid: grid(3 * ROW_BLOCK),
+                method: FrfMethod::Modal,
+                ..FrfConfig::default()
+            },
+        );
+        check_blocks_against_rows(
+            &ride_model::presets::half_car_driver(),
+            &FrfConfig {
+                grid: grid(2 * ROW_BLOCK + 1),
+                speed_kmh: Some(80.0),
+                per_input: true,
+                ..FrfConfig::default()
+            },
+        );
+    }
 
     #[test]
     fn decimation_keeps_every_extreme_in_frequency_order() {
