@@ -48,7 +48,27 @@ impl ParameterKind {
     }
 
     /// Checks a value against the allowed range of this kind.
+    #[inline]
     pub fn check(self, name: &str, value: f64) -> Result<(), ModelError> {
+        let (min, max) = self.range();
+        // The common case, a value inside the range, without the error path (studies check
+        // every changed parameter of every evaluation). NaN fails every comparison.
+        let inside = match self {
+            ParameterKind::Mass | ParameterKind::Inertia => {
+                value > 0.0 && value >= min && value <= max
+            }
+            ParameterKind::Stiffness | ParameterKind::Damping => value >= 0.0 && value <= max,
+        };
+        if inside {
+            return Ok(());
+        }
+        self.refuse(name, value)
+    }
+
+    /// The error of a value [`ParameterKind::check`] refuses (`Ok` for none it does not).
+    #[cold]
+    #[inline(never)]
+    fn refuse(self, name: &str, value: f64) -> Result<(), ModelError> {
         let (min, max) = self.range();
         let positive = matches!(self, ParameterKind::Mass | ParameterKind::Inertia);
         if value.is_finite() && (value > max || (positive && value < min && value > 0.0)) {
@@ -1156,6 +1176,52 @@ impl Model {
             acc_c: ss.acc_c,
             acc_d,
             acc_e,
+        }
+    }
+}
+
+#[cfg(test)]
+mod check_tests {
+    use super::ParameterKind;
+
+    /// The fast path of `check` decides every value as the full test (`refuse`, the check as it
+    /// was) does: the edges of each range, zeros, subnormals, infinities, NaN and a sweep.
+    #[test]
+    fn the_fast_path_agrees_with_the_full_check() {
+        let kinds = [
+            ParameterKind::Mass,
+            ParameterKind::Stiffness,
+            ParameterKind::Damping,
+            ParameterKind::Inertia,
+        ];
+        for kind in kinds {
+            let (min, max) = kind.range();
+            let mut values = vec![
+                0.0,
+                -0.0,
+                f64::MIN_POSITIVE,
+                5e-324,
+                -5e-324,
+                min,
+                min * (1.0 - f64::EPSILON),
+                min * (1.0 + f64::EPSILON),
+                max,
+                max * (1.0 + f64::EPSILON),
+                max * (1.0 - f64::EPSILON),
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NAN,
+                -1.0,
+                1.0,
+                f64::MAX,
+            ];
+            values.extend((-330..=330).map(|e| 10f64.powi(e)));
+            values.extend((-330..=330).map(|e| -(10f64.powi(e))));
+            for v in values {
+                // Compared as text: a NaN in an error is not equal to itself.
+                let (fast, full) = (kind.check("p", v), kind.refuse("p", v));
+                assert_eq!(format!("{fast:?}"), format!("{full:?}"), "{kind:?} {v:e}");
+            }
         }
     }
 }
