@@ -223,6 +223,44 @@ struct ChainResponse {
     label: String,
 }
 
+impl ChainResponse {
+    /// The adjoint `num_bar` of the response's numerator spread over its terms: each term's node
+    /// numerator (a DOF's `ntilde`, the road's minor) gets `±g·num_bar[j + order − 1]` in `nt_bar`
+    /// (or `road_bar`), and a gain parameter `k` gets `±num_bar[j + order − 1]·value[j]` in `gains`.
+    fn spread_adjoint(
+        &self,
+        p: &[f64],
+        num_bar: &[f64],
+        (ntilde, road): (&[Vec<f64>], &[f64]),
+        (nt_bar, road_bar, gains): (&mut [Vec<f64>], &mut [f64], &mut [f64]),
+    ) {
+        for t in &self.terms {
+            let g = t.gain.map_or(1.0, |k| p[k]);
+            let order = usize::from(t.order);
+            for (node, sign) in [(Some(t.plus), 1.0), (t.minus, -1.0)] {
+                let Some(node) = node else { continue };
+                let (bar, vals): (&mut [f64], &[f64]) = match node {
+                    Node::Dof(dof) => (&mut nt_bar[dof], &ntilde[dof]),
+                    Node::Road(_) => (&mut *road_bar, road),
+                    Node::Point(_) => unreachable!("a chain has no body (ChainEvaluator::new)"),
+                };
+                for (j, v) in vals.iter().enumerate() {
+                    let Some(idx) = (j + order).checked_sub(1) else {
+                        continue;
+                    };
+                    let Some(&nb) = num_bar.get(idx) else {
+                        continue;
+                    };
+                    bar[j] += sign * g * nb;
+                    if let Some(k) = t.gain {
+                        gains[k] += sign * nb * v;
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// Exact full-band evaluator for a chain model, planned once and evaluated for any parameter vector.
 #[derive(Debug, Clone)]
 pub struct ChainEvaluator {
@@ -462,29 +500,8 @@ impl ChainEvaluator {
             nt_bar.iter_mut().for_each(|v| v.fill(0.0));
             road_bar.fill(0.0);
             let mut gains = vec![0.0; np];
-            let nt = &adj.num_bar;
-            for t in &resp.terms {
-                let g = t.gain.map_or(1.0, |k| p[k]);
-                let order = usize::from(t.order);
-                for (node, sign) in [(Some(t.plus), 1.0), (t.minus, -1.0)] {
-                    let Some(node) = node else { continue };
-                    let (bar, vals): (&mut Vec<f64>, &[f64]) = match node {
-                        Node::Dof(dof) => (&mut nt_bar[dof], &ntilde[dof]),
-                        Node::Road(_) => (&mut road_bar, &s.minors[n]),
-                        Node::Point(_) => unreachable!("a chain has no body (ChainEvaluator::new)"),
-                    };
-                    for (j, v) in vals.iter().enumerate() {
-                        let Some(idx) = (j + order).checked_sub(1) else {
-                            continue;
-                        };
-                        let Some(&nb) = nt.get(idx) else { continue };
-                        bar[j] += sign * g * nb;
-                        if let Some(k) = t.gain {
-                            gains[k] += sign * nb * v;
-                        }
-                    }
-                }
-            }
+            let bars = (&mut nt_bar[..], &mut road_bar[..], &mut gains[..]);
+            resp.spread_adjoint(p, &adj.num_bar, (&ntilde, &s.minors[n]), bars);
             sweep.reset();
             let mut first = n;
             for (dof, b) in nt_bar.iter().enumerate() {

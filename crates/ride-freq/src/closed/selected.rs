@@ -10,7 +10,6 @@
 use std::f64::consts::PI;
 
 use ride_iso::TemporalRoadPsd;
-use ride_model::Node;
 
 use super::{
     corr_into, hurwitz_matrix, poly_mul_into, white_level, Adjoint, ChainEvaluator, ChainScratch,
@@ -371,29 +370,8 @@ impl SelectedGradient {
         s.road_bar.clear();
         s.road_bar.resize(ch.minors[n].len(), 0.0);
         s.gains.fill(0.0);
-        let nt = &adj.num_bar;
-        for t in &resp.terms {
-            let g = t.gain.map_or(1.0, |k| p[k]);
-            let order = usize::from(t.order);
-            for (node, sign) in [(Some(t.plus), 1.0), (t.minus, -1.0)] {
-                let Some(node) = node else { continue };
-                let (bar, vals): (&mut Vec<f64>, &[f64]) = match node {
-                    Node::Dof(dof) => (&mut s.nt_bar[dof], &s.ntilde[dof]),
-                    Node::Road(_) => (&mut s.road_bar, &ch.minors[n]),
-                    Node::Point(_) => unreachable!("a chain has no body (ChainEvaluator::new)"),
-                };
-                for (j, v) in vals.iter().enumerate() {
-                    let Some(idx) = (j + order).checked_sub(1) else {
-                        continue;
-                    };
-                    let Some(&nb) = nt.get(idx) else { continue };
-                    bar[j] += sign * g * nb;
-                    if let Some(k) = t.gain {
-                        s.gains[k] += sign * nb * v;
-                    }
-                }
-            }
-        }
+        let bars = (&mut s.nt_bar[..], &mut s.road_bar[..], &mut s.gains[..]);
+        resp.spread_adjoint(p, &adj.num_bar, (&s.ntilde, &ch.minors[n]), bars);
         let sweep = s.sweep.as_mut().expect("made by forward");
         sweep.reset();
         let mut first = n;
