@@ -32,8 +32,9 @@
 //! Xoshiro256PlusPlus`, a generator that rand documents as portable) seeded by
 //! `seed_from_u64(seed)`; `u = (next_u64 >> 11)·2⁻⁵³` ∈ [0, 1). All `N/2 − 1` phases are drawn first
 //! (in ascending `k`, also for bins outside the band), then the Rayleigh draws: the same seed gives
-//! the same phases for any band, amplitude option and platform. Synthesis is sequential (no
-//! threads), so a build gives bit-identical roads for any thread count; across platforms the random
+//! the same phases for any band, amplitude option and platform. The draws are sequential; only the
+//! FFT's planning runs on a second thread beside them, and no sum is split between threads, so a
+//! build gives bit-identical roads for any thread count; across platforms the random
 //! numbers are identical and the samples agree to the rounding of `sin`/`cos` in the phasor table
 //! and the FFT twiddles.
 use std::fmt;
