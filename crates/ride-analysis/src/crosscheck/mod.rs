@@ -374,46 +374,145 @@ impl<'m> Crosscheck<'m> {
 
     /// The time side: the warm-up, then one period, weighted as asked.
     fn simulate(&self) -> Result<TimeSide> {
-        let model = self.model;
-        let (dofs, warmup, fs) = (model.len(), self.warmup, self.config.fs_hz);
-        let n = self.samples;
-        let mut metrics = Metrics::new(dofs, warmup);
-        let mut weighted = self
-            .choice
-            .curve
-            .map(|_| WeightedMetrics::new(dofs, warmup, fs).expect("fs checked > 0"));
-        let mut welch: Option<Vec<Welch>> = self.config.welch_segment.map(|segment| {
-            (0..=dofs)
-                .map(|_| Welch::new(fs, segment).expect("segment length checked"))
-                .collect()
-        });
-        // One road sample past the period, simulated but not measured, so that the period's last
-        // sample has the centred road slope of every other (a damper to the road feeds it in).
-        let end = warmup + n;
-        let mut measure = |index: usize, road_m: f64, values: &[f64]| {
-            if index >= end {
+        let fs = self.config.fs_hz;
+        let mut m = Measurement::new(
+            self.model,
+            &self.responses,
+            self.choice.curve,
+            (self.warmup, self.warmup + self.samples),
+            fs,
+            self.config.welch_segment,
+        );
+        match self.choice.fft_curve() {
+            Some(curve) => self.simulate_fft_weighted(curve, &mut m)?,
+            None => self.simulate_filtered(&mut m),
+        }
+        m.finish(fs, self.model.roles())
+    }
+
+    /// The road at the simulation's rate, one sample past the period: simulated but not measured,
+    /// so that the period's last sample has the centred road slope of every other (a damper to the
+    /// road feeds it in).
+    fn fine_road(&self, end: usize) -> impl Iterator<Item = f64> + '_ {
+        (0..self.sim.simulation_samples(end + 1)).map(|j| self.road.sample(j))
+    }
+
+    /// Weights exactly one period of the steady state, circularly, by FFT: the period's
+    /// accelerations and responses stored, then measured.
+    fn simulate_fft_weighted(&self, curve: WeightingCurve, m: &mut Measurement) -> Result<()> {
+        let (dofs, n, fs) = (self.model.len(), self.samples, self.config.fs_hz);
+        let (warmup, end) = (m.warmup, m.end);
+        let outputs = ResponseOutputs::new(self.model, &self.responses);
+        let nr = self.responses.len();
+        let mut values = vec![0.0; nr];
+        let mut stored: Vec<Vec<f64>> = vec![Vec::new(); nr];
+        let mut road_m = Vec::with_capacity(n);
+        let mut acc: Vec<Vec<f64>> = vec![Vec::with_capacity(n); dofs];
+        self.sim.simulate(self.fine_road(end), |s, _| {
+            if s.index >= end {
                 return;
             }
-            if let Some(m) = weighted.as_mut() {
-                m.observe(index, values);
-            }
-            if index >= warmup {
-                if let Some(w) = welch.as_mut() {
-                    w[0].push(road_m);
-                    for (d, &a) in values.iter().enumerate() {
-                        w[d + 1].push(a);
+            m.metrics.observe(&s);
+            if s.index >= warmup {
+                road_m.push(s.road_m);
+                for (d, &a) in s.acceleration_m_s2.iter().enumerate() {
+                    acc[d].push(a);
+                }
+                if nr > 0 {
+                    outputs.evaluate(&s, &mut values);
+                    for (st, v) in stored.iter_mut().zip(&values) {
+                        st.push(*v);
                     }
                 }
             }
-        };
-        // Responses: unweighted from the state, except an acceleration with a weighting, which is
-        // its DOF's weighted acceleration (as the spectral side weights it).
-        let outputs = ResponseOutputs::new(model, &self.responses);
-        let nr = self.responses.len();
-        let weighted_dof: Vec<Option<usize>> = self
-            .responses
+        });
+        let w = Weighting::new(curve);
+        let series: Vec<Vec<f64>> = acc
             .iter()
-            .map(|r| match (r.terms(), self.choice.curve) {
+            .map(|series| weight_fft(series, fs, &w, Extension::Periodic))
+            .collect::<std::result::Result<_, _>>()
+            .map_err(AnalysisError::Time)?;
+        let mut aw = vec![0.0; dofs];
+        for (i, &y) in road_m.iter().enumerate() {
+            for d in 0..dofs {
+                aw[d] = series[d][i];
+            }
+            m.weighted(warmup + i, y, &aw);
+            if nr > 0 {
+                m.responses(|r| stored[r][i], &aw);
+            }
+        }
+        Ok(())
+    }
+
+    /// Steps through the warm-up and the period with the weighting filters (if any) in the loop,
+    /// measuring every sample as it comes; a vehicle through its contacts.
+    fn simulate_filtered(&self, m: &mut Measurement) {
+        let (warmup, end) = (m.warmup, m.end);
+        let outputs = ResponseOutputs::new(self.model, &self.responses);
+        let nr = self.responses.len();
+        let mut values = vec![0.0; nr];
+        let inputs_outputs = self.inputs.as_ref().map(|i| &i.outputs);
+        let mut on_sample = |s: Sample<'_>, w: Option<&[f64]>, c: Option<ContactSample>| {
+            if s.index < end {
+                m.metrics.observe(&s);
+            }
+            let acc = w.unwrap_or(s.acceleration_m_s2);
+            m.weighted(s.index, s.road_m, acc);
+            if nr > 0 && s.index >= warmup && s.index < end {
+                match (inputs_outputs, c) {
+                    (Some(o), Some(c)) => o.evaluate(&s, &c, &mut values),
+                    _ => outputs.evaluate(&s, &mut values),
+                }
+                m.responses(|r| values[r], acc);
+            }
+        };
+        match &self.inputs {
+            Some(i) => {
+                let steps = i.sim.simulation_samples(end + 1);
+                i.sim.simulate_contacts(
+                    steps,
+                    |k, y| i.fill(k, y),
+                    |s, w, c| on_sample(s, w, Some(c)),
+                );
+            }
+            None => {
+                self.sim
+                    .simulate(self.fine_road(end), |s, w| on_sample(s, w, None));
+            }
+        }
+    }
+}
+
+/// What the time side measures of each sample of the period `[warmup, end)`: the metrics of every
+/// DOF, the weighted metrics and the Welch estimates when asked, and the responses' sums of
+/// squares (unweighted from the state, except an acceleration with a weighting, which is its
+/// DOF's weighted acceleration, as the spectral side weights it).
+struct Measurement {
+    metrics: Metrics,
+    weighted: Option<WeightedMetrics>,
+    welch: Option<Vec<Welch>>,
+    /// Per response: the DOF whose weighted acceleration it is.
+    weighted_dof: Vec<Option<usize>>,
+    response_sum_sq: Vec<f64>,
+    response_count: usize,
+    warmup: usize,
+    end: usize,
+}
+
+impl Measurement {
+    fn new(
+        model: &Model,
+        responses: &[Response],
+        curve: Option<WeightingCurve>,
+        (warmup, end): (usize, usize),
+        fs: f64,
+        welch_segment: Option<usize>,
+    ) -> Self {
+        let dofs = model.len();
+        let weighted_dof = responses
+            .iter()
+            .map(|r| match (r.terms(), curve) {
                 ([t], Some(_)) if r.is_acceleration() && t.minus.is_none() => match t.plus {
                     Node::Dof(d) => Some(d),
                     Node::Point(_) | Node::Road(_) => None,
@@ -421,96 +520,58 @@ impl<'m> Crosscheck<'m> {
                 _ => None,
             })
             .collect();
-        let mut values = vec![0.0; nr];
-        let mut response_sum_sq = vec![0.0; nr];
-        let mut response_count = 0usize;
-        let mut stored: Vec<Vec<f64>> = vec![Vec::new(); nr];
-        let road = &self.road;
-        let fine_road = (0..self.sim.simulation_samples(end + 1)).map(|j| road.sample(j));
-        match self.choice.fft_curve() {
-            Some(curve) => {
-                // Weight exactly one period of the steady state, circularly.
-                let mut road_m = Vec::with_capacity(n);
-                let mut acc: Vec<Vec<f64>> = vec![Vec::with_capacity(n); dofs];
-                self.sim.simulate(fine_road, |s, _| {
-                    if s.index >= end {
-                        return;
-                    }
-                    metrics.observe(&s);
-                    if s.index >= warmup {
-                        road_m.push(s.road_m);
-                        for (d, &a) in s.acceleration_m_s2.iter().enumerate() {
-                            acc[d].push(a);
-                        }
-                        if nr > 0 {
-                            outputs.evaluate(&s, &mut values);
-                            for (st, v) in stored.iter_mut().zip(&values) {
-                                st.push(*v);
-                            }
-                        }
-                    }
-                });
-                let w = Weighting::new(curve);
-                let series: Vec<Vec<f64>> = acc
-                    .iter()
-                    .map(|series| weight_fft(series, fs, &w, Extension::Periodic))
-                    .collect::<std::result::Result<_, _>>()
-                    .map_err(AnalysisError::Time)?;
-                let mut aw = vec![0.0; dofs];
-                for (i, &y) in road_m.iter().enumerate() {
-                    for d in 0..dofs {
-                        aw[d] = series[d][i];
-                    }
-                    measure(warmup + i, y, &aw);
-                    if nr > 0 {
-                        response_count += 1;
-                        for r in 0..nr {
-                            let v = weighted_dof[r].map_or(stored[r][i], |d| aw[d]);
-                            response_sum_sq[r] += v * v;
-                        }
-                    }
-                }
-            }
-            None => {
-                let inputs_outputs = self.inputs.as_ref().map(|i| &i.outputs);
-                let mut on_sample = |s: Sample<'_>, w: Option<&[f64]>, c: Option<ContactSample>| {
-                    if s.index < end {
-                        metrics.observe(&s);
-                    }
-                    let acc = w.unwrap_or(s.acceleration_m_s2);
-                    measure(s.index, s.road_m, acc);
-                    if nr > 0 && s.index >= warmup && s.index < end {
-                        match (inputs_outputs, c) {
-                            (Some(o), Some(c)) => o.evaluate(&s, &c, &mut values),
-                            _ => outputs.evaluate(&s, &mut values),
-                        }
-                        response_count += 1;
-                        for r in 0..nr {
-                            let v = weighted_dof[r].map_or(values[r], |d| acc[d]);
-                            response_sum_sq[r] += v * v;
-                        }
-                    }
-                };
-                match &self.inputs {
-                    Some(i) => {
-                        let steps = i.sim.simulation_samples(end + 1);
-                        i.sim.simulate_contacts(
-                            steps,
-                            |k, y| i.fill(k, y),
-                            |s, w, c| on_sample(s, w, Some(c)),
-                        );
-                    }
-                    None => {
-                        self.sim.simulate(fine_road, |s, w| on_sample(s, w, None));
-                    }
+        Measurement {
+            metrics: Metrics::new(dofs, warmup),
+            weighted: curve
+                .map(|_| WeightedMetrics::new(dofs, warmup, fs).expect("fs checked > 0")),
+            welch: welch_segment.map(|segment| {
+                (0..=dofs)
+                    .map(|_| Welch::new(fs, segment).expect("segment length checked"))
+                    .collect()
+            }),
+            weighted_dof,
+            response_sum_sq: vec![0.0; responses.len()],
+            response_count: 0,
+            warmup,
+            end,
+        }
+    }
+
+    /// A sample's accelerations (weighted with a weighting) into the weighted metrics and, inside
+    /// the period, the Welch estimates (the road first).
+    fn weighted(&mut self, index: usize, road_m: f64, values: &[f64]) {
+        if index >= self.end {
+            return;
+        }
+        if let Some(m) = self.weighted.as_mut() {
+            m.observe(index, values);
+        }
+        if index >= self.warmup {
+            if let Some(w) = self.welch.as_mut() {
+                w[0].push(road_m);
+                for (d, &a) in values.iter().enumerate() {
+                    w[d + 1].push(a);
                 }
             }
         }
-        let roles = model.roles();
-        let summary = metrics
+    }
+
+    /// The responses at a sample of the period: `value(r)` from the state, `acc` the accelerations
+    /// as weighted.
+    fn responses(&mut self, value: impl Fn(usize) -> f64, acc: &[f64]) {
+        self.response_count += 1;
+        for (r, sum) in self.response_sum_sq.iter_mut().enumerate() {
+            let v = self.weighted_dof[r].map_or_else(|| value(r), |d| acc[d]);
+            *sum += v * v;
+        }
+    }
+
+    fn finish(self, fs: f64, roles: ride_model::Roles) -> Result<TimeSide> {
+        let summary = self
+            .metrics
             .summary(fs, roles)
             .ok_or_else(|| AnalysisError::failed("ride crosscheck: empty measurement window"))?;
-        let weighted = weighted.as_ref().and_then(|m| m.summary(roles));
+        let weighted = self.weighted.as_ref().and_then(|m| m.summary(roles));
         let seat_shape = weighted
             .as_ref()
             .zip(roles.seat_surface)
@@ -520,14 +581,16 @@ impl<'m> Crosscheck<'m> {
                 vdv_m_s1_75: w.vdv_m_s175[st],
                 duration_s: w.samples as f64 / fs,
             });
+        let count = self.response_count.max(1) as f64;
         Ok(TimeSide {
             seat_shape,
             rms_m_s2: weighted.map_or(summary.rms_m_s2, |w| w.rms_m_s2),
             road_rms_m: summary.road_rms_m,
-            welch: welch.map(|w| w.iter().map(Welch::finish).collect()),
-            response_rms: response_sum_sq
+            welch: self.welch.map(|w| w.iter().map(Welch::finish).collect()),
+            response_rms: self
+                .response_sum_sq
                 .iter()
-                .map(|s| (s / response_count.max(1) as f64).sqrt())
+                .map(|s| (s / count).sqrt())
                 .collect(),
         })
     }
