@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use num_complex::Complex64 as C64;
 use ride_freq::{Band, DirectSolver, ModalForm, SpectralOptions, SpectralPlan};
-use ride_iso::{RoadClass, RoadPsd};
+use ride_iso::{RoadClass, RoadPsd, TemporalRoadPsd};
 use ride_model::Model;
 
 use crate::error::AnalysisError;
@@ -351,6 +351,54 @@ fn spectral<E: From<AnalysisError>>(
         .and_then(|r| r.at_speed(80.0 / 3.6))
         .map_err(|e| fail(e.to_string()))?;
     let mut plan = SpectralPlan::new(model).map_err(|e| fail(e.to_string()))?;
+    band_rows(
+        &mut plan,
+        &road,
+        "spectral 0.5-80 Hz, class E,",
+        repeats,
+        emit,
+    )?;
+    // Issue 13: the same evaluations with five responses besides the accelerations.
+    let responses = model
+        .responses(&five_responses(model))
+        .map_err(|e| fail(e.to_string()))?;
+    let mut with =
+        SpectralPlan::with_responses(model, &responses).map_err(|e| fail(e.to_string()))?;
+    band_rows(&mut with, &road, "spectral + 5 responses,", repeats, emit)?;
+    let options = SpectralOptions {
+        band: Band::Full,
+        ..SpectralOptions::default()
+    };
+    for (plan, what) in [
+        (
+            &mut plan,
+            "spectral full band (SpectralPlan: chain closed form)",
+        ),
+        (&mut with, "spectral full band + 5 responses"),
+    ] {
+        let (b, m) = time(repeats.max(50), || {
+            black_box(plan.evaluate(black_box(&road), &options).ok());
+        });
+        emit(&format!(
+            "{what:<44} {:>10.2} {:>10.2} µs/eval",
+            b * 1e6,
+            m * 1e6
+        ))?;
+    }
+    if let Ok(ev) = ride_freq::closed::ChainEvaluator::new(model, None) {
+        closed_form(&ev, &road, repeats, quick, emit)?;
+    }
+    Ok(())
+}
+
+/// The band evaluation of `plan` at tolerances 1e-6 and 1e-8, one row each.
+fn band_rows<E: From<AnalysisError>>(
+    plan: &mut SpectralPlan,
+    road: &TemporalRoadPsd,
+    what: &str,
+    repeats: usize,
+    emit: &mut impl FnMut(&str) -> std::result::Result<(), E>,
+) -> std::result::Result<(), E> {
     for (label, tol) in [("1e-6", 1e-6), ("1e-8", 1e-8)] {
         let options = SpectralOptions {
             band: Band::DEFAULT,
@@ -358,138 +406,101 @@ fn spectral<E: From<AnalysisError>>(
             ..SpectralOptions::default()
         };
         let evals = plan
-            .evaluate(&road, &options)
+            .evaluate(road, &options)
             .map(|r| r.evaluations)
             .unwrap_or(0);
         let (b, m) = time(repeats.max(50), || {
-            black_box(plan.evaluate(black_box(&road), &options).ok());
+            black_box(plan.evaluate(black_box(road), &options).ok());
         });
         emit(&format!(
             "{:<44} {:>10.2} {:>10.2} µs/eval ({evals} points)",
-            format!("spectral 0.5-80 Hz, class E, tol {label}"),
+            format!("{what} tol {label}"),
             b * 1e6,
             m * 1e6
         ))?;
     }
-    // Issue 13: the same evaluations with five responses besides the accelerations (the
-    // model's named ones where it has them).
-    let five: Vec<String> = if model.named_responses().len() >= 5 {
-        model.named_responses()[..5]
+    Ok(())
+}
+
+/// Five responses of `model`: its named ones where it has five, else velocities of its DOFs.
+fn five_responses(model: &Model) -> Vec<String> {
+    if model.named_responses().len() >= 5 {
+        return model.named_responses()[..5]
             .iter()
             .map(|r| r.name.clone())
-            .collect()
-    } else {
-        let names = model.dof_names();
-        (0..5)
-            .map(|i| format!("vel:{}", names[i % names.len()]))
-            .enumerate()
-            .map(|(i, s)| format!("r{i}={s}"))
-            .collect()
-    };
-    let responses = model.responses(&five).map_err(|e| fail(e.to_string()))?;
-    let mut with =
-        SpectralPlan::with_responses(model, &responses).map_err(|e| fail(e.to_string()))?;
-    for (label, tol) in [("1e-6", 1e-6), ("1e-8", 1e-8)] {
-        let options = SpectralOptions {
-            band: Band::DEFAULT,
-            rel_tol: tol,
-            ..SpectralOptions::default()
-        };
-        let evals = with
-            .evaluate(&road, &options)
-            .map(|r| r.evaluations)
-            .unwrap_or(0);
-        let (b, m) = time(repeats.max(50), || {
-            black_box(with.evaluate(black_box(&road), &options).ok());
-        });
-        emit(&format!(
-            "{:<44} {:>10.2} {:>10.2} µs/eval ({evals} points)",
-            format!("spectral + 5 responses, tol {label}"),
-            b * 1e6,
-            m * 1e6
-        ))?;
+            .collect();
     }
-    let options = SpectralOptions {
-        band: Band::Full,
-        ..SpectralOptions::default()
-    };
-    let (b, m) = time(repeats.max(50), || {
-        black_box(plan.evaluate(black_box(&road), &options).ok());
+    let names = model.dof_names();
+    (0..5)
+        .map(|i| format!("r{i}=vel:{}", names[i % names.len()]))
+        .collect()
+}
+
+/// The chain closed form: one evaluation, its reverse- and forward-mode gradients, and batches
+/// of parameter sets (±20 % around nominal, a fixed pattern) on one thread and on all.
+fn closed_form<E: From<AnalysisError>>(
+    ev: &ride_freq::closed::ChainEvaluator,
+    road: &TemporalRoadPsd,
+    repeats: usize,
+    quick: bool,
+    emit: &mut impl FnMut(&str) -> std::result::Result<(), E>,
+) -> std::result::Result<(), E> {
+    let p = ev.nominal().to_vec();
+    let (b, m) = time(repeats.max(200), || {
+        black_box(ev.evaluate(black_box(&p), road).ok());
     });
     emit(&format!(
         "{:<44} {:>10.2} {:>10.2} µs/eval",
-        "spectral full band (SpectralPlan: chain closed form)",
+        "exact full band, chain polynomials + Hurwitz",
         b * 1e6,
         m * 1e6
     ))?;
-    let (b, m) = time(repeats.max(50), || {
-        black_box(with.evaluate(black_box(&road), &options).ok());
+    let (b, m) = time(repeats.max(20), || {
+        black_box(ev.gradient(black_box(&p), road).ok());
     });
     emit(&format!(
-        "{:<44} {:>10.2} {:>10.2} µs/eval",
-        "spectral full band + 5 responses",
+        "{:<44} {:>10.2} {:>10.2} µs/gradient ({} parameters)",
+        "exact full-band gradient, reverse mode",
+        b * 1e6,
+        m * 1e6,
+        p.len()
+    ))?;
+    let (b, m) = time(repeats.max(10), || {
+        black_box(ev.gradient_forward(black_box(&p), road).ok());
+    });
+    emit(&format!(
+        "{:<44} {:>10.2} {:>10.2} µs/gradient (the oracle)",
+        "exact full-band gradient, forward mode",
         b * 1e6,
         m * 1e6
     ))?;
-    if let Ok(ev) = ride_freq::closed::ChainEvaluator::new(model, None) {
-        let p = ev.nominal().to_vec();
-        let (b, m) = time(repeats.max(200), || {
-            black_box(ev.evaluate(black_box(&p), &road).ok());
-        });
-        emit(&format!(
-            "{:<44} {:>10.2} {:>10.2} µs/eval",
-            "exact full band, chain polynomials + Hurwitz",
-            b * 1e6,
-            m * 1e6
-        ))?;
-        let (b, m) = time(repeats.max(20), || {
-            black_box(ev.gradient(black_box(&p), &road).ok());
-        });
-        emit(&format!(
-            "{:<44} {:>10.2} {:>10.2} µs/gradient ({} parameters)",
-            "exact full-band gradient, reverse mode",
-            b * 1e6,
-            m * 1e6,
-            p.len()
-        ))?;
-        let (b, m) = time(repeats.max(10), || {
-            black_box(ev.gradient_forward(black_box(&p), &road).ok());
-        });
-        emit(&format!(
-            "{:<44} {:>10.2} {:>10.2} µs/gradient (the oracle)",
-            "exact full-band gradient, forward mode",
-            b * 1e6,
-            m * 1e6
-        ))?;
-        // Throughput over many parameter sets (±20 % around nominal, fixed pattern), all threads.
-        let sets_n = if quick { 10_000 } else { 100_000 };
-        let mut state = 12345u64;
-        let mut sets = Vec::with_capacity(sets_n * p.len());
-        for _ in 0..sets_n {
-            for &v in &p {
-                state = state
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                let u = (state >> 11) as f64 / (1u64 << 53) as f64;
-                sets.push(v * (0.8 + 0.4 * u));
-            }
+    let sets_n = if quick { 10_000 } else { 100_000 };
+    let mut state = 12345u64;
+    let mut sets = Vec::with_capacity(sets_n * p.len());
+    for _ in 0..sets_n {
+        for &v in &p {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            sets.push(v * (0.8 + 0.4 * u));
         }
-        for threads in [1, rayon::current_num_threads()] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .expect("thread pool");
-            let (b, m) = time(3, || {
-                black_box(pool.install(|| ev.evaluate_many(black_box(&sets), &road)));
-            });
-            emit(&format!(
-                "{:<44} {:>10.0} {:>10.0} sets/s ({sets_n} sets, {threads} thread{})",
-                "exact evaluations, batch",
-                sets_n as f64 / b,
-                sets_n as f64 / m,
-                if threads == 1 { "" } else { "s" }
-            ))?;
-        }
+    }
+    for threads in [1, rayon::current_num_threads()] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("thread pool");
+        let (b, m) = time(3, || {
+            black_box(pool.install(|| ev.evaluate_many(black_box(&sets), road)));
+        });
+        emit(&format!(
+            "{:<44} {:>10.0} {:>10.0} sets/s ({sets_n} sets, {threads} thread{})",
+            "exact evaluations, batch",
+            sets_n as f64 / b,
+            sets_n as f64 / m,
+            if threads == 1 { "" } else { "s" }
+        ))?;
     }
     Ok(())
 }
