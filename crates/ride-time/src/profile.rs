@@ -18,7 +18,7 @@
 //! Every error ([`ProfileError`]) names the source, the 1-based line and the column (field).
 use std::fmt;
 
-use crate::recording::{parse_simple_decimal, EndWithNewline};
+use crate::recording::{header_name, parse_simple_decimal, EndWithNewline};
 
 /// Largest profile text accepted, bytes (about 10⁷ points).
 pub const MAX_PROFILE_BYTES: usize = 256 << 20;
@@ -566,17 +566,7 @@ struct Header<'a> {
 
 impl<'a> Header<'a> {
     fn read(record: &csv::ByteRecord, line: usize, at: Place<'a>) -> Self {
-        let names = record
-            .iter()
-            .map(|b| {
-                let t = b.trim_ascii();
-                let t = t
-                    .strip_prefix(b"\"")
-                    .and_then(|u| u.strip_suffix(b"\""))
-                    .unwrap_or(t);
-                String::from_utf8_lossy(t.trim_ascii()).into_owned()
-            })
-            .collect();
+        let names = record.iter().map(header_name).collect();
         Header { names, line, at }
     }
 

@@ -509,6 +509,17 @@ impl<R> fmt::Debug for RecordingReader<R> {
 /// refused before it fills the memory.
 pub const MAX_LINE_BYTES: usize = 1 << 20;
 
+/// A header field's name: trimmed, and double quotes after spaces stripped (those are not CSV
+/// quoting, which the `csv` reader has already undone); shared by recordings and profiles.
+pub(crate) fn header_name(field: &[u8]) -> String {
+    let t = field.trim_ascii();
+    let t = t
+        .strip_prefix(b"\"")
+        .and_then(|u| u.strip_suffix(b"\""))
+        .unwrap_or(t);
+    String::from_utf8_lossy(t.trim_ascii()).into_owned()
+}
+
 /// A reader that adds a final `\n` when its input does not end with one, so that every record,
 /// the last included, ends with a newline and its line is the line count after it minus one (the
 /// CSV parser's own record positions are taken before the comments and blank lines it skips); and
@@ -863,19 +874,7 @@ impl<R: Read> RecordingReader<R> {
             return Err(self.error(0, 0, RecordingErrorKind::Empty));
         }
         let line = self.last_line;
-        self.headers = self
-            .record
-            .iter()
-            .map(|b| {
-                // Quotes after spaces are not CSV quoting: strip them here, as for profiles.
-                let t = b.trim_ascii();
-                let t = t
-                    .strip_prefix(b"\"")
-                    .and_then(|u| u.strip_suffix(b"\""))
-                    .unwrap_or(t);
-                String::from_utf8_lossy(t.trim_ascii()).into_owned()
-            })
-            .collect();
+        self.headers = self.record.iter().map(header_name).collect();
         if let Some(first) = self.headers.first() {
             let numeric_start = first
                 .bytes()
